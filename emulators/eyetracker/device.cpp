@@ -1,0 +1,367 @@
+// SPDX-License-Identifier: MIT
+#include "emulators/eyetracker/device.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "emulators/eyetracker/text_parse.hpp"
+
+namespace director::eye {
+namespace {
+
+using detail::parseCount;
+using detail::parseDuration;
+
+std::int16_t clampInt16(double value) {
+  if (std::isnan(value)) return 0;
+  const double clamped =
+      std::clamp(value, static_cast<double>(std::numeric_limits<std::int16_t>::min()),
+                 static_cast<double>(std::numeric_limits<std::int16_t>::max()));
+  return static_cast<std::int16_t>(std::lround(clamped));
+}
+
+}  // namespace
+
+std::string_view eyeFaultKindName(EyeFaultKind kind) {
+  switch (kind) {
+    case EyeFaultKind::LossOfTrack:
+      return "loss-of-track";
+    case EyeFaultKind::Garbage:
+      return "garbage";
+    case EyeFaultKind::LostByte:
+      return "lost-byte";
+    case EyeFaultKind::TruncatedRecord:
+      return "truncate";
+    case EyeFaultKind::Silence:
+      return "silence";
+  }
+  return "?";
+}
+
+std::string EyeDeviceFault::describe() const {
+  std::string text(eyeFaultKindName(kind));
+  switch (kind) {
+    case EyeFaultKind::LossOfTrack:
+      text += " for " + formatDuration(duration);
+      break;
+    case EyeFaultKind::Garbage:
+      text += " " + std::to_string(count) + " bytes";
+      break;
+    case EyeFaultKind::LostByte:
+      text += " at byte " + std::to_string(byteIndex);
+      break;
+    case EyeFaultKind::TruncatedRecord:
+      text += keepBytes == 0 ? " to half" : " to " + std::to_string(keepBytes) + " bytes";
+      break;
+    case EyeFaultKind::Silence:
+      text += untilStart ? " until start" : " for " + formatDuration(duration);
+      break;
+  }
+  if (at) text += " at " + formatInstant(*at);
+  return text;
+}
+
+std::optional<EyeDeviceFault> parseEyeDeviceFault(std::string_view text, Instant origin,
+                                                  Status* error) {
+  const std::string original(text);
+  auto fail = [&](const std::string& why) -> std::optional<EyeDeviceFault> {
+    if (error) *error = Status(Errc::InvalidArgument, "fault '" + original + "': " + why);
+    return std::nullopt;
+  };
+  EyeDeviceFault fault;
+  if (const std::size_t atSign = text.find('@'); atSign != std::string_view::npos) {
+    const auto when = parseDuration(text.substr(atSign + 1));
+    if (!when) return fail("expected a time after '@' (e.g. @5s, @1500ms)");
+    fault.at = origin + *when;
+    text = text.substr(0, atSign);
+  }
+  std::string_view kind = text;
+  std::string_view arg;
+  if (const std::size_t colon = text.find(':'); colon != std::string_view::npos) {
+    kind = text.substr(0, colon);
+    arg = text.substr(colon + 1);
+  }
+  if (kind == "blink" || kind == "loss-of-track") {
+    fault.kind = EyeFaultKind::LossOfTrack;
+    const auto d = parseDuration(arg.empty() ? "150ms" : arg);
+    if (!d || *d <= Duration::zero()) return fail("expected a duration (e.g. blink:200ms)");
+    fault.duration = *d;
+  } else if (kind == "garbage") {
+    fault.kind = EyeFaultKind::Garbage;
+    const auto n = parseCount(arg.empty() ? "8" : arg);
+    if (!n || *n == 0 || *n > 4096) return fail("expected a byte count 1..4096 (e.g. garbage:8)");
+    fault.count = *n;
+  } else if (kind == "lost-byte") {
+    fault.kind = EyeFaultKind::LostByte;
+    if (!arg.empty()) {
+      const auto n = parseCount(arg);
+      if (!n) return fail("expected a byte index (e.g. lost-byte:3)");
+      fault.byteIndex = *n;
+    }
+  } else if (kind == "truncate") {
+    fault.kind = EyeFaultKind::TruncatedRecord;
+    if (!arg.empty()) {
+      const auto n = parseCount(arg);
+      if (!n || *n == 0) return fail("expected how many bytes to keep, at least 1 (truncate:4)");
+      fault.keepBytes = *n;
+    }
+  } else if (kind == "silence") {
+    fault.kind = EyeFaultKind::Silence;
+    if (arg == "until-start") {
+      fault.untilStart = true;
+    } else {
+      const auto d = parseDuration(arg);
+      if (!d || *d <= Duration::zero()) {
+        return fail("expected a duration or 'until-start' (e.g. silence:2s)");
+      }
+      fault.duration = *d;
+    }
+  } else {
+    return fail("unknown kind (blink, loss-of-track, garbage, lost-byte, truncate, silence)");
+  }
+  return fault;
+}
+
+// --- the device ------------------------------------------------------------------
+
+EyeDevice::EyeDevice(Executor& executor, link::DeviceEnd& device, EyeSensorSource& source,
+                     EyeDeviceConfig config)
+    : executor_(executor),
+      device_(device),
+      source_(source),
+      config_(std::move(config)),
+      fieldClock_(executor),
+      rng_(config_.seed) {
+  device_.onReceive([this](std::span<const std::uint8_t> b, Instant) { receive(b); });
+}
+
+EyeDevice::~EyeDevice() {
+  device_.onReceive({});
+}
+
+Status EyeDevice::validate(const EyeDeviceConfig& config) {
+  const bool knownRate = std::any_of(kEyeRatesHz.begin(), kEyeRatesHz.end(),
+                                     [&](double r) { return std::abs(r - config.rateHz) < 1e-9; });
+  if (!knownRate) {
+    return {Errc::InvalidArgument,
+            "eye tracker rate must be 59.94, 60, 120 or 240 Hz (spec §4); got " +
+                std::to_string(config.rateHz)};
+  }
+  if (!(config.aslCountsPerPixel > 0.0) || !std::isfinite(config.aslCountsPerPixel)) {
+    return {Errc::InvalidArgument, "ASL counts per pixel must be positive"};
+  }
+  if (config.line && !link::isStandardBaud(config.line->baud)) {
+    return {Errc::InvalidArgument,
+            "not a standard baud rate: " + std::to_string(config.line->baud)};
+  }
+  return Status::ok();
+}
+
+link::LineSettings EyeDevice::lineSettings() const {
+  return config_.line.value_or(defaultLineSettings(config_.protocol));
+}
+
+std::size_t EyeDevice::recordLength() const {
+  return config_.protocol == EyeProtocol::Iscan ? config_.layout.packetLength() : kAslRecordLength;
+}
+
+Status EyeDevice::powerOn() {
+  if (Status s = validate(config_); !s) return s;
+  device_.setLineSettings(lineSettings());
+  outputOn_ = config_.protocol == EyeProtocol::Asl;  // §4: ASL streams; ISCAN silent until start
+  fieldClock_.startHz(executor_.now(), config_.rateHz,
+                      [this](std::int64_t k, Instant scheduled) { field(k, scheduled); });
+  return Status::ok();
+}
+
+void EyeDevice::powerOff() {
+  fieldClock_.stop();
+  outputOn_ = false;
+}
+
+Status EyeDevice::inject(const EyeDeviceFault& fault) {
+  if (fault.kind == EyeFaultKind::Silence && fault.untilStart &&
+      config_.protocol != EyeProtocol::Iscan) {
+    return {Errc::InvalidArgument,
+            "silence until start needs ISCAN: an ASL tracker takes no start command (spec §3.1)"};
+  }
+  if ((fault.kind == EyeFaultKind::LossOfTrack ||
+       (fault.kind == EyeFaultKind::Silence && !fault.untilStart)) &&
+      fault.duration <= Duration::zero()) {
+    return {Errc::InvalidArgument, fault.describe() + ": needs a positive duration"};
+  }
+  EyeDeviceFault due = fault;
+  if (!due.at) due.at = executor_.now();
+  const auto pos = std::upper_bound(pendingFaults_.begin(), pendingFaults_.end(), *due.at,
+                                    [](Instant t, const EyeDeviceFault& f) { return t < *f.at; });
+  pendingFaults_.insert(pos, due);
+  return Status::ok();
+}
+
+void EyeDevice::startDueFaults(Instant scheduled) {
+  while (!pendingFaults_.empty() && *pendingFaults_.front().at <= scheduled) {
+    const EyeDeviceFault f = pendingFaults_.front();
+    pendingFaults_.pop_front();
+    ++counters_.faultsApplied;
+    switch (f.kind) {
+      case EyeFaultKind::LossOfTrack:
+        blinkUntil_ = std::max(blinkUntil_.value_or(scheduled), scheduled + f.duration);
+        break;
+      case EyeFaultKind::Silence:
+        if (f.untilStart) {
+          outputOn_ = false;  // as if Track Active were switched off at the tracker
+        } else {
+          silentUntil_ = std::max(silentUntil_.value_or(scheduled), scheduled + f.duration);
+        }
+        break;
+      case EyeFaultKind::Garbage:
+      case EyeFaultKind::LostByte:
+      case EyeFaultKind::TruncatedRecord:
+        recordFaults_.push_back(f);
+        break;
+    }
+  }
+}
+
+std::variant<IscanPacket, AslRecord> EyeDevice::encodeReading(const EyeReading& reading,
+                                                              std::int64_t k) const {
+  if (config_.protocol == EyeProtocol::Iscan) {
+    IscanPacket packet;
+    packet.count = static_cast<std::uint8_t>(config_.layout.channelCount());
+    if (!reading.tracking) return packet;  // §2.6, §4: every word zero
+    for (std::size_t i = 0; i < config_.layout.channelCount(); ++i) {
+      const IscanParameter p = config_.layout.channels()[i];
+      double value = 0.0;
+      switch (p) {
+        case IscanParameter::PupilH:
+          value = reading.pupilH;
+          break;
+        case IscanParameter::PupilV:
+          value = reading.pupilV;
+          break;
+        case IscanParameter::CrH:
+          value = reading.crH;
+          break;
+        case IscanParameter::CrV:
+          value = reading.crV;
+          break;
+        case IscanParameter::PupilDiameter:
+          value = reading.pupilDiameter;
+          break;
+        case IscanParameter::PcrH:
+          value = reading.pupilH - reading.crH;
+          break;
+        case IscanParameter::PcrV:
+          value = reading.pupilV - reading.crV;
+          break;
+        case IscanParameter::SerIn0:
+          value = lastMarker_;
+          break;
+      }
+      packet.words[i] = iscanWordFromValue(p, value);  // §4: round(x10), clamped
+    }
+    return packet;
+  }
+  AslRecord record;
+  record.frame = static_cast<std::uint16_t>(k);  // §4: +1 per field, wraps at 65536
+  if (reading.tracking) {
+    const double scale = config_.aslCountsPerPixel;
+    // Our loss-of-track signal is pupil 0, so a tracked pupil is at least 1.
+    record.pupil = std::max<std::int16_t>(1, clampInt16(reading.pupilDiameter * scale));
+    record.horz = clampInt16((reading.pupilH - reading.crH) * scale);
+    record.vert = clampInt16((reading.pupilV - reading.crV) * scale);
+  }
+  return record;
+}
+
+void EyeDevice::field(std::int64_t k, Instant scheduled) {
+  ++counters_.fields;
+  startDueFaults(scheduled);
+  EyeReading reading = source_.readingAt(scheduled);
+  if (blinkUntil_ && scheduled < *blinkUntil_) reading.tracking = false;
+  if (!outputOn_) return;
+  if (silentUntil_ && scheduled < *silentUntil_) {
+    ++counters_.fieldsSilenced;
+    return;
+  }
+  // §4: one record per field, never faster than the wire.
+  if (device_.transmitIdleAt() > executor_.now()) {
+    ++counters_.fieldsSkippedLineBusy;
+    return;
+  }
+  SentRecord sent;
+  sent.field = k;
+  sent.measured = scheduled;
+  sent.reading = reading;
+  sent.record = encodeReading(reading, k);
+  if (const auto* packet = std::get_if<IscanPacket>(&sent.record)) {
+    encodeIscanPacket(*packet, sent.bytes);
+  } else {
+    encodeAslRecord(std::get<AslRecord>(sent.record), sent.bytes);
+  }
+  while (!recordFaults_.empty()) {
+    const EyeDeviceFault f = recordFaults_.front();
+    recordFaults_.pop_front();
+    sent.damaged = true;
+    switch (f.kind) {
+      case EyeFaultKind::Garbage: {
+        bytes::Bytes garbage(f.count);
+        for (auto& b : garbage) b = rng_.byte();
+        sent.bytes.insert(sent.bytes.begin(), garbage.begin(), garbage.end());
+        break;
+      }
+      case EyeFaultKind::LostByte: {
+        const std::size_t i = std::min<std::size_t>(f.byteIndex, sent.bytes.size() - 1);
+        sent.bytes.erase(sent.bytes.begin() + static_cast<std::ptrdiff_t>(i));
+        break;
+      }
+      case EyeFaultKind::TruncatedRecord: {
+        const std::size_t keep = f.keepBytes == 0 ? sent.bytes.size() / 2 : f.keepBytes;
+        if (keep < sent.bytes.size()) sent.bytes.resize(keep);
+        break;
+      }
+      default:
+        break;
+    }
+  }
+  device_.write(sent.bytes);
+  ++counters_.recordsSent;
+  counters_.bytesSent += sent.bytes.size();
+  if (!reading.tracking) ++counters_.lossOfTrackRecords;
+  if (sentHandler_) sentHandler_(sent);
+}
+
+void EyeDevice::receive(bytes::ByteSpan bytes) {
+  if (config_.protocol != EyeProtocol::Iscan) {
+    counters_.unknownBytes += bytes.size();  // §3.1: the ASL stream takes no host bytes
+    return;
+  }
+  for (std::uint8_t b : bytes) {
+    const IscanHostByte h = classifyIscanHostByte(b);
+    switch (h.kind) {
+      case IscanHostByte::Kind::Start:
+        ++counters_.startCommands;
+        outputOn_ = true;
+        break;
+      case IscanHostByte::Kind::Stop:
+        ++counters_.stopCommands;
+        outputOn_ = false;
+        break;
+      case IscanHostByte::Kind::Marker:
+        // §2.2: recorded as SerIn0 while tracking.
+        if (outputOn_) {
+          ++counters_.markers;
+          lastMarker_ = h.value;
+        } else {
+          ++counters_.markersIgnored;
+        }
+        break;
+      case IscanHostByte::Kind::UnknownCommand:
+        ++counters_.unknownBytes;  // §2.5, §4: ignored
+        break;
+    }
+  }
+}
+
+}  // namespace director::eye
