@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "emulators/eyetracker/text_parse.hpp"
@@ -23,6 +24,12 @@ std::int16_t clampInt16(double value) {
 
 }  // namespace
 
+std::string formatHz(double hz) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", hz);
+  return text;
+}
+
 std::string_view eyeFaultKindName(EyeFaultKind kind) {
   switch (kind) {
     case EyeFaultKind::LossOfTrack:
@@ -39,7 +46,7 @@ std::string_view eyeFaultKindName(EyeFaultKind kind) {
   return "?";
 }
 
-std::string EyeDeviceFault::describe() const {
+std::string EyeDeviceFault::describe(Instant origin) const {
   std::string text(eyeFaultKindName(kind));
   switch (kind) {
     case EyeFaultKind::LossOfTrack:
@@ -58,7 +65,7 @@ std::string EyeDeviceFault::describe() const {
       text += untilStart ? " until start" : " for " + formatDuration(duration);
       break;
   }
-  if (at) text += " at " + formatInstant(*at);
+  if (at) text += " at " + formatInstant(kTimeZero + (*at - origin));
   return text;
 }
 
@@ -146,7 +153,7 @@ Status EyeDevice::validate(const EyeDeviceConfig& config) {
   if (!knownRate) {
     return {Errc::InvalidArgument,
             "eye tracker rate must be 59.94, 60, 120 or 240 Hz (spec §4); got " +
-                std::to_string(config.rateHz)};
+                formatHz(config.rateHz)};
   }
   if (!(config.aslCountsPerPixel > 0.0) || !std::isfinite(config.aslCountsPerPixel)) {
     return {Errc::InvalidArgument, "ASL counts per pixel must be positive"};
@@ -169,7 +176,7 @@ std::size_t EyeDevice::recordLength() const {
 Status EyeDevice::powerOn() {
   if (Status s = validate(config_); !s) return s;
   device_.setLineSettings(lineSettings());
-  outputOn_ = config_.protocol == EyeProtocol::Asl;  // §4: ASL streams; ISCAN silent until start
+  setOutput(config_.protocol == EyeProtocol::Asl, std::nullopt);  // §4: ISCAN silent until start
   fieldClock_.startHz(executor_.now(), config_.rateHz,
                       [this](std::int64_t k, Instant scheduled) { field(k, scheduled); });
   return Status::ok();
@@ -177,7 +184,13 @@ Status EyeDevice::powerOn() {
 
 void EyeDevice::powerOff() {
   fieldClock_.stop();
-  outputOn_ = false;
+  setOutput(false, std::nullopt);
+}
+
+void EyeDevice::setOutput(bool on, std::optional<std::uint8_t> hostByte) {
+  const bool changed = on != outputOn_;
+  outputOn_ = on;
+  if (changed && outputHandler_) outputHandler_(on, hostByte, executor_.now());
 }
 
 Status EyeDevice::inject(const EyeDeviceFault& fault) {
@@ -210,7 +223,7 @@ void EyeDevice::startDueFaults(Instant scheduled) {
         break;
       case EyeFaultKind::Silence:
         if (f.untilStart) {
-          outputOn_ = false;  // as if Track Active were switched off at the tracker
+          setOutput(false, std::nullopt);  // as if Track Active were switched off at the tracker
         } else {
           silentUntil_ = std::max(silentUntil_.value_or(scheduled), scheduled + f.duration);
         }
@@ -285,8 +298,15 @@ void EyeDevice::field(std::int64_t k, Instant scheduled) {
     ++counters_.fieldsSilenced;
     return;
   }
-  // §4: one record per field, never faster than the wire.
-  if (device_.transmitIdleAt() > executor_.now()) {
+  // §4: one record per field, never faster than the wire. The link paces
+  // the bytes; the model holds at most one record ready behind the one on
+  // the line (a UART's transmit buffer), so a late tick in real time costs
+  // nothing, while a line that cannot carry the rate, or is stalled, makes
+  // the model skip fields instead of queueing without bound.
+  const Instant now = executor_.now();
+  const Duration oneRecord =
+      lineSettings().charactersEnd(now, static_cast<std::int64_t>(recordLength())) - now;
+  if (device_.transmitIdleAt() - now > oneRecord) {
     ++counters_.fieldsSkippedLineBusy;
     return;
   }
@@ -342,11 +362,11 @@ void EyeDevice::receive(bytes::ByteSpan bytes) {
     switch (h.kind) {
       case IscanHostByte::Kind::Start:
         ++counters_.startCommands;
-        outputOn_ = true;
+        setOutput(true, h.value);
         break;
       case IscanHostByte::Kind::Stop:
         ++counters_.stopCommands;
-        outputOn_ = false;
+        setOutput(false, h.value);
         break;
       case IscanHostByte::Kind::Marker:
         // §2.2: recorded as SerIn0 while tracking.

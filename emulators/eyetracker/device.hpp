@@ -7,8 +7,11 @@
 /// in the thesis rig; 59.94, 120, 240 selectable, §4). At each field the
 /// model reads its EyeSensorSource and, while output is on, writes exactly
 /// one record as one write() (the DeviceEnd paces it at the device baud).
-/// It never sends faster than the wire: if the previous record is still
-/// leaving when the next field comes, that field is skipped and counted.
+/// It never sends faster than the wire: the link paces the bytes, and the
+/// model keeps at most one record waiting behind the one on the line (a
+/// UART transmit buffer); a field that finds more than that still queued
+/// (the line cannot carry the rate, or it is stalled) is skipped and
+/// counted.
 ///
 /// ISCAN (§2, §4): silent until a start byte (0x84 or 0x80) arrives; stop
 /// (0x88 or 0x81) silences it; markers 0x00..0x7F received while output is
@@ -44,6 +47,8 @@ namespace director::eye {
 
 /// §4 sample rates.
 inline constexpr std::array<double, 4> kEyeRatesHz{59.94, 60.0, 120.0, 240.0};
+/// "59.94", "60", "240" (shortest form), for messages.
+[[nodiscard]] std::string formatHz(double hz);
 
 struct EyeDeviceConfig {
   EyeProtocol protocol = EyeProtocol::Iscan;
@@ -80,7 +85,8 @@ struct EyeDeviceFault {
   std::uint32_t keepBytes = 0;  ///< TruncatedRecord; 0 = half the record
   bool untilStart = false;      ///< Silence (ISCAN): output off until a start byte
 
-  [[nodiscard]] std::string describe() const;
+  /// "blink for 200.000 ms at 5.000000000" with `at` relative to `origin`.
+  [[nodiscard]] std::string describe(Instant origin = kTimeZero) const;
 };
 
 /// Parses the CLI form: "blink:200ms", "loss-of-track:1s", "garbage:5",
@@ -93,7 +99,7 @@ struct EyeDeviceCounters {
   std::uint64_t fields = 0;       ///< field clock ticks since power-on
   std::uint64_t recordsSent = 0;  ///< records written (whole or damaged)
   std::uint64_t bytesSent = 0;
-  std::uint64_t fieldsSkippedLineBusy = 0;  ///< the line was still sending the last record
+  std::uint64_t fieldsSkippedLineBusy = 0;  ///< more than one record still queued on the line
   std::uint64_t fieldsSilenced = 0;         ///< output on, but a Silence fault held it
   std::uint64_t lossOfTrackRecords = 0;
   std::uint64_t startCommands = 0;
@@ -119,6 +125,9 @@ struct SentRecord {
 class EyeDevice {
  public:
   using SentHandler = std::function<void(const SentRecord&)>;
+  /// Output switched on or off: by a host byte (`hostByte`), by power-on /
+  /// power-off, or by a Silence-until-start fault (nullopt).
+  using OutputHandler = std::function<void(bool on, std::optional<std::uint8_t> hostByte, Instant)>;
 
   /// `source` must outlive the device.
   EyeDevice(Executor& executor, link::DeviceEnd& device, EyeSensorSource& source,
@@ -139,6 +148,7 @@ class EyeDevice {
   Status inject(const EyeDeviceFault& fault);
 
   void onRecordSent(SentHandler handler) { sentHandler_ = std::move(handler); }
+  void onOutputChanged(OutputHandler handler) { outputHandler_ = std::move(handler); }
 
   [[nodiscard]] bool poweredOn() const { return fieldClock_.running(); }
   /// Output on: ISCAN between start and stop, ASL while powered.
@@ -156,6 +166,7 @@ class EyeDevice {
  private:
   void field(std::int64_t k, Instant scheduled);
   void receive(bytes::ByteSpan bytes);
+  void setOutput(bool on, std::optional<std::uint8_t> hostByte);
   void startDueFaults(Instant scheduled);
   [[nodiscard]] std::variant<IscanPacket, AslRecord> encodeReading(const EyeReading& reading,
                                                                    std::int64_t k) const;
@@ -166,6 +177,7 @@ class EyeDevice {
   EyeDeviceConfig config_;
   PeriodicTimer fieldClock_;
   SentHandler sentHandler_;
+  OutputHandler outputHandler_;
   EyeDeviceCounters counters_;
   Rng rng_;
   bool outputOn_ = false;

@@ -1,3 +1,12 @@
 director_add_test(eye_emulator
   SOURCES raw_script_test.cpp device_test.cpp pair_test.cpp
   DEPENDS director::eye_emulator)
+
+# Ring 3: a real pty and the wall clock, and `director emulate eye` as a
+# child process.
+director_add_test(eye_realtime
+  SOURCES realtime_test.cpp cli_test.cpp
+  DEPENDS director::eye_emulator director::io
+  LABELS realtime)
+target_compile_definitions(test_eye_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")
+add_dependencies(test_eye_realtime director)

@@ -171,7 +171,8 @@ TEST_F(EyeDeviceTest, AslStreamsFromPowerOnWithAFrameCounterPerField) {
 
 TEST_F(EyeDeviceTest, NeverFasterThanTheWireSkipsFieldsItCannotSend) {
   // §2.6 arithmetic: 10 bytes at 9600 8N1 take 10.4 ms, a 240 Hz field
-  // 4.17 ms. The model sends when the line is idle and skips the rest.
+  // 4.17 ms. The line carries what it can; the model keeps one record
+  // waiting at most and skips the fields beyond that.
   EyeDeviceConfig config;
   config.rateHz = 240;
   config.line = serial8N1(9600);
@@ -179,16 +180,44 @@ TEST_F(EyeDeviceTest, NeverFasterThanTheWireSkipsFieldsItCannotSend) {
   hostWrites({0x84});
   sched.runUntil(kTimeZero + 1s - 1ns);
   const auto& c = device->counters();
-  EXPECT_GT(c.fieldsSkippedLineBusy, 0u);
   EXPECT_EQ(c.recordsSent + c.fieldsSkippedLineBusy + 1, c.fields);  // field 0 preceded the start
-  const Duration packetTime = serial8N1(9600).charactersEnd(kTimeZero, 10) - kTimeZero;
-  for (std::size_t i = 1; i < sent.size(); ++i) {
-    EXPECT_GE(sent[i].measured - sent[i - 1].measured, packetTime);
-  }
-  // Every byte sent arrives.
+  // The line is the limit: 1 s carries 96 records of 10 bytes at 9600 8N1.
+  EXPECT_GE(c.recordsSent, 95u);
+  EXPECT_LE(c.recordsSent, 97u);
+  EXPECT_GT(c.fieldsSkippedLineBusy, 130u);
   device->powerOff();
-  sched.runFor(20ms);
-  EXPECT_EQ(hostGot.size(), 10 * sent.size());
+  sched.runFor(30ms);
+  ASSERT_EQ(hostGot.size(), 10 * sent.size());
+  const link::LineSettings line = serial8N1(9600);
+  const Duration packetTime = line.charactersEnd(kTimeZero, 10) - kTimeZero;
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    const Instant first = hostGotAt[10 * i];
+    // Never faster than the wire, and never more than one record behind.
+    if (i > 0) {
+      EXPECT_GE(first - hostGotAt[10 * i - 1], line.characterTime());
+    }
+    EXPECT_LE(first - sent[i].measured, 2 * packetTime + line.characterTime()) << i;
+  }
+}
+
+TEST_F(EyeDeviceTest, OneRecordMayWaitOnTheLineButNotTwo) {
+  // Real time: a late runner can run two field ticks back to back, so a
+  // field may find the previous record still leaving. One record's worth
+  // waiting is a UART transmit buffer; more is a line that cannot keep up.
+  build({});
+  hostWrites({0x84});
+  sched.runUntil(device->fieldInstant(7) - 100us);
+  wire->device().write(bytes::Bytes(10, 0x00));  // still 0.77 ms on the line at field 7
+  const std::size_t before = sent.size();
+  sched.runUntil(device->fieldInstant(7));
+  EXPECT_EQ(sent.size(), before + 1);
+  EXPECT_EQ(device->counters().fieldsSkippedLineBusy, 0u);
+
+  sched.runUntil(device->fieldInstant(8) - 100us);
+  wire->device().write(bytes::Bytes(20, 0x00));  // 1.6 ms still queued at field 8
+  sched.runUntil(device->fieldInstant(8));
+  EXPECT_EQ(sent.size(), before + 1);
+  EXPECT_EQ(device->counters().fieldsSkippedLineBusy, 1u);
 }
 
 TEST_F(EyeDeviceTest, LossOfTrackSendsAllZeroWordsForItsDuration) {
