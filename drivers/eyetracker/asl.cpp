@@ -88,12 +88,7 @@ std::optional<AslRecord> decodeAslRecord(bytes::ByteSpan wire) {
 // --- decoder ----------------------------------------------------------------------
 
 void AslDecoder::emit(std::vector<AslFrame>& out) {
-  AslFrame frame;
-  // The window holds a record that passed aslUnpack's checks just before.
-  frame.record = *decodeAslRecord(window_.span(kAslRecordLength));
-  frame.firstByte = window_.at(0);
-  frame.lastByte = window_.at(kAslRecordLength - 1);
-  out.push_back(frame);
+  out.push_back(AslFrame{candidate_, window_.at(0), window_.at(kAslRecordLength - 1)});
   consumeRecord(kAslRecordLength);
 }
 
@@ -116,12 +111,16 @@ void AslDecoder::process(std::vector<AslFrame>& out, std::size_t& appended) {
       continue;
     }
     if (w.size() < kAslRecordLength) return;
-    // §3.5 step 2: the collectors' unused bits are zero.
-    std::array<std::uint8_t, kAslLogicalLength> logical{};
-    if (w.size() == kAslRecordLength && !aslUnpack(w.span(kAslRecordLength), logical)) {
-      loseLockOrReject();
-      discardFront(1);
-      continue;
+    // §3.5 step 2: the collectors' unused bits are zero. Checked once, when
+    // the twelfth byte arrives; the decoded record waits for delivery.
+    if (w.size() == kAslRecordLength) {
+      const auto record = decodeAslRecord(w.span(kAslRecordLength));
+      if (!record) {
+        loseLockOrReject();
+        discardFront(1);
+        continue;
+      }
+      candidate_ = *record;
     }
     if (locked_ && !options_.confirmEveryRecord) {
       emit(out);

@@ -122,6 +122,7 @@ class AslDecoder : public detail::ResyncDecoder<AslDecoder, AslFrame, kAslRecord
   void emit(std::vector<AslFrame>& out);
 
   AslDecoderOptions options_;
+  AslRecord candidate_;  ///< the window's first 12 bytes, decoded
 };
 
 }  // namespace director::eye
