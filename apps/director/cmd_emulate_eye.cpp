@@ -120,10 +120,12 @@ int runEmulateEye(const EmulateEyeOptions& o) {
   const int rc = io::runUntilSignal(runner);
   const eye::EyeDeviceCounters& c = tracker.counters();
   spdlog::info(
-      "eye: {} fields, {} records sent ({} bytes), {} skipped (line busy), {} silenced, {} "
-      "start / {} stop commands, {} markers, {} other host bytes, {} faults applied",
-      c.fields, c.recordsSent, c.bytesSent, c.fieldsSkippedLineBusy, c.fieldsSilenced,
-      c.startCommands, c.stopCommands, c.markers, c.unknownBytes, c.faultsApplied);
+      "eye: {} fields, {} records sent ({} bytes), {} skipped (line busy), {} skipped (output "
+      "lagging), {} silenced, {} start / {} stop commands, {} markers, {} other host bytes, {} "
+      "faults applied",
+      c.fields, c.recordsSent, c.bytesSent, c.fieldsSkippedLineBusy, c.fieldsSkippedBacklog,
+      c.fieldsSilenced, c.startCommands, c.stopCommands, c.markers, c.unknownBytes,
+      c.faultsApplied);
   return rc;
 }
 

@@ -110,7 +110,8 @@ struct AslDecoderOptions {
 /// the collectors; while hunting, require the next 0x80 exactly 12 bytes
 /// later before accepting the first record. Values are never judged:
 /// unlike asl.c (§6 pitfall 11) a pupil >= 256, a non-zero byte 5 or a
-/// negative gaze value is a valid record.
+/// negative gaze value is a valid record. feed(), reset(), locked(),
+/// pending() and counters() come from detail::ResyncDecoder (resync.hpp).
 class AslDecoder : public detail::ResyncDecoder<AslDecoder, AslFrame, kAslRecordLength + 1> {
  public:
   explicit AslDecoder(AslDecoderOptions options = {}) : options_(options) {}

@@ -220,6 +220,8 @@ struct IscanDecoderOptions {
 ///   4. on a rejected candidate, hunt again from one byte after its first
 ///      0x44; on a locked stream whose next header is wrong, drop the lock
 ///      (a resync) and hunt from there.
+/// feed(), reset(), locked(), pending() and counters() come from
+/// detail::ResyncDecoder (resync.hpp).
 class IscanDecoder
     : public detail::ResyncDecoder<IscanDecoder, IscanFrame, 2 + 2 * kIscanMaxChannels + 2> {
  public:

@@ -298,16 +298,23 @@ void EyeDevice::field(std::int64_t k, Instant scheduled) {
     ++counters_.fieldsSilenced;
     return;
   }
-  // §4: one record per field, never faster than the wire. The link paces
-  // the bytes; the model holds at most one record ready behind the one on
-  // the line (a UART's transmit buffer), so a late tick in real time costs
-  // nothing, while a line that cannot carry the rate, or is stalled, makes
-  // the model skip fields instead of queueing without bound.
-  const Instant now = executor_.now();
+  // §4: one record per field, never faster than the wire (the link paces
+  // the bytes). Whether the line can carry the rate is judged on the
+  // device's own field timeline, so a real-time tick that runs late costs
+  // nothing: a record may wait behind one other, as in a UART transmit
+  // buffer, and a field finding more than that queued is skipped.
+  const Instant lineFree = std::max(idealLineFree_, scheduled);
   const Duration oneRecord =
-      lineSettings().charactersEnd(now, static_cast<std::int64_t>(recordLength())) - now;
-  if (device_.transmitIdleAt() - now > oneRecord) {
+      lineSettings().charactersEnd(scheduled, static_cast<std::int64_t>(recordLength())) -
+      scheduled;
+  if (lineFree - scheduled > oneRecord) {
     ++counters_.fieldsSkippedLineBusy;
+    return;
+  }
+  // A stalled line (or a runner far behind) must not queue without bound.
+  // (An idle line may report Instant::min(): compare, do not subtract.)
+  if (device_.transmitIdleAt() > scheduled + kMaxOutputLag) {
+    ++counters_.fieldsSkippedBacklog;
     return;
   }
   SentRecord sent;
@@ -346,6 +353,8 @@ void EyeDevice::field(std::int64_t k, Instant scheduled) {
     }
   }
   device_.write(sent.bytes);
+  idealLineFree_ =
+      lineSettings().charactersEnd(lineFree, static_cast<std::int64_t>(sent.bytes.size()));
   ++counters_.recordsSent;
   counters_.bytesSent += sent.bytes.size();
   if (!reading.tracking) ++counters_.lossOfTrackRecords;

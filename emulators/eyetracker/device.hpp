@@ -7,11 +7,14 @@
 /// in the thesis rig; 59.94, 120, 240 selectable, §4). At each field the
 /// model reads its EyeSensorSource and, while output is on, writes exactly
 /// one record as one write() (the DeviceEnd paces it at the device baud).
-/// It never sends faster than the wire: the link paces the bytes, and the
-/// model keeps at most one record waiting behind the one on the line (a
-/// UART transmit buffer); a field that finds more than that still queued
-/// (the line cannot carry the rate, or it is stalled) is skipped and
-/// counted.
+/// It never sends faster than the wire: the link paces the bytes. On the
+/// device's own field timeline a record may wait behind one other (a UART
+/// transmit buffer); a field that would find more queued is skipped and
+/// counted (the line cannot carry the rate). Judging this on the field
+/// timeline, not the executor's now(), keeps a late real-time tick from
+/// costing a record. A line that really stays busy (a stall fault) makes
+/// the model skip fields once its output lags the field clock by more than
+/// kMaxOutputLag.
 ///
 /// ISCAN (§2, §4): silent until a start byte (0x84 or 0x80) arrives; stop
 /// (0x88 or 0x81) silences it; markers 0x00..0x7F received while output is
@@ -44,6 +47,11 @@
 #include "emulators/eyetracker/sensor_source.hpp"
 
 namespace director::eye {
+
+/// How far the device's output may fall behind its field clock on a busy
+/// line (a stall) before it skips fields: its output buffer, about 15
+/// records at 60 Hz.
+inline constexpr Duration kMaxOutputLag = std::chrono::milliseconds(250);
 
 /// §4 sample rates.
 inline constexpr std::array<double, 4> kEyeRatesHz{59.94, 60.0, 120.0, 240.0};
@@ -99,7 +107,8 @@ struct EyeDeviceCounters {
   std::uint64_t fields = 0;       ///< field clock ticks since power-on
   std::uint64_t recordsSent = 0;  ///< records written (whole or damaged)
   std::uint64_t bytesSent = 0;
-  std::uint64_t fieldsSkippedLineBusy = 0;  ///< more than one record still queued on the line
+  std::uint64_t fieldsSkippedLineBusy = 0;  ///< the line cannot carry the rate
+  std::uint64_t fieldsSkippedBacklog = 0;   ///< output lagged by more than kMaxOutputLag
   std::uint64_t fieldsSilenced = 0;         ///< output on, but a Silence fault held it
   std::uint64_t lossOfTrackRecords = 0;
   std::uint64_t startCommands = 0;
@@ -186,6 +195,8 @@ class EyeDevice {
   std::deque<EyeDeviceFault> recordFaults_;   ///< due; wait for the next record
   std::optional<Instant> blinkUntil_;
   std::optional<Instant> silentUntil_;
+  /// When the line would be free had every field run on time.
+  Instant idealLineFree_ = Instant::min();
 };
 
 }  // namespace director::eye

@@ -27,7 +27,7 @@ EyeReading movingReading(Instant t) {
 
 class EyeDeviceTest : public ::testing::Test {
  protected:
-  void build(EyeDeviceConfig config) {
+  void build(EyeDeviceConfig config, Executor* deviceExecutor = nullptr) {
     const link::LineSettings line = config.line.value_or(defaultLineSettings(config.protocol));
     link::SimWireConfig c;
     c.name = "eye";
@@ -40,7 +40,8 @@ class EyeDeviceTest : public ::testing::Test {
         hostGotAt.push_back(at);
       }
     });
-    device = std::make_unique<EyeDevice>(sched, wire->device(), source, config);
+    device = std::make_unique<EyeDevice>(deviceExecutor ? *deviceExecutor : sched, wire->device(),
+                                         source, config);
     device->onRecordSent([this](const SentRecord& r) { sent.push_back(r); });
     ASSERT_TRUE(device->powerOn());
   }
@@ -200,24 +201,42 @@ TEST_F(EyeDeviceTest, NeverFasterThanTheWireSkipsFieldsItCannotSend) {
   }
 }
 
-TEST_F(EyeDeviceTest, OneRecordMayWaitOnTheLineButNotTwo) {
-  // Real time: a late runner can run two field ticks back to back, so a
-  // field may find the previous record still leaving. One record's worth
-  // waiting is a UART transmit buffer; more is a line that cannot keep up.
-  build({});
-  hostWrites({0x84});
-  sched.runUntil(device->fieldInstant(7) - 100us);
-  wire->device().write(bytes::Bytes(10, 0x00));  // still 0.77 ms on the line at field 7
-  const std::size_t before = sent.size();
-  sched.runUntil(device->fieldInstant(7));
-  EXPECT_EQ(sent.size(), before + 1);
-  EXPECT_EQ(device->counters().fieldsSkippedLineBusy, 0u);
+/// Virtual time with a runner that is blocked during [from, to): tasks due
+/// then run at `to`, back to back, as on a loaded real-time machine.
+class BlockedExecutor final : public Executor {
+ public:
+  BlockedExecutor(VirtualScheduler& inner, Instant from, Instant to)
+      : inner_(inner), from_(from), to_(to) {}
+  Instant now() const override { return inner_.now(); }
+  TimerId scheduleAt(Instant deadline, Task task) override {
+    if (deadline >= from_ && deadline < to_) deadline = to_;
+    return inner_.scheduleAt(deadline, std::move(task));
+  }
+  bool cancel(TimerId id) override { return inner_.cancel(id); }
 
-  sched.runUntil(device->fieldInstant(8) - 100us);
-  wire->device().write(bytes::Bytes(20, 0x00));  // 1.6 ms still queued at field 8
-  sched.runUntil(device->fieldInstant(8));
-  EXPECT_EQ(sent.size(), before + 1);
-  EXPECT_EQ(device->counters().fieldsSkippedLineBusy, 1u);
+ private:
+  VirtualScheduler& inner_;
+  Instant from_;
+  Instant to_;
+};
+
+TEST_F(EyeDeviceTest, ALateRunnerCostsNoRecord) {
+  // Fields 60..62 are due while the runner is blocked; they run at 1.05 s
+  // together with field 63. The line can carry the rate, so every record
+  // goes out, queued back to back at the baud (never faster).
+  BlockedExecutor late(sched, kTimeZero + 1s, kTimeZero + 1050ms);
+  build({}, &late);
+  hostWrites({0x84});
+  sched.runUntil(kTimeZero + 2s);
+  EXPECT_EQ(device->counters().fieldsSkippedLineBusy, 0u);
+  EXPECT_EQ(device->counters().fieldsSkippedBacklog, 0u);
+  EXPECT_EQ(sent.size(), 120u);  // fields 1..120
+  for (std::size_t i = 1; i < sent.size(); ++i) EXPECT_EQ(sent[i].field, sent[i - 1].field + 1);
+  const link::LineSettings line = serial8N1(115200);
+  for (std::size_t i = 1; i < hostGotAt.size(); ++i) {
+    EXPECT_GE(hostGotAt[i] - hostGotAt[i - 1], line.characterTime());
+  }
+  device.reset();  // its timers live on `late`
 }
 
 TEST_F(EyeDeviceTest, LossOfTrackSendsAllZeroWordsForItsDuration) {

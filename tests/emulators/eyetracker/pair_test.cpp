@@ -320,27 +320,39 @@ TEST_P(EyePair, AFlippedDataBitIsDeliveredWrongBecauseNothingCanTell) {
   EXPECT_EQ(rig.session.counters().decoder.resyncs, 0u);
 }
 
-TEST_P(EyePair, AStalledLineMakesTheDeviceSkipFieldsNotBurst) {
-  Rig rig(GetParam());
-  link::Fault f;
-  f.kind = link::FaultKind::Stall;
-  f.atInstant = kTimeZero + 1s;
-  f.stall = 100ms;
-  rig.wire.addFault(f);
-  rig.sched.runUntil(kTimeZero + 3s);
-  EXPECT_EQ(rig.recordsLost(), 0u);
-  EXPECT_GE(rig.device.counters().fieldsSkippedLineBusy, 5u);
-  EXPECT_LE(rig.device.counters().fieldsSkippedLineBusy, 6u);
-  if (GetParam() == EyeProtocol::Asl) {
-    EXPECT_EQ(rig.session.counters().framesMissed, rig.device.counters().fieldsSkippedLineBusy);
-  }
-  // Never faster than the wire: consecutive records start at least one
-  // record's line time apart.
-  const Duration recordTime = rig.device.lineSettings().charactersEnd(
-                                  kTimeZero, static_cast<std::int64_t>(rig.device.recordLength())) -
-                              kTimeZero;
-  for (std::size_t i = 1; i < rig.samples.size(); ++i) {
-    EXPECT_GE(rig.samples[i].timing.firstByte - rig.samples[i - 1].timing.firstByte, recordTime);
+TEST_P(EyePair, AStalledLineQueuesBrieflyThenSkipsFieldsAndNeverBursts) {
+  for (Duration stall : {Duration(100ms), Duration(1s)}) {
+    Rig rig(GetParam());
+    link::Fault f;
+    f.kind = link::FaultKind::Stall;
+    f.atInstant = kTimeZero + 1s;
+    f.stall = stall;
+    rig.wire.addFault(f);
+    rig.sched.runUntil(kTimeZero + 4s);
+    SCOPED_TRACE(formatDuration(stall));
+    EXPECT_EQ(rig.recordsLost(), 0u);
+    EXPECT_EQ(rig.device.counters().fieldsSkippedLineBusy, 0u);
+    const std::uint64_t skipped = rig.device.counters().fieldsSkippedBacklog;
+    if (stall < kMaxOutputLag) {
+      EXPECT_EQ(skipped, 0u);  // records queue behind the stall
+    } else {
+      // Fields whose output would lag the field clock by more than
+      // kMaxOutputLag: from the stall until 250 ms before it ends.
+      const double expected = toSeconds(stall - kMaxOutputLag) * 60.0;
+      EXPECT_NEAR(static_cast<double>(skipped), expected, 2.0);
+    }
+    if (GetParam() == EyeProtocol::Asl) {
+      EXPECT_EQ(rig.session.counters().framesMissed, skipped);
+    }
+    // Never faster than the wire: consecutive records start at least one
+    // record's line time apart, also while the queue drains.
+    const Duration recordTime =
+        rig.device.lineSettings().charactersEnd(
+            kTimeZero, static_cast<std::int64_t>(rig.device.recordLength())) -
+        kTimeZero;
+    for (std::size_t i = 1; i < rig.samples.size(); ++i) {
+      ASSERT_GE(rig.samples[i].timing.firstByte - rig.samples[i - 1].timing.firstByte, recordTime);
+    }
   }
 }
 
