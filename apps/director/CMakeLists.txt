@@ -1,5 +1,5 @@
 add_executable(director main.cpp cmd_capture.cpp cmd_emulate.cpp cmd_ports.cpp cmd_motion.cpp cmd_body.cpp
-  cmd_bee.cpp cmd_direct.cpp)
+  cmd_bee.cpp cmd_direct.cpp cmd_emulate_eye.cpp)
 target_link_libraries(director PRIVATE director::io director::capture director::body director::motion
-  director::bee_server director::controller CLI11::CLI11 spdlog::spdlog)
+  director::bee_server director::controller director::eye_emulator CLI11::CLI11 spdlog::spdlog)
 director_apply_warnings(director)

@@ -16,5 +16,6 @@ void registerBeeCommand(CLI::App& root, Action& action);      // cmd_bee.cpp
 void registerDirectCommand(CLI::App& root, Action& action);   // cmd_direct.cpp
 
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
+void registerEmulateEyeCommand(CLI::App& emulate, Action& action);  // cmd_emulate_eye.cpp
 
 }  // namespace director::app
