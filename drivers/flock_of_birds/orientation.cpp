@@ -28,7 +28,7 @@ Matrix3 multiply(const Matrix3& a, const Matrix3& b) {
   return out;
 }
 
-std::array<double, 3> apply(const Matrix3& m, const std::array<double, 3>& v) {
+std::array<double, 3> applyMatrix(const Matrix3& m, const std::array<double, 3>& v) {
   return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
           m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
 }

@@ -36,7 +36,7 @@ struct Quaternion {
 
 [[nodiscard]] Matrix3 transpose(const Matrix3& m);
 [[nodiscard]] Matrix3 multiply(const Matrix3& a, const Matrix3& b);
-[[nodiscard]] std::array<double, 3> apply(const Matrix3& m, const std::array<double, 3>& v);
+[[nodiscard]] std::array<double, 3> applyMatrix(const Matrix3& m, const std::array<double, 3>& v);
 [[nodiscard]] constexpr Matrix3 identityMatrix() {
   return {1, 0, 0, 0, 1, 0, 0, 0, 1};
 }
