@@ -176,7 +176,14 @@ struct Session::Impl {
     int port = 0;
     Format format = Format::PositionAngles;
     BirdCounters counters;
-    std::optional<Instant> baseline;  ///< first byte of the last record, for gap accounting
+    /// Stream loss accounting (see accountStreamRecord).
+    struct Segment {
+      bool active = false;
+      Instant phase{};         ///< min over records j of (first byte - j * period)
+      std::uint64_t n = 0;     ///< records in the segment
+      std::uint64_t live = 0;  ///< records missed in the segment so far
+    } segment;
+    std::uint64_t missedBefore = 0;  ///< closed segments and unanswered POINTs
     std::uint64_t sequence = 0;
     bool awaiting = false;  ///< point mode: requested, not yet received
   };
@@ -720,7 +727,7 @@ struct Session::Impl {
     for (Step& x : build()) steps.push_back(std::move(x));
     // A deliberate pause is not a loss: restart gap accounting.
     steps.push_back(callStep([this] {
-      for (Bird& b : birds) b.baseline.reset();
+      for (Bird& b : birds) closeSegment(b);
     }));
     for (Step& x : startPlan()) steps.push_back(std::move(x));
     startProgram(std::move(steps));
@@ -800,8 +807,8 @@ struct Session::Impl {
       for (Bird& b : birds) {
         if (b.awaiting) {
           b.awaiting = false;
-          ++b.counters.missed;
-          ++c.missed;
+          ++b.missedBefore;
+          b.counters.missed = b.missedBefore;
         }
       }
       poll();
@@ -835,6 +842,43 @@ struct Session::Impl {
     }
   }
 
+  /// Stream records sit on the flock's measurement grid; arrivals are late
+  /// by a latency that varies (a pty delivers in bursts, a loaded host
+  /// reads late). The least-delayed arrival fixes the grid's phase, the
+  /// latest arrival's grid index says how many records there should have
+  /// been, and the shortfall is what was lost. A late latest arrival
+  /// inflates the estimate only until the next record comes on time.
+  /// Segments restart every kSegmentRecords records so that a flock whose
+  /// crystal runs slightly off its nominal rate does not drift into the
+  /// count, and at deliberate pauses, which are not losses.
+  static constexpr std::uint64_t kSegmentRecords = 1000;
+
+  void accountStreamRecord(Bird& b, Instant firstByte) {
+    const std::int64_t period = info.recordPeriod.count();
+    Bird::Segment& s = b.segment;
+    if (period <= 0) return;
+    if (!s.active) {
+      s = {true, firstByte, 1, 0};
+      return;
+    }
+    const auto j = static_cast<std::int64_t>(s.n++);
+    s.phase = std::min(s.phase, firstByte - Duration{j * period});
+    const auto index = std::llround(static_cast<double>((firstByte - s.phase).count()) /
+                                    static_cast<double>(period));
+    s.live = index > j ? static_cast<std::uint64_t>(index - j) : 0;
+    b.counters.missed = b.missedBefore + s.live;
+    if (s.n >= kSegmentRecords) {
+      b.missedBefore += s.live;
+      s = {true, firstByte, 1, 0};
+    }
+  }
+
+  void closeSegment(Bird& b) {
+    b.missedBefore += b.segment.live;
+    b.segment = {};
+    b.counters.missed = b.missedBefore;
+  }
+
   void deliver(const DecodedRecord& r) {
     Bird* bird = nullptr;
     for (Bird& b : birds) {
@@ -849,17 +893,7 @@ struct Session::Impl {
     s.sensorIndex = static_cast<int>(bird - birds.data());
     s.sequence = bird->sequence++;
     s.timing.decoded = ex.now();
-    if (cfg.mode == DataMode::Stream && bird->baseline && info.recordPeriod > Duration::zero()) {
-      // Stream gaps in whole record periods are records the host lost.
-      const double periods = static_cast<double>((r.firstByte - *bird->baseline).count()) /
-                             static_cast<double>(info.recordPeriod.count());
-      const auto n = std::llround(periods);
-      if (n > 1) {
-        bird->counters.missed += static_cast<std::uint64_t>(n - 1);
-        c.missed += static_cast<std::uint64_t>(n - 1);
-      }
-    }
-    bird->baseline = r.firstByte;
+    if (cfg.mode == DataMode::Stream) accountStreamRecord(*bird, r.firstByte);
     bird->counters.lastRecord = r.lastByte;
     ++bird->counters.records;
     ++c.records;
@@ -1028,6 +1062,8 @@ const SessionConfig& Session::config() const {
 
 SessionCounters Session::counters() const {
   SessionCounters out = impl_->c;
+  out.missed = 0;
+  for (const Impl::Bird& b : impl_->birds) out.missed += b.counters.missed;
   for (const Impl::Port& p : impl_->ports) {
     const DecoderCounters& d = p.decoder.counters();
     out.bytesDiscarded += d.bytesDiscarded;

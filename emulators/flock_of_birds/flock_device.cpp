@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -152,7 +151,14 @@ struct Port {
   bool xoff = false;
   bool dtr = true;  ///< §1.1: pulled up, so an unconnected pin means "go"
   bool rtsHeld = false;
-  std::size_t chunk = 1;  ///< bytes handed to the link at a time
+  /// With modem lines the device hands the link one byte at a time, each
+  /// when the previous has left, so DTR low stops output at once (§1.4).
+  /// Without (a pty, TCP: no DTR) it hands whole records as they are made
+  /// and the link paces them; XOFF then takes effect after the records
+  /// already handed over (at most one record set).
+  bool byteByByte = true;
+  Instant streamLineFree{};  ///< byteByByte off: when the last stream set ends, from its cycle's
+                             ///< instant
 
   struct Stream {
     bool group = false;
@@ -371,7 +377,7 @@ struct FlockDevice::Impl {
     for (auto& u : units) {
       if (u->hasSensor() && unitRunning(*u)) u->latest = sensors.read(u->address, t);
     }
-    for (auto& p : ports) streamCycle(*p);
+    for (auto& p : ports) streamCycle(*p, t);
     if (dataReady) {
       // §6.2 param 8: one character per measurement cycle.
       if (Unit* m = master(); m && m->port >= 0) {
@@ -380,7 +386,7 @@ struct FlockDevice::Impl {
     }
   }
 
-  void streamCycle(Port& p) {
+  void streamCycle(Port& p, Instant cycleAt) {
     if (!p.stream) return;
     Port::Stream& s = *p.stream;
     const std::int64_t k = s.cycles++;
@@ -392,16 +398,22 @@ struct FlockDevice::Impl {
     // §4.5 UNCERTAIN, our choice: the bird never queues stream data behind
     // a set still on the line; it skips the cycle whole, so records stay
     // whole and fresh and the line is never asked for more than it carries.
-    if (!p.queue.empty() || (p.end && p.end->transmitIdleAt() > ex.now())) {
+    // Where the link is paced by the device (SimWire) its idle instant is
+    // exact. Where the executor may run late (real time over a pty) the
+    // line is judged from the cycle's scheduled instant, so a stalled
+    // process does not make the device skip cycles the line could carry.
+    const bool busy =
+        p.byteByByte ? p.end->transmitIdleAt() > ex.now() : p.streamLineFree > cycleAt;
+    if (!p.queue.empty() || busy) {
       ++counters.cyclesSkippedLineBusy;
       lineSaturated = true;
       return;
     }
-    if (s.group) {
-      emitSet(p, ex.now());
-    } else {
-      emitRecord(p, *units[static_cast<std::size_t>(s.unit)], false, ex.now());
-    }
+    const std::size_t bytesOut =
+        s.group ? emitSet(p, ex.now())
+                : emitRecord(p, *units[static_cast<std::size_t>(s.unit)], false, ex.now());
+    p.streamLineFree =
+        p.end->lineSettings().charactersEnd(cycleAt, static_cast<std::int64_t>(bytesOut));
   }
 
   // --- records ---
@@ -494,20 +506,25 @@ struct FlockDevice::Impl {
     }
   }
 
-  void emitRecord(Port& p, Unit& u, bool groupByte, Instant notBefore) {
+  /// Returns the bytes queued.
+  std::size_t emitRecord(Port& p, Unit& u, bool groupByte, Instant notBefore) {
     bytes::Bytes rec = buildRecord(u, groupByte);
     applyRecordFaults(u.address, rec);
     ++u.recordsSent;
     ++counters.recordsSent;
+    const std::size_t n = rec.size();
     enqueue(p, std::move(rec), true, notBefore);
+    return n;
   }
 
-  void emitSet(Port& p, Instant notBefore) {
+  std::size_t emitSet(Port& p, Instant notBefore) {
     // §4.4: one record per running bird with a sensor, ascending address,
     // each ending with its address byte.
+    std::size_t n = 0;
     for (auto& u : units) {
-      if (u->hasSensor() && unitRunning(*u)) emitRecord(p, *u, true, notBefore);
+      if (u->hasSensor() && unitRunning(*u)) n += emitRecord(p, *u, true, notBefore);
     }
+    return n;
   }
 
   // --- output ---
@@ -533,12 +550,13 @@ struct FlockDevice::Impl {
       }
       OutItem& item = p.queue.front();
       const Instant now = ex.now();
-      const Instant ready = std::max(item.notBefore, p.end->transmitIdleAt());
+      const Instant ready =
+          p.byteByByte ? std::max(item.notBefore, p.end->transmitIdleAt()) : item.notBefore;
       if (ready > now) {
         p.txTimer.armAt(ready, [this, &p] { pump(p); });
         return;
       }
-      const std::size_t n = std::min(p.chunk, item.data.size() - item.sent);
+      const std::size_t n = p.byteByByte ? 1 : item.data.size() - item.sent;
       p.end->write(std::span(item.data).subspan(item.sent, n));
       item.sent += n;
       if (item.sent == item.data.size()) p.queue.pop_front();
@@ -1299,9 +1317,7 @@ Status FlockDevice::attach(int fbbAddress, link::DeviceEnd& end) {
   Port& p = *port;
   p.end = &end;
   p.owner = s.indexOf(*u);
-  // On a link with modem lines hand over one byte at a time, so DTR low
-  // stops output at once (§1.4); elsewhere (a pty) whole records.
-  p.chunk = end.capabilities().modemLines ? 1 : std::numeric_limits<std::size_t>::max();
+  p.byteByByte = end.capabilities().modemLines;
   u->port = static_cast<int>(s.ports.size());
   s.ports.push_back(std::move(port));
 
