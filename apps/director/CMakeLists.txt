@@ -1,3 +1,4 @@
-add_executable(director main.cpp cmd_capture.cpp cmd_emulate.cpp cmd_ports.cpp)
-target_link_libraries(director PRIVATE director::io director::capture CLI11::CLI11 spdlog::spdlog)
+add_executable(director main.cpp cmd_capture.cpp cmd_emulate.cpp cmd_ports.cpp
+  cmd_emulate_flock.cpp cmd_flock.cpp)
+target_link_libraries(director PRIVATE director::io director::capture director::fob_emulator CLI11::CLI11 spdlog::spdlog)
 director_apply_warnings(director)

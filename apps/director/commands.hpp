@@ -10,7 +10,9 @@ namespace director::app {
 void registerCaptureCommand(CLI::App& root, Action& action);  // cmd_capture.cpp
 void registerEmulateCommand(CLI::App& root, Action& action);  // cmd_emulate.cpp
 void registerPortsCommand(CLI::App& root, Action& action);    // cmd_ports.cpp
+void registerFlockCommand(CLI::App& root, Action& action);    // cmd_flock.cpp
 
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
+void registerEmulateFlockCommand(CLI::App& emulate, Action& action);  // cmd_emulate_flock.cpp
 
 }  // namespace director::app

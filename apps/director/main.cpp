@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   registerCaptureCommand(app, action);
   registerEmulateCommand(app, action);
   registerPortsCommand(app, action);
+  registerFlockCommand(app, action);
 
   try {
     app.parse(argc, argv);

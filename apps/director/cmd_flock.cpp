@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: MIT
+// `director flock read`: run the Flock of Birds driver session against a
+// real flock (serial port, USB-serial adapter) or an emulator (pty, TCP)
+// and print its samples, events and a summary.
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "apps/director/commands.hpp"
+#include "drivers/flock_of_birds/session.hpp"
+#include "io/link_spec.hpp"
+#include "io/signals.hpp"
+
+namespace director::app {
+namespace {
+
+struct ReadOptions {
+  std::vector<std::string> links;
+  int birds = 4;
+  bool standalone = false;
+  bool erc = false;
+  std::string ports = "one";
+  std::string mode = "stream";
+  std::string format = "position-angles";
+  std::string hemisphere = "forward";
+  std::string quaternion = "matrix";
+  std::uint32_t baud = 115200;
+  double rateHz = 100.0;
+  int reportRate = 1;
+  double durationSeconds = 0.0;
+  double watchdogSeconds = 0.25;
+  int every = 1;
+  bool quiet = false;
+};
+
+std::string sampleLine(const fob::Sample& s) {
+  std::string line = fmt::format("{:.6f} bird {}", toSeconds(s.timing.lastByte), s.address);
+  if (s.positionIn) {
+    const auto& p = *s.positionIn;
+    line += fmt::format(" pos_in {:.3f} {:.3f} {:.3f}", p[0], p[1], p[2]);
+  }
+  if (s.angles) {
+    line += fmt::format(" azelro_deg {:.2f} {:.2f} {:.2f}", s.angles->azimuthDeg,
+                        s.angles->elevationDeg, s.angles->rollDeg);
+  }
+  if (s.matrix) {
+    line += " M";
+    for (double v : *s.matrix) line += fmt::format(" {:.4f}", v);
+  }
+  if (s.quaternion) {
+    line += fmt::format(" q {:.4f} {:.4f} {:.4f} {:.4f}", s.quaternion->q0, s.quaternion->q1,
+                        s.quaternion->q2, s.quaternion->q3);
+  }
+  if (s.button) line += fmt::format(" button 0x{:02X}", *s.button);
+  if (s.metal) line += fmt::format(" metal {}", *s.metal);
+  return line;
+}
+
+int runRead(const ReadOptions& o) {
+  using namespace fob;
+  SessionConfig config;
+  config.configuration = o.standalone            ? Configuration::Standalone
+                         : o.ports == "per-bird" ? Configuration::FlockPortPerBird
+                                                 : Configuration::FlockOnePort;
+  config.birds = o.standalone ? 1 : o.birds;
+  config.erc = o.erc;
+  config.mode = o.mode == "point" ? DataMode::Point : DataMode::Stream;
+  const auto format = parseFormat(o.format);
+  const auto hemisphere = parseHemisphere(o.hemisphere);
+  if (!format || !hemisphere) {
+    spdlog::error("unknown {} '{}'", format ? "hemisphere" : "format",
+                  format ? o.hemisphere : o.format);
+    return kExitUsage;
+  }
+  config.format = *format;
+  config.hemisphere = *hemisphere;
+  config.quaternionConvention = *parseQuaternionConvention(o.quaternion);
+  config.line = link::serial8N1(o.baud);
+  if (o.rateHz > 0) config.measurementRateHz = o.rateHz;
+  config.reportRate = o.reportRate;
+  config.watchdogTimeout = fromSeconds(o.watchdogSeconds);
+  if (Status st = validate(config, o.links.size()); !st) {
+    spdlog::error("{}", st.reason());
+    return kExitUsage;
+  }
+
+  io::RealtimeRunner runner;
+  std::vector<std::unique_ptr<link::HostEnd>> ends;
+  std::vector<link::HostEnd*> ports;
+  for (const std::string& text : o.links) {
+    std::string error;
+    const auto spec = io::LinkSpec::parse(text, &error);
+    if (!spec) {
+      spdlog::error("--link {}: {}", text, error);
+      return kExitUsage;
+    }
+    Status status;
+    auto end = io::openHostLink(runner, *spec, config.line, status);
+    if (!end) {
+      spdlog::error("{}: {}", text, status.reason());
+      return kExitCheckFailed;
+    }
+    ports.push_back(end.get());
+    ends.push_back(std::move(end));
+  }
+
+  Session session(runner, ports, config);
+  std::uint64_t samples = 0;
+  bool ranOnce = false;
+  session.onSample([&](const Sample& s) {
+    ++samples;
+    if (!o.quiet && s.sequence % static_cast<std::uint64_t>(o.every) == 0)
+      std::cout << sampleLine(s) << "\n";
+  });
+  session.onEvent([&](const SessionEvent& e) {
+    ranOnce |= e.kind == SessionEvent::Kind::State && session.state() == SessionState::Running;
+    const bool bad =
+        e.kind == SessionEvent::Kind::DeviceError || e.kind == SessionEvent::Kind::StepFailed ||
+        e.kind == SessionEvent::Kind::Watchdog || e.kind == SessionEvent::Kind::Warning;
+    if (bad) {
+      spdlog::warn("{}: {}", eventKindName(e.kind), e.text);
+    } else {
+      spdlog::info("{}: {}", eventKindName(e.kind), e.text);
+    }
+  });
+  if (Status st = session.start(); !st) {
+    spdlog::error("{}", st.reason());
+    return kExitCheckFailed;
+  }
+  Timer end(runner);
+  if (o.durationSeconds > 0) end.armAfter(fromSeconds(o.durationSeconds), [&] { runner.stop(); });
+  io::runUntilSignal(runner);
+  session.stop();
+  runner.runUntil([] { return false; }, 50ms);  // let STREAM STOP and SLEEP go out
+  std::cout.flush();
+
+  const SessionCounters c = session.counters();
+  for (const BirdCounters& b : session.birdCounters()) {
+    spdlog::info("bird {}: {} records, {} missed", b.address, b.records, b.missed);
+  }
+  spdlog::info(
+      "{} samples; bytes {} (discarded {}), resyncs {}, watchdog resets {}, initialisations {}, "
+      "device errors {}",
+      samples, c.bytesReceived, c.bytesDiscarded, c.resyncs, c.watchdogResets, c.initialisations,
+      c.deviceErrors);
+  return ranOnce ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace
+
+void registerFlockCommand(CLI::App& root, Action& action) {
+  CLI::App* flock = root.add_subcommand("flock", "Ascension Flock of Birds driver");
+  flock->require_subcommand(1);
+  auto o = std::make_shared<ReadOptions>();
+  CLI::App* read = flock->add_subcommand(
+      "read",
+      "Reset and initialise a flock (real or emulated), then print one line per sample until "
+      "SIGINT/SIGTERM or --duration: time (s), bird, position (in, transmitter frame), "
+      "orientation");
+  read->add_option("--link", o->links,
+                   std::string("The flock's port: ") + std::string(io::kLinkSpecHelp) +
+                       ". With --ports per-bird, one per unit in address order (the ERC's first).")
+      ->required();
+  read->add_option("--birds", o->birds, "Birds with sensors")
+      ->check(CLI::Range(1, 126))
+      ->capture_default_str();
+  read->add_flag("--standalone", o->standalone, "One standalone bird (FBB address 0)");
+  read->add_flag("--erc,--ert", o->erc, "An extended-range controller at FBB address 1");
+  read->add_option("--ports", o->ports,
+                   "one: through the master in group mode; per-bird: a port per unit")
+      ->check(CLI::IsMember({"one", "per-bird"}))
+      ->capture_default_str();
+  read->add_option("--mode", o->mode, "stream, or point (one POINT request per measurement)")
+      ->check(CLI::IsMember({"stream", "point"}))
+      ->capture_default_str();
+  read->add_option("--format", o->format,
+                   "position, angles, matrix, position-angles, position-matrix, quaternion, "
+                   "position-quaternion")
+      ->capture_default_str();
+  read->add_option("--hemisphere", o->hemisphere, "forward, aft, upper, lower, left, right")
+      ->capture_default_str();
+  read->add_option("--quaternion", o->quaternion, "Quaternion convention (§5.4): matrix or sensor")
+      ->check(CLI::IsMember({"matrix", "sensor"}))
+      ->capture_default_str();
+  read->add_option("--baud", o->baud, "The flock's DIP-switch baud")->capture_default_str();
+  read->add_option("--rate", o->rateHz, "Measurement rate to set, Hz (0: leave as it is)")
+      ->capture_default_str();
+  read->add_option("--report-rate", o->reportRate, "Records every N measurement cycles (1..127)")
+      ->check(CLI::Range(1, 127))
+      ->capture_default_str();
+  read->add_option("--duration", o->durationSeconds,
+                   "Stop after this many seconds (0: at SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  read->add_option("--watchdog", o->watchdogSeconds,
+                   "Reset the flock after this long without a record (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  read->add_option("--every", o->every, "Print every Nth sample of each bird")
+      ->check(CLI::PositiveNumber);
+  read->add_flag("--quiet", o->quiet, "Print no samples, only events and the summary");
+  onChosen(read, action, [o] { return runRead(*o); });
+}
+
+}  // namespace director::app
