@@ -37,6 +37,11 @@ inline emu::BirdReading poseFor(int address) {
   return r;
 }
 
+/// A different button value per bird (§4.3).
+inline std::uint8_t kButtonValuesFor(int address) {
+  return kButtonValues[static_cast<std::size_t>(address) % 4];
+}
+
 class Pair {
  public:
   explicit Pair(const PairOptions& o) : options(o) {

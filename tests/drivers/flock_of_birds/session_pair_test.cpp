@@ -164,6 +164,54 @@ TEST(FobPairConfig, ValidateRejectsImpossibleConfigurations) {
   EXPECT_FALSE(validate(c, 1));
 }
 
+// --- formats, trailing bytes, conventions --------------------------------------------
+
+TEST(FobPairFormats, MixedFormatsButtonMetalAndQuaternionConventions) {
+  for (QuaternionConvention convention :
+       {QuaternionConvention::MatrixQuaternion, QuaternionConvention::SensorOrientation}) {
+    SCOPED_TRACE(std::string(quaternionConventionName(convention)));
+    PairOptions o;
+    o.configuration = Configuration::FlockOnePort;
+    o.birds = 4;
+    o.configureDevice = [convention](emu::FlockConfig& c) { c.quaternion = convention; };
+    o.configureSession = [convention](SessionConfig& c) {
+      c.formatByAddress = {{1, Format::Position},
+                           {2, Format::PositionMatrix},
+                           {3, Format::PositionQuaternion},
+                           {4, Format::Quaternion}};
+      c.buttonMode = true;
+      c.metal = true;
+      c.quaternionConvention = convention;
+    };
+    Pair pair(o);
+    for (int a = 1; a <= 4; ++a) {
+      emu::BirdReading r = poseFor(a);
+      r.buttons = testing::kButtonValuesFor(a);
+      r.metal = static_cast<std::uint8_t>(10 * a);
+      pair.source.set(a, r);
+    }
+    ASSERT_TRUE(pair.startAndRun()) << pair.eventLog();
+    pair.sched.runFor(1s);
+    EXPECT_EQ(pair.session->counters().bytesDiscarded, 0u);
+    for (int a = 1; a <= 4; ++a) {
+      SCOPED_TRACE("bird " + std::to_string(a));
+      const Sample& s = pair.last[a];
+      EXPECT_EQ(s.format, pair.sessionConfig.formatByAddress.at(a));
+      EXPECT_EQ(s.button, testing::kButtonValuesFor(a));
+      EXPECT_EQ(s.metal, 10 * a);
+      EXPECT_EQ(s.positionIn.has_value(), a != 4);
+      const auto r = s.rotation();
+      EXPECT_EQ(r.has_value(), a != 1);
+      if (!r) continue;
+      // The session reads the quaternion under the same convention the
+      // device wrote it with: the orientation comes back (§5.4).
+      const Matrix3 truth = poseFor(a).orientation;
+      // Within the 14-bit quantisation of the words (4 / 32768 each).
+      for (int k = 0; k < 9; ++k) EXPECT_NEAR((*r)[k], truth[k], 5e-4) << "element " << k;
+    }
+  }
+}
+
 // --- requests while running -------------------------------------------------------------
 
 TEST(FobPairRequests, ReportRateMeasurementRateHemisphere) {

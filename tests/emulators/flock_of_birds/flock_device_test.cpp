@@ -392,6 +392,19 @@ TEST(FobDevice, ButtonMetalAndTrailingBytes) {
   EXPECT_EQ(hexOf(rig.examine(param::kBirdStatus)), "08 12");  // CRT sync, running
 }
 
+TEST(FobDevice, DataReadyCharacterEachCycle) {
+  Rig rig(FlockConfig::standalone());
+  rig.powerOn();
+  rig.send(cmd::changeByte(param::kDataReadyCharacter, '*'));
+  rig.send(cmd::changeByte(param::kDataReadyOutput, 1), 5ms);  // between two cycles
+  const Bytes b = rig.exchange({}, 100ms);
+  EXPECT_EQ(b, Bytes(10, '*'));  // §6.2 param 8: one character per 10 ms cycle
+  rig.send(cmd::changeByte(param::kDataReadyOutput, 0));
+  EXPECT_TRUE(rig.exchange({}, 100ms).empty());
+  EXPECT_EQ(hexOf(rig.examine(param::kDataReadyOutput)), "00");
+  EXPECT_EQ(hexOf(rig.examine(param::kDataReadyCharacter)), "2A");
+}
+
 TEST(FobDevice, HemisphereMirrorsThePosition) {
   Rig rig(FlockConfig::standalone());
   BirdReading r = pose10_2();
