@@ -83,7 +83,6 @@ std::string_view discardReasonName(DiscardReason r) {
       return "truncated record";
     case DiscardReason::BadTrailer:
       return "trailing bytes match no expected bird";
-    case DiscardReason::Overlong:
       return "reply abandoned";
   }
   return "?";

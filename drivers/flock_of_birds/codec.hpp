@@ -121,7 +121,6 @@ enum class DiscardReason : std::uint8_t {
   NoPhase,     ///< bytes outside any record (before a phasing bit)
   Truncated,   ///< a record cut short by the next phasing bit (§9 pitfall 1)
   BadTrailer,  ///< the trailing bytes matched no expected record (wrong address, bad button value)
-  Overlong,    ///< an expected reply was cancelled part-way
 };
 [[nodiscard]] std::string_view discardReasonName(DiscardReason reason);
 

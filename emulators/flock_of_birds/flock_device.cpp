@@ -77,7 +77,6 @@ struct Unit {
   Format format = Format::PositionAngles;
   bool buttonMode = false;
   std::uint8_t metalFlag = 0;
-  std::uint8_t metalData = 0;
   std::array<std::int16_t, 5> metalParams{};
   Hemisphere hemisphere = Hemisphere::Forward;
   std::optional<std::array<std::uint8_t, 2>> hemisphereParam;  ///< last CHANGE 22 (§9 pitfall 18)
@@ -115,7 +114,6 @@ struct Unit {
     format = Format::PositionAngles;
     buttonMode = false;
     metalFlag = 0;
-    metalData = 0;
     metalParams = {0, 32, 0, 0, 12};
     hemisphere = Hemisphere::Forward;
     hemisphereParam.reset();
@@ -209,8 +207,6 @@ struct FlockDevice::Impl {
   DeviceCounters counters;
   bool lineSaturated = false;
   Rng rng;
-  std::deque<Instant> measurementLog;
-  std::size_t keepLog = 0;
 
   // --- lookups ---
   Unit* unitAt(int address) {
@@ -370,10 +366,6 @@ struct FlockDevice::Impl {
   void onMeasurement(Instant t) {
     if (!flockRunning() || fatal || sleeping) return;  // §3 SLEEP: the data no longer changes
     ++counters.measurements;
-    if (keepLog > 0) {
-      measurementLog.push_back(t);
-      while (measurementLog.size() > keepLog) measurementLog.pop_front();
-    }
     for (auto& u : units) {
       if (u->hasSensor() && unitRunning(*u)) u->latest = sensors.read(u->address, t);
     }
@@ -781,8 +773,10 @@ struct FlockDevice::Impl {
         }
         return;
       case code::kMetal:
+        // §3: flag >= 1 appends the metal byte. The data byte's meaning
+        // (sensitivity, offset, ... by flag value) is not in the spec; it is
+        // accepted and not modelled.
         t.metalFlag = d[0];
-        t.metalData = d[1];
         t.metalParams[0] = t.metalFlag >= 1 ? 1 : 0;
         return;
       case code::kMetalError: {
@@ -1391,13 +1385,6 @@ const FlockConfig& FlockDevice::config() const {
 std::uint64_t FlockDevice::recordsSent(int fbbAddress) const {
   const Unit* u = impl_->unitAt(fbbAddress);
   return u ? u->recordsSent : 0;
-}
-
-void FlockDevice::keepMeasurementLog(std::size_t keep) {
-  impl_->keepLog = keep;
-}
-const std::deque<Instant>& FlockDevice::measurementLog() const {
-  return impl_->measurementLog;
 }
 
 }  // namespace director::fob::emu

@@ -159,10 +159,6 @@ class FlockDevice {
   [[nodiscard]] const FlockConfig& config() const;
   /// Records the unit at `fbbAddress` has sent.
   [[nodiscard]] std::uint64_t recordsSent(int fbbAddress) const;
-  /// The instants of the flock's measurement cycles so far (bench
-  /// correlation); kept only when enabled, bounded to the last `keep`.
-  void keepMeasurementLog(std::size_t keep);
-  [[nodiscard]] const std::deque<Instant>& measurementLog() const;
 
   struct Impl;
 

@@ -124,6 +124,22 @@ TEST(FobPairStop, StopLeavesStreamModeAndSleeps) {
   EXPECT_TRUE(pair.device->status().sleeping);
 }
 
+TEST(FobPairStop, RestartResetsAndInitialisesAgain) {
+  PairOptions o;
+  o.configuration = Configuration::FlockPortPerBird;
+  o.birds = 2;
+  Pair pair(o);
+  ASSERT_TRUE(pair.startAndRun());
+  pair.session->restart("operator asked");
+  EXPECT_EQ(pair.session->state(), SessionState::Recovering);
+  ASSERT_TRUE(pair.runUntilRunning(10s)) << pair.eventLog();
+  const SessionCounters c = pair.session->counters();
+  EXPECT_EQ(c.initialisations, 2u);
+  EXPECT_EQ(c.hardwareResets, 2u);
+  EXPECT_EQ(c.watchdogResets, 0u);
+  EXPECT_EQ(pair.countEvents(SessionEvent::Kind::Recovered), 1u);
+}
+
 TEST(FobPairConfig, AMissingBirdIsReportedAndRetried) {
   PairOptions o;
   o.configuration = Configuration::FlockOnePort;
