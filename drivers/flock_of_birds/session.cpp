@@ -956,7 +956,13 @@ Session::Session(Executor& executor, std::vector<link::HostEnd*> ports, SessionC
   }
 }
 
-Session::~Session() = default;
+Session::~Session() {
+  // The ends may outlive the session: they must not call into it.
+  for (Impl::Port& p : impl_->ports) {
+    p.end->onReceive(nullptr);
+    p.end->onHangup(nullptr);
+  }
+}
 
 void Session::onSample(SampleHandler handler) {
   impl_->sampleHandler = std::move(handler);

@@ -1288,7 +1288,13 @@ FlockDevice::FlockDevice(Executor& executor, FlockConfig config, SensorSource& s
   for (auto& u : s.units) s.startBoot(*u);
 }
 
-FlockDevice::~FlockDevice() = default;
+FlockDevice::~FlockDevice() {
+  // The links may outlive the device: they must not call into it.
+  for (auto& p : impl_->ports) {
+    p->end->onReceive(nullptr);
+    p->end->onModemControl(nullptr);
+  }
+}
 
 Status FlockDevice::attach(link::DeviceEnd& end) {
   if (impl_->config.ports != PortLayout::OnePort) {
