@@ -2,6 +2,7 @@
 #include "drivers/flock_of_birds/session.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -179,9 +180,10 @@ struct Session::Impl {
     /// Stream loss accounting (see accountStreamRecord).
     struct Segment {
       bool active = false;
-      Instant phase{};         ///< min over records j of (first byte - j * period)
-      std::uint64_t n = 0;     ///< records in the segment
-      std::uint64_t live = 0;  ///< records missed in the segment so far
+      Instant phase{};                        ///< min over records j of (first byte - j * period)
+      std::uint64_t n = 0;                    ///< records in the segment
+      std::uint64_t live = 0;                 ///< records missed in the segment so far (confirmed)
+      std::array<std::uint64_t, 8> recent{};  ///< shortfall at the last records (a ring)
     } segment;
     std::uint64_t missedBefore = 0;  ///< closed segments and unanswered POINTs
     std::uint64_t sequence = 0;
@@ -847,7 +849,8 @@ struct Session::Impl {
   /// reads late). The least-delayed arrival fixes the grid's phase, the
   /// latest arrival's grid index says how many records there should have
   /// been, and the shortfall is what was lost. A late latest arrival
-  /// inflates the estimate only until the next record comes on time.
+  /// would inflate the estimate; the smallest shortfall of the last eight
+  /// records is what is reported (a loss shows eight records later).
   /// Segments restart every kSegmentRecords records so that a flock whose
   /// crystal runs slightly off its nominal rate does not drift into the
   /// count, and at deliberate pauses, which are not losses.
@@ -858,18 +861,28 @@ struct Session::Impl {
     Bird::Segment& s = b.segment;
     if (period <= 0) return;
     if (!s.active) {
-      s = {true, firstByte, 1, 0};
+      s = {true, firstByte, 1, 0, {}};
       return;
     }
     const auto j = static_cast<std::int64_t>(s.n++);
     s.phase = std::min(s.phase, firstByte - Duration{j * period});
     const auto index = std::llround(static_cast<double>((firstByte - s.phase).count()) /
                                     static_cast<double>(period));
-    s.live = index > j ? static_cast<std::uint64_t>(index - j) : 0;
+    // Lateness only ever adds to the shortfall, so the loss is at most the
+    // smallest shortfall of the last few records: a late record inflates
+    // nothing, a real loss is confirmed once as many records have come.
+    s.recent[static_cast<std::size_t>(j) % s.recent.size()] =
+        index > j ? static_cast<std::uint64_t>(index - j) : 0;
+    if (s.n > s.recent.size()) {
+      s.live = *std::min_element(s.recent.begin(), s.recent.end());
+    }
     b.counters.missed = b.missedBefore + s.live;
-    if (s.n >= kSegmentRecords) {
+    // Restart only at a quiet moment (no loss waiting to be confirmed).
+    const bool settled =
+        std::all_of(s.recent.begin(), s.recent.end(), [&](std::uint64_t v) { return v == s.live; });
+    if (s.n >= kSegmentRecords && settled) {
       b.missedBefore += s.live;
-      s = {true, firstByte, 1, 0};
+      s = {true, firstByte, 1, 0, {}};
     }
   }
 

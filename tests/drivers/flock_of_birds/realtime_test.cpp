@@ -57,9 +57,11 @@ TEST(FobRealtime, FourBirdsInGroupModeOverAPtyForTenSeconds) {
   session.onEvent([&](const SessionEvent& e) {
     log += std::string(eventKindName(e.kind)) + ": " + e.text + "\n";
   });
+  const Instant began = runner.now();
   ASSERT_TRUE(session.start().isOk());
   ASSERT_TRUE(runner.runUntil([&] { return session.state() == SessionState::Running; }, 15s))
       << log;
+  ::testing::Test::RecordProperty("init_ms", static_cast<int>((runner.now() - began) / 1ms));
   EXPECT_EQ(session.counters().softwareResets, 1u) << "a pty has no RTS: the software path";
 
   const Instant start = runner.now();
@@ -84,6 +86,8 @@ TEST(FobRealtime, FourBirdsInGroupModeOverAPtyForTenSeconds) {
     ASSERT_GT(t.count, 900u);
     const double rate = static_cast<double>(t.count - 1) / toSeconds(t.last - t.first);
     EXPECT_NEAR(rate, 100.0, 1.0);
+    ::testing::Test::RecordProperty("rate_bird" + std::to_string(a) + "_mHz",
+                                    static_cast<int>(rate * 1000));
   }
   const SessionCounters c = session.counters();
   EXPECT_EQ(c.missed, 0u) << log;
