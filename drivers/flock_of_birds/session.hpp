@@ -159,7 +159,7 @@ class Session {
   using SampleHandler = std::function<void(const Sample&)>;
   using EventHandler = std::function<void(const SessionEvent&)>;
 
-  /// Standalone or a one-port flock.
+  /// Standalone or a one-port flock. The ports must outlive the session.
   Session(Executor& executor, link::HostEnd& port, SessionConfig config);
   /// One port per unit, in address order (the ERC's first when there is one).
   Session(Executor& executor, std::vector<link::HostEnd*> ports, SessionConfig config);

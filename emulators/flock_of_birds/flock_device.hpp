@@ -146,6 +146,7 @@ class FlockDevice {
   FlockDevice& operator=(const FlockDevice&) = delete;
 
   /// PortLayout::OnePort: the cable on the master (or the standalone unit).
+  /// Attached ends must outlive the device.
   Status attach(link::DeviceEnd& end);
   /// PortLayout::PortPerBird: the cable of the unit at `fbbAddress`.
   Status attach(int fbbAddress, link::DeviceEnd& end);

@@ -3,6 +3,9 @@ director_add_test(fob_driver
   DEPENDS director::fob_driver director::fob_emulator director::link)
 # Ring 3: session and device model across a real pty in real time.
 director_add_test(fob_realtime
-  SOURCES realtime_test.cpp
+  SOURCES realtime_test.cpp cli_test.cpp
   DEPENDS director::fob_driver director::fob_emulator director::io
   LABELS realtime)
+# The CLI test runs the director program as a user would.
+add_dependencies(test_fob_realtime director)
+target_compile_definitions(test_fob_realtime PRIVATE DIRECTOR_BIN="$<TARGET_FILE:director>")
