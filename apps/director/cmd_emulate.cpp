@@ -12,6 +12,7 @@ void registerEmulateCommand(CLI::App& root, Action& action) {
   emulate->require_subcommand(1);
   // One line per device; each function lives in cmd_emulate_<device>.cpp.
   registerEmulateEyeCommand(*emulate, action);
+  registerEmulateFlockCommand(*emulate, action);
 }
 
 }  // namespace director::app

@@ -14,8 +14,10 @@ void registerMotionCommand(CLI::App& root, Action& action);   // cmd_motion.cpp
 void registerBodyCommand(CLI::App& root, Action& action);     // cmd_body.cpp
 void registerBeeCommand(CLI::App& root, Action& action);      // cmd_bee.cpp
 void registerDirectCommand(CLI::App& root, Action& action);   // cmd_direct.cpp
+void registerFlockCommand(CLI::App& root, Action& action);    // cmd_flock.cpp
 
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
-void registerEmulateEyeCommand(CLI::App& emulate, Action& action);  // cmd_emulate_eye.cpp
+void registerEmulateEyeCommand(CLI::App& emulate, Action& action);    // cmd_emulate_eye.cpp
+void registerEmulateFlockCommand(CLI::App& emulate, Action& action);  // cmd_emulate_flock.cpp
 
 }  // namespace director::app

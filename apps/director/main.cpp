@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   registerBodyCommand(app, action);
   registerBeeCommand(app, action);
   registerDirectCommand(app, action);
+  registerFlockCommand(app, action);
 
   try {
     app.parse(argc, argv);
