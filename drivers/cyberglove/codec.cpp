@@ -447,6 +447,23 @@ HostDecoder::Step HostDecoder::step(std::uint8_t b) {
           // VISTA never saw it); the four count bytes carry stand-ins, never 0.
           if (pos == fixed_ - kTimestampBytes - (format_->status ? 1 : 0)) return Step::More;
           return b != kNul ? Step::More : Step::Invalid;
+        case RecordField::Sensors:
+          if (b != kNul) return Step::More;
+          // §4.5 / §12.3: a CGIU might send no sensor bytes when the glove is
+          // unplugged: `G e g 00`. A full record has non-zero bytes here, so
+          // header + `e c` pairs + NUL can only be that short form.
+          if (pos >= 3 && (pos - 1) % 2 == 0) {
+            bool pairs = true;
+            for (std::size_t i = 1; i + 1 < pos && pairs; i += 2) {
+              pairs = buf_[i] == kErrorLead && errorCodeFromByte(buf_[i + 1]).has_value();
+            }
+            if (pairs) {
+              for (std::size_t i = 2; i < pos; i += 2) tailErrors_.add(*errorCodeFromByte(buf_[i]));
+              bareErrorRecord_ = true;
+              return Step::Done;
+            }
+          }
+          return Step::Invalid;
         default:
           // §4.2 sensor bytes and the §4.4 status byte (bit 7 always set)
           // are never 0: a 0 here means the record is short.
@@ -487,8 +504,12 @@ HostDecoder::Step HostDecoder::step(std::uint8_t b) {
       if (caret && pos == 1) return isCaretLetter(b) ? Step::More : Step::Invalid;
       const std::size_t rel = pos - (caret ? 2 : 1);
       // §2.1: `03 00`, or `12 0D 0A 00` / `^ R 0D 0A 00`; either shape is
-      // accepted for every control byte.
-      if (rel == 0) return b == kNul ? Step::Done : b == kCr ? Step::More : Step::Invalid;
+      // accepted for an expected reply. Unasked, only the long form counts
+      // (a reset banner): `12 00` is two bytes random garbage spells too often.
+      if (rel == 0) {
+        if (b == kCr) return Step::More;
+        return b == kNul && expect_.kind == Expectation::Kind::Control ? Step::Done : Step::Invalid;
+      }
       if (rel == 1) return b == kLf ? Step::More : Step::Invalid;
       return b == kNul ? Step::Done : Step::Invalid;
     }
@@ -508,7 +529,7 @@ void HostDecoder::complete(std::vector<DecoderEvent>& out) {
     RecordEvent ev;
     Record& r = ev.record;
     r.kind = buf_[0] == 'G' ? RecordKind::Poll : RecordKind::Stream;
-    const auto layout = recordLayout(*format_);
+    const auto layout = recordLayout(bareErrorRecord_ ? RecordFormat{0, false, false} : *format_);
     r.count = static_cast<std::uint8_t>(layout[1].length);
     std::copy_n(buf_.begin() + static_cast<std::ptrdiff_t>(layout[1].offset), layout[1].length,
                 r.values.begin());
@@ -638,6 +659,7 @@ void HostDecoder::clearFrame() {
   at_.clear();
   tailErrors_ = {};
   queryErrorCandidate_ = false;
+  bareErrorRecord_ = false;
 }
 
 // --- device-side command decoder ---------------------------------------------------------------

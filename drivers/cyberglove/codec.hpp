@@ -228,7 +228,9 @@ struct DecoderCounters {
 /// the NUL belongs; either way the frame fails. On failure the bytes after
 /// the failed header are scanned again for the next header, so the record
 /// after a damaged one is not lost (VT's "skip to the next NUL" would lose it
-/// when the damage ate the NUL). Replies are parsed by explicit length
+/// when the damage ate the NUL). A record of just header, `e c` pairs and
+/// NUL (`G e g 00`, the §12.3 variant of an unplugged glove) is accepted
+/// with no sensor values. Replies are parsed by explicit length
 /// (§3.5: payloads may contain 0x00), never by scanning for NUL.
 class HostDecoder {
  public:
@@ -279,6 +281,7 @@ class HostDecoder {
   std::vector<Instant> at_;    ///< their arrival instants
   ErrorSet tailErrors_;
   bool queryErrorCandidate_ = false;
+  bool bareErrorRecord_ = false;  ///< `G e g 00`: no sensor bytes (§12.3 variant)
   std::vector<std::pair<std::uint8_t, Instant>> replay_;  ///< bytes to rescan after a failure
 };
 

@@ -462,15 +462,16 @@ void GloveSession::runNextStep() {
     }
     decoder_.expect(active_->expect);
     host_.write(active_->bytes);
-    stepTimer_.armAfter(active_->timeout, [this] { stepTimedOut(); });
+    const std::uint64_t id = ++stepId_;
+    stepTimer_.armAfter(active_->timeout, [this, id] { stepTimedOut(id); });
     return;
   }
 }
 
-void GloveSession::stepTimedOut() {
+void GloveSession::stepTimedOut(std::uint64_t id) {
   decoder_.expire(events_);  // may resolve an ambiguous `? X e c 00`
   dispatch();
-  if (!active_) return;
+  if (!active_ || id != stepId_) return;  // the reply came after all; later steps run
   ++counters_.replyTimeouts;
   Step step = std::move(*active_);
   active_.reset();

@@ -237,7 +237,7 @@ class GloveSession {
   void runNextStep();
   void dispatch();
   [[nodiscard]] Duration pollReplyTimeout() const;
-  void stepTimedOut();
+  void stepTimedOut(std::uint64_t id);
   void attemptFailed(const std::string& why);
   void enterTarget();
   void reinitialise(const std::string& why);
@@ -267,6 +267,7 @@ class GloveSession {
 
   std::deque<Step> steps_;
   std::optional<Step> active_;
+  std::uint64_t stepId_ = 0;  ///< identifies the step a timeout belongs to
   Timer stepTimer_;
   Timer watchdog_;
   Timer retryTimer_;

@@ -83,7 +83,7 @@ void GloveDevice::receive(std::span<const std::uint8_t> data, Instant) {
       if (b == kStop) {
         ++counters_.commands;
         stopStream();
-        send(encodeControlReply(kStop));
+        if (config_.variants.stopReply) send(encodeControlReply(kStop));
       } else if (caretPending_ && (b == 'c' || b == 'C')) {
         ++counters_.commands;
         stopStream();
@@ -112,7 +112,8 @@ void GloveDevice::handle(const HostCommand& cmd) {
       const auto error = applySet(cmd.letter, cmd.args);
       if (error) {
         ++(*error == ErrorCode::UnknownCommand ? counters_.unknownCommands : counters_.badNumbers);
-        send(encodeSetError(cmd.letter, *error));  // §2: the error inside the reply, before the NUL
+        // §2: the error inside the reply, before the NUL.
+        send(config_.variants.setErrorBare ? encodeError(*error) : encodeSetError(cmd.letter, *error));
         return;
       }
       send(encodeSetAck(cmd.letter));
@@ -131,7 +132,12 @@ void GloveDevice::handle(const HostCommand& cmd) {
                                : std::nullopt;
       if (!payload) {
         ++counters_.unknownCommands;
-        send(encodeUnknownCommand());  // §11: `e ? 00` (form UNCERTAIN, §2)
+        // §11: `e ? 00` (form UNCERTAIN, §2).
+        if (config_.variants.unknownEchoesCommand) {
+          send(Bytes{kQuery, cmd.letter, kErrorLead, '?', kNul});
+        } else {
+          send(encodeUnknownCommand());
+        }
         return;
       }
       ++counters_.commands;
@@ -144,9 +150,9 @@ void GloveDevice::handle(const HostCommand& cmd) {
         // §2.1: Ctrl-C also aborts the current command: a poll still being
         // digitised is dropped.
         abortPolls();
-        send(encodeControlReply(kStop));
+        if (config_.variants.stopReply) send(encodeControlReply(kStop));
       } else if (cmd.letter == kReset) {
-        restart(kReset, false, true);
+        if (config_.variants.answersReset) restart(kReset, false, true);
       } else {
         // §2.1 Ctrl-I (UNCERTAIN): re-read the glove; reply by analogy with ^R.
         send(encodeControlReply(kReinit));
@@ -170,7 +176,11 @@ void GloveDevice::handle(const HostCommand& cmd) {
       return;
     case K::Unknown:
       ++counters_.unknownCommands;
-      send(encodeUnknownCommand());
+      if (config_.variants.unknownEchoesCommand) {
+        send(Bytes{cmd.letter, kErrorLead, '?', kNul});
+      } else {
+        send(encodeUnknownCommand());
+      }
       return;
   }
 }
@@ -320,6 +330,7 @@ std::optional<Bytes> GloveDevice::queryPayload(std::uint8_t letter) {
     case 'K': return three(hardwareMask_);
     case 'R': return one(config_.hand == Hand::Right);
     case 'V': {
+      if (!config_.variants.knowsVersion) return std::nullopt;
       Bytes v;
       bytes::putU16BE(v, config_.firmwareVersion);
       bytes::putU16BE(v, config_.formatVersion);
@@ -502,6 +513,25 @@ Record GloveDevice::buildRecord(RecordKind kind, Instant t) {
   return r;
 }
 
+Bytes GloveDevice::encodeBinaryRecord(Record r) const {
+  const DeviceVariants& v = config_.variants;
+  if (!v.unpluggedSendsSensors && r.errors.has(ErrorCode::GloveNotPlugged)) {
+    r.count = 0;  // §12.3 variant: `G e g 00`
+    r.timestamp.reset();
+    r.statusByte.reset();
+  }
+  Bytes b = encodeRecord(r);
+  if (r.timestamp && (!v.timestampFlagBit7 || v.timestampStandIn != 0x01)) {
+    const std::size_t at = recordLayout(r.format())[2].offset;
+    const std::uint8_t flags = b[at];
+    if (!v.timestampFlagBit7) b[at] = static_cast<std::uint8_t>(flags & 0x7F);
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (flags & (1u << i)) b[at + 1 + i] = v.timestampStandIn;
+    }
+  }
+  return b;
+}
+
 void GloveDevice::sendRecordBytes(Bytes bytes, ErrorSet errors) {
   if (errors.has(ErrorCode::SamplingTooFast)) ++counters_.recordsTooFast;
   if (errors.has(ErrorCode::GloveNotPlugged)) ++counters_.recordsUnplugged;
@@ -529,7 +559,7 @@ void GloveDevice::poll(bool ascii) {
       pollQueue_.empty() ? executor_.now() : std::max(executor_.now(), pollQueue_.back().at);
   const Record r = buildRecord(RecordKind::Poll, start);
   pollQueue_.push_back({start + acquisitionTime(r.count, state_.filter),
-                        ascii ? encodeAsciiRecord(r) : encodeRecord(r), r.errors});
+                        ascii ? encodeAsciiRecord(r) : encodeBinaryRecord(r), r.errors});
   if (pollQueue_.size() == 1) armPollTimer();
 }
 
@@ -584,8 +614,9 @@ void GloveDevice::acquireStreamRecord(bool fromSync) {
   Record r = buildRecord(RecordKind::Stream, t);
   const SamplePeriod& p = state_.period;
   // §6.2: if T is shorter than digitising plus sending a record, records go
-  // out back to back and carry `e s` (the exact trigger is UNCERTAIN, §6.1).
-  if (!fromSync && !p.fastest() && p.period() < recordCycle(true)) {
+  // out back to back and carry `e s` (the exact trigger is UNCERTAIN, §6.1;
+  // we compare with a record without the tail, as the §6.2 table does).
+  if (!fromSync && !p.fastest() && p.period() < recordCycle(false)) {
     r.errors.add(ErrorCode::SamplingTooFast);
   }
   if (syncMissed_) {
@@ -593,7 +624,7 @@ void GloveDevice::acquireStreamRecord(bool fromSync) {
     syncMissed_ = false;
   }
   const bool ascii = streamAscii_ || (fromSync && state_.asciiSync && !state_.binarySync);
-  Bytes bytes = ascii ? encodeAsciiRecord(r) : encodeRecord(r);
+  Bytes bytes = ascii ? encodeAsciiRecord(r) : encodeBinaryRecord(r);
   acquiring_ = true;
   sendTimer_.armAt(t + acquisitionTime(r.count, state_.filter),
                    [this, fromSync, errors = r.errors, bytes = std::move(bytes)]() mutable {

@@ -31,6 +31,21 @@
 
 namespace director::glove {
 
+/// The choices a real CGIU may make differently where the spec is
+/// UNCERTAIN. The defaults are the ones every known parser accepts (§11);
+/// the others exist so that driver tests can prove the driver accepts
+/// every variant the spec lists.
+struct DeviceVariants {
+  bool timestampFlagBit7 = true;      ///< §4.3: VISTA never saw bit 7 set
+  std::uint8_t timestampStandIn = 0x01;  ///< §4.3: the non-zero stand-in for a 0 byte
+  bool unknownEchoesCommand = false;  ///< §2: `? X e ? 00` (PYSER's order) instead of `e ? 00`
+  bool setErrorBare = false;          ///< §2: `e n 00` instead of `X e n 00`
+  bool unpluggedSendsSensors = true;  ///< §4.5 / §12.3: false sends `G e g 00`
+  bool stopReply = true;              ///< §2.1: `03 00` after Ctrl-C (LIKELY only)
+  bool answersReset = true;           ///< §9.13: PUPPET's hardware ignored ^R
+  bool knowsVersion = true;           ///< §3.5: `?V` is LIKELY only; false answers it as unknown
+};
+
 struct DeviceConfig {
   std::uint8_t sensors = 18;  ///< 18 or 22
   Hand hand = Hand::Right;
@@ -47,6 +62,7 @@ struct DeviceConfig {
   /// Ctrl-R. UNCERTAIN: nothing says whether a CGIU announces a restart.
   bool bannerOnRestart = true;
   std::uint64_t seed = 1;  ///< garbage bytes of emitGarbage()
+  DeviceVariants variants;
 };
 
 /// The settable state (§3.2, §11 defaults).
@@ -148,6 +164,7 @@ class GloveDevice {
   std::uint32_t flags();
   void refreshInputs(const SensorFrame& frame);
   Record buildRecord(RecordKind kind, Instant t);
+  [[nodiscard]] Bytes encodeBinaryRecord(Record r) const;
 
   void poll(bool ascii);
   void armPollTimer();

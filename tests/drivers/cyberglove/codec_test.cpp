@@ -184,6 +184,26 @@ TEST(GloveCodec, Example8_5ErrorsInsideRecords) {
   EXPECT_EQ(d3.records[0].errors, both.errors);
 }
 
+TEST(GloveCodec, UnpluggedRecordWithoutSensorBytesIsAccepted) {
+  // §12.3: whether the CGIU still sends N sensor bytes when the glove is out
+  // is unknown; the decoder takes `G e g 00` as well as the full form.
+  const auto d = decodeAtEveryChunkSize(hex("47 65 67 00 53 65 73 65 67 00"), [](HostDecoder& h) {
+    h.setRecordFormat(RecordFormat{18, true, true});
+  });
+  ASSERT_EQ(d.records.size(), 2u);
+  EXPECT_EQ(d.records[0].count, 0);
+  EXPECT_TRUE(d.records[0].errors.has(ErrorCode::GloveNotPlugged));
+  EXPECT_FALSE(d.records[0].timestamp);
+  EXPECT_TRUE(d.records[1].errors.has(ErrorCode::SamplingTooFast));
+  // Sensor values that happen to read `e g` are still sensor values.
+  Record r = exampleRecord();
+  r.values[0] = 'e';
+  r.values[1] = 'g';
+  const auto full = decodeAtEveryChunkSize(encodeRecord(r), [](HostDecoder& h) { h.setRecordFormat(RecordFormat{18, false, false}); });
+  ASSERT_EQ(full.records.size(), 1u);
+  EXPECT_EQ(full.records[0], r);
+}
+
 // --- §8.6 queries and sets ------------------------------------------------------------------
 
 struct QueryRow {
@@ -251,12 +271,18 @@ TEST(GloveCodec, Example8_6Reset) {
   const auto u = decodeInChunks(hex("12 0D 0A 00"), 4, [](HostDecoder&) {});
   ASSERT_EQ(u.replies.size(), 1u);
   EXPECT_FALSE(u.replies[0].solicited);
-  // The caret form (ASR) and the short form are accepted too.
-  const auto c = decodeInChunks(hex("5E 52 0D 0A 00 12 00"), 1, [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
-  ASSERT_EQ(c.replies.size(), 2u);
+  // The caret form (ASR) and, when expected, the short form are accepted too.
+  const auto c = decodeInChunks(hex("5E 52 0D 0A 00"), 1, [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
+  ASSERT_EQ(c.replies.size(), 1u);
   EXPECT_TRUE(c.replies[0].caret);
   EXPECT_EQ(c.replies[0].letter, 'R');
-  EXPECT_EQ(c.replies[1].letter, kReset);
+  const auto s = decodeInChunks(hex("12 00"), 1, [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
+  ASSERT_EQ(s.replies.size(), 1u);
+  EXPECT_EQ(s.replies[0].letter, kReset);
+  // Unasked, `12 00` is taken for garbage: random bytes spell it too often.
+  DecoderCounters counters;
+  EXPECT_TRUE(decodeInChunks(hex("12 00 03 00"), 1, [](HostDecoder&) {}, &counters).replies.empty());
+  EXPECT_EQ(counters.bytesDiscarded, 4u);
 }
 
 // --- error reply variants (§2: UNCERTAIN framing; the driver accepts all) ----------------------
