@@ -71,7 +71,10 @@ Duration GloveDevice::recordCycle(bool withTooFastTail) const {
 
 // --- input -------------------------------------------------------------------------------
 
-void GloveDevice::receive(std::span<const std::uint8_t> data, Instant) {
+void GloveDevice::receive(std::span<const std::uint8_t> data, Instant at) {
+  // Commands act at the instant their last byte arrived (as the link says),
+  // not when the executor got round to this task.
+  commandAt_ = std::min(at, executor_.now());
   for (std::uint8_t b : data) {
     if (restarting_ || executor_.now() < silentUntil_) {
       ++counters_.bytesIgnored;
@@ -556,7 +559,7 @@ void GloveDevice::poll(bool ascii) {
   // §3.1 `G`: one record, sampled now, out after the digitising time
   // (§6.2). A poll arriving while one is being digitised is answered after it.
   const Instant start =
-      pollQueue_.empty() ? executor_.now() : std::max(executor_.now(), pollQueue_.back().at);
+      pollQueue_.empty() ? commandAt_ : std::max(commandAt_, pollQueue_.back().at);
   const Record r = buildRecord(RecordKind::Poll, start);
   pollQueue_.push_back({start + acquisitionTime(r.count, state_.filter),
                         ascii ? encodeAsciiRecord(r) : encodeBinaryRecord(r), r.errors});
@@ -581,9 +584,9 @@ void GloveDevice::abortPolls() {
 void GloveDevice::startStream(bool ascii) {
   streaming_ = true;
   streamAscii_ = ascii;
-  streamStart_ = executor_.now();
+  streamStart_ = commandAt_;
   streamIndex_ = 0;
-  readyAt_ = executor_.now();
+  readyAt_ = commandAt_;
   acquiring_ = false;
   syncMissed_ = false;
   caretPending_ = false;
@@ -602,15 +605,19 @@ void GloveDevice::scheduleStreamRecord() {
   // §6.1: records every w1 × w2 / 115200 s on absolute deadlines; w = 0 means
   // as fast as sampling and the line allow. Never before the previous record
   // has left the device (the UART carries one record at a time).
-  const Instant nominal = p.fastest() ? executor_.now()
+  //
+  // The device runs on its own ideal timeline (the CGIU's hardware timer):
+  // instants come from the schedule, not from when the executor got round
+  // to the task, so real-time scheduling latency delays bytes on the link
+  // but never the sampling instants, the timestamps or later records.
+  const Instant nominal = p.fastest() ? readyAt_
                                       : nthTick(streamStart_, streamIndex_, p.periodNumeratorNs(),
                                                 SamplePeriod::periodDenominator());
-  const Instant start = std::max({nominal, readyAt_, executor_.now()});
-  acquireTimer_.armAt(start, [this] { acquireStreamRecord(false); });
+  const Instant start = std::max(nominal, readyAt_);
+  acquireTimer_.armAt(start, [this, start] { acquireStreamRecord(start, false); });
 }
 
-void GloveDevice::acquireStreamRecord(bool fromSync) {
-  const Instant t = executor_.now();
+void GloveDevice::acquireStreamRecord(Instant t, bool fromSync) {
   Record r = buildRecord(RecordKind::Stream, t);
   const SamplePeriod& p = state_.period;
   // §6.2: if T is shorter than digitising plus sending a record, records go
@@ -625,15 +632,19 @@ void GloveDevice::acquireStreamRecord(bool fromSync) {
   }
   const bool ascii = streamAscii_ || (fromSync && state_.asciiSync && !state_.binarySync);
   Bytes bytes = ascii ? encodeAsciiRecord(r) : encodeBinaryRecord(r);
+  const Instant sendAt = t + acquisitionTime(r.count, state_.filter);
+  // The record is on the wire until its last stop bit (at the device baud).
+  const Instant wireFree = device_.lineSettings().charactersEnd(
+      sendAt, static_cast<std::int64_t>(bytes.size()));
   acquiring_ = true;
-  sendTimer_.armAt(t + acquisitionTime(r.count, state_.filter),
-                   [this, fromSync, errors = r.errors, bytes = std::move(bytes)]() mutable {
-                     acquiring_ = false;
-                     sendRecordBytes(std::move(bytes), errors);
-                     readyAt_ = std::max(executor_.now(), device_.transmitIdleAt());
-                     ++streamIndex_;
-                     if (streaming_ && !fromSync) scheduleStreamRecord();
-                   });
+  sendTimer_.armAt(sendAt, [this, fromSync, wireFree, errors = r.errors,
+                            bytes = std::move(bytes)]() mutable {
+    acquiring_ = false;
+    sendRecordBytes(std::move(bytes), errors);
+    readyAt_ = wireFree;
+    ++streamIndex_;
+    if (streaming_ && !fromSync) scheduleStreamRecord();
+  });
 }
 
 void GloveDevice::syncPulse() {
@@ -643,7 +654,7 @@ void GloveDevice::syncPulse() {
     syncMissed_ = true;
     return;
   }
-  acquireStreamRecord(true);
+  acquireStreamRecord(executor_.now(), true);
 }
 
 // --- restart and faults ------------------------------------------------------------------------

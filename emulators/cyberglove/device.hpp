@@ -172,7 +172,7 @@ class GloveDevice {
   void startStream(bool ascii);
   void stopStream();
   void scheduleStreamRecord();
-  void acquireStreamRecord(bool fromSync);
+  void acquireStreamRecord(Instant t, bool fromSync);
   void restart(std::uint8_t replyLetter, bool caret, bool announce);
   void powerUpState();
 
@@ -197,9 +197,10 @@ class GloveDevice {
   bool streamAscii_ = false;
   bool restarting_ = false;
   bool caretPending_ = false;  ///< streaming: saw `^`, a `c` stops (§2.1, §11)
+  Instant commandAt_{};       ///< arrival of the command being handled
   Instant streamStart_{};
   std::int64_t streamIndex_ = 0;
-  Instant readyAt_{};         ///< the previous record has left the device
+  Instant readyAt_{};         ///< the previous record has left the device (device timeline)
   bool acquiring_ = false;
   bool syncMissed_ = false;
   Timer acquireTimer_;
