@@ -1,3 +1,3 @@
-add_executable(director main.cpp cmd_capture.cpp cmd_emulate.cpp cmd_ports.cpp)
-target_link_libraries(director PRIVATE director::io director::capture CLI11::CLI11 spdlog::spdlog)
+add_executable(director main.cpp cmd_capture.cpp cmd_emulate.cpp cmd_ports.cpp cmd_emulate_glove.cpp)
+target_link_libraries(director PRIVATE director::io director::capture director::glove_emulator CLI11::CLI11 spdlog::spdlog)
 director_apply_warnings(director)

@@ -11,7 +11,7 @@ void registerEmulateCommand(CLI::App& root, Action& action) {
       "emulate", "Run a device emulator on a pty or TCP port until SIGINT/SIGTERM");
   emulate->require_subcommand(1);
   // One line per device; each function lives in cmd_emulate_<device>.cpp.
-  (void)action;
+  registerEmulateGloveCommand(*emulate, action);
 }
 
 }  // namespace director::app

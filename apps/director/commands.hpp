@@ -12,5 +12,6 @@ void registerEmulateCommand(CLI::App& root, Action& action);  // cmd_emulate.cpp
 void registerPortsCommand(CLI::App& root, Action& action);    // cmd_ports.cpp
 
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
+void registerEmulateGloveCommand(CLI::App& emulate, Action& action);  // cmd_emulate_glove.cpp
 
 }  // namespace director::app

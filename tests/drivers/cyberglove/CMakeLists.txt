@@ -4,3 +4,10 @@ director_add_test(glove_codec
 director_add_test(glove_session
   SOURCES session_test.cpp
   DEPENDS director::glove_driver director::glove_emulator)
+# Ring 3: real ptys and the wall clock; also runs `director emulate glove`.
+director_add_test(glove_realtime
+  SOURCES realtime_test.cpp
+  DEPENDS director::glove_driver director::glove_emulator director::io
+  LABELS realtime)
+target_compile_definitions(test_glove_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")
+add_dependencies(test_glove_realtime director)

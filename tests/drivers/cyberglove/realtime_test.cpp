@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: MIT
+// Ring 3: the host session against the emulated glove over real ptys and
+// the wall clock (label realtime): the thesis rig's two gloves at 85 Hz for
+// 10 s with no record lost and the rate within 1 %, and `director emulate
+// glove` driven as a user drives it.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "drivers/cyberglove/session.hpp"
+#include "emulators/cyberglove/device.hpp"
+#include "io/link_spec.hpp"
+#include "io/runner.hpp"
+
+namespace director::glove {
+namespace {
+
+struct RealGlove {
+  RealGlove(io::RealtimeRunner& runner, Hand hand, std::uint8_t sensors) {
+    Status status;
+    const auto line = link::serial8N1(115200);
+    device = io::openDeviceLink(runner, io::LinkSpec{io::LinkSpec::Kind::Pty}, line, status);
+    EXPECT_TRUE(device) << status.toString();
+    source = ConstantSource::uniform(static_cast<std::uint8_t>(hand == Hand::Left ? 60 : 90));
+    DeviceConfig dc;
+    dc.sensors = sensors;
+    dc.hand = hand;
+    model = std::make_unique<GloveDevice>(runner, device->device(), source, dc);
+    host = io::openHostLink(runner, *io::LinkSpec::parse("serial:" + device->path()), line, status);
+    EXPECT_TRUE(host) << status.toString();
+    SessionConfig sc;
+    sc.name = std::string("glove-") + std::string(handName(hand));
+    sc.expectedHand = hand;
+    session = std::make_unique<GloveSession>(runner, *host, sc);
+    session->onSample([this](const Sample& s) { samples.push_back(s); });
+  }
+  ~RealGlove() {
+    session.reset();
+    host.reset();
+    model.reset();
+  }
+  ConstantSource source;
+  std::unique_ptr<io::DeviceLink> device;
+  std::unique_ptr<GloveDevice> model;
+  std::unique_ptr<link::HostEnd> host;
+  std::unique_ptr<GloveSession> session;
+  std::vector<Sample> samples;
+};
+
+TEST(GloveRealtime, TwoGlovesAt85HzOverPtysFor10Seconds) {
+  io::RealtimeRunner runner;
+  RealGlove left(runner, Hand::Left, 18);
+  RealGlove right(runner, Hand::Right, 22);
+  ASSERT_TRUE(left.device && left.host && right.device && right.host);
+  left.session->start();
+  right.session->start();
+  ASSERT_TRUE(runner.runUntil(
+      [&] {
+        return left.session->state() == SessionState::Streaming &&
+               right.session->state() == SessionState::Streaming && !left.samples.empty() &&
+               !right.samples.empty();
+      },
+      5s));
+  const Instant begin = runner.now();
+  runner.runUntil([&] { return runner.now() >= begin + 10s; }, 11s);
+  left.session->stop();
+  right.session->stop();
+  ASSERT_TRUE(runner.runUntil(
+      [&] {
+        return left.session->state() == SessionState::Ready &&
+               right.session->state() == SessionState::Ready;
+      },
+      3s));
+  for (RealGlove* g : {&left, &right}) {
+    SCOPED_TRACE(g->session->config().name);
+    // No record lost: every record the glove sent became a sample.
+    EXPECT_EQ(g->session->counters().samples, g->model->counters().records);
+    EXPECT_EQ(g->session->decoderCounters().bytesDiscarded, 0u);
+    EXPECT_EQ(g->session->counters().reinitialisations, 0u);
+    EXPECT_EQ(g->samples.back().hand, g == &left ? Hand::Left : Hand::Right);
+    EXPECT_EQ(g->samples.back().raw[0], g == &left ? 60 : 90);
+    // Rate at the host, from arrival instants: within 1 % of T's 85.018 Hz.
+    ASSERT_GT(g->samples.size(), 800u) << g->model->counters().records << " records, "
+                                        << g->session->counters().reinitialisations << " reinits, "
+                                        << toSeconds(g->samples.back().timing.lastByte - g->samples.front().timing.lastByte) << " s";
+    const double seconds = toSeconds(g->samples.back().timing.lastByte - g->samples.front().timing.lastByte);
+    const double rate = static_cast<double>(g->samples.size() - 1) / seconds;
+    const double expected = SamplePeriod{1355, 1}.rateHz();
+    EXPECT_NEAR(rate, expected, expected * 0.01) << rate << " Hz over " << seconds << " s";
+    for (std::size_t i = 0; i < g->samples.size(); ++i) ASSERT_EQ(g->samples[i].sequence, i);
+  }
+}
+
+#ifdef DIRECTOR_BINARY
+/// `director emulate glove ...` as a child process; its first stdout line.
+struct Emulator {
+  explicit Emulator(std::vector<std::string> args) {
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid = fork();
+    if (pid == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      close(out[1]);
+      std::vector<char*> argv;
+      static std::string bin = DIRECTOR_BINARY;
+      argv.push_back(bin.data());
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(bin.c_str(), argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    stdoutFile = fdopen(out[0], "r");
+  }
+  /// Reads the `link ...` line (blocking read of a pipe the child writes once).
+  std::string firstLine() {
+    char buf[512] = {};
+    if (!stdoutFile || !fgets(buf, sizeof buf, stdoutFile)) return {};
+    std::string s(buf);
+    if (!s.empty() && s.back() == '\n') s.pop_back();
+    return s;
+  }
+  int terminate() {
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    pid = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  ~Emulator() {
+    if (pid > 0) terminate();
+    if (stdoutFile) fclose(stdoutFile);
+  }
+  pid_t pid = -1;
+  FILE* stdoutFile = nullptr;
+};
+
+TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
+  const auto dir = std::filesystem::temp_directory_path() / ("glove-cli-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto script = dir / "fist.txt";
+  {
+    std::ofstream f(script);
+    f << "# thumb rotation ramps 10 -> 200 and back every second\n"
+         "columns thumb_rotation\nrepeat\n0 10\n0.5 200\n1 10\n";
+  }
+  const auto linkPath = dir / "glove-left";
+  Emulator emu({"--log-level", "warn", "emulate", "glove", "--hand", "left", "--sensors", "22", "--link",
+                "pty:" + linkPath.string(), "--motion", script.string(), "--fault", "unplug@1.2",
+                "--fault", "replug@1.6"});
+  ASSERT_GT(emu.pid, 0);
+  const std::string line = emu.firstLine();
+  ASSERT_EQ(line, "link glove-left " + linkPath.string());
+
+  io::RealtimeRunner runner;
+  Status status;
+  auto host = io::openHostLink(runner, *io::LinkSpec::parse("serial:" + linkPath.string()),
+                               link::serial8N1(115200), status);
+  ASSERT_TRUE(host) << status.toString();
+  SessionConfig sc;
+  sc.expectedHand = Hand::Left;
+  GloveSession session(runner, *host, sc);
+  std::vector<Sample> samples;
+  std::vector<SessionEvent> events;
+  session.onSample([&](const Sample& s) { samples.push_back(s); });
+  session.onEvent([&](const SessionEvent& e) { events.push_back(e); });
+  session.start();
+  ASSERT_TRUE(runner.runUntil([&] { return samples.size() >= 200; }, 8s));
+  EXPECT_EQ(session.info().sensors, 22);
+  EXPECT_EQ(session.info().hand, Hand::Left);
+  int lo = 255, hi = 0;
+  for (const Sample& s : samples) {
+    if (!s.plugged()) continue;
+    lo = std::min<int>(lo, s.raw[0]);
+    hi = std::max<int>(hi, s.raw[0]);
+    EXPECT_EQ(s.raw[1], 128);  // not a column: the default
+  }
+  EXPECT_LE(lo, 30);
+  EXPECT_GE(hi, 180);
+  // The scheduled unplug happened while we watched (the emulator started
+  // its clock before the session's 0.3 s of initialisation).
+  ASSERT_TRUE(runner.runUntil([&] {
+    return std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
+      return e.kind == SessionEvent::Kind::GlovePlugged;
+    });
+  }, 5s));
+  EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
+    return e.kind == SessionEvent::Kind::GloveUnplugged;
+  }));
+  EXPECT_EQ(emu.terminate(), 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GloveRealtime, DirectorEmulateGloveRefusesBadInput) {
+  for (std::vector<std::string> args :
+       {std::vector<std::string>{"emulate", "glove", "--sensors", "20"},
+        std::vector<std::string>{"emulate", "glove", "--fault", "explode@1"},
+        std::vector<std::string>{"emulate", "glove", "--link", "carrier-pigeon"}}) {
+    Emulator emu(args);
+    int status = 0;
+    waitpid(emu.pid, &status, 0);
+    emu.pid = -1;
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << args.back();
+  }
+}
+#endif
+
+}  // namespace
+}  // namespace director::glove
