@@ -536,6 +536,10 @@ Bytes GloveDevice::encodeBinaryRecord(Record r) const {
 }
 
 void GloveDevice::sendRecordBytes(Bytes bytes, ErrorSet errors) {
+  if (executor_.now() < silentUntil_) {  // a hung firmware sends nothing
+    counters_.bytesSuppressed += bytes.size();
+    return;
+  }
   if (errors.has(ErrorCode::SamplingTooFast)) ++counters_.recordsTooFast;
   if (errors.has(ErrorCode::GloveNotPlugged)) ++counters_.recordsUnplugged;
   if (loseByte_) {

@@ -89,7 +89,7 @@ struct DeviceCounters {
   std::uint64_t commands = 0;        ///< commands acted on
   std::uint64_t unknownCommands = 0; ///< answered e?
   std::uint64_t badNumbers = 0;      ///< answered en
-  std::uint64_t records = 0;         ///< records sent (binary and ASCII)
+  std::uint64_t records = 0;         ///< records sent (binary and ASCII; damaged ones too)
   std::uint64_t recordsTooFast = 0;  ///< of those, with e s
   std::uint64_t recordsUnplugged = 0;///< with e g
   std::uint64_t bytesIgnored = 0;    ///< input dropped while streaming, restarting or hung

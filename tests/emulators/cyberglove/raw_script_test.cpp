@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 namespace director::glove {
 namespace {
 
@@ -93,6 +97,20 @@ TEST(GloveRawScript, SourcePlaysFromItsStart) {
   RawScriptSource src(*s, kTimeZero + 10s);
   EXPECT_EQ(src.read(kTimeZero + 10s + 500ms).raw[0], 50);
   EXPECT_EQ(src.read(kTimeZero).raw[0], 0);
+}
+
+TEST(GloveRawScript, ShippedScenarioScriptsParse) {
+  int n = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(DIRECTOR_SOURCE_DIR) / "scenarios/cyberglove")) {
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string error;
+    EXPECT_TRUE(RawScript::parse(text.str(), &error)) << entry.path() << ": " << error;
+    ++n;
+  }
+  EXPECT_GE(n, 1);
 }
 
 }  // namespace
