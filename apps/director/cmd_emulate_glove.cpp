@@ -89,17 +89,19 @@ int runEmulateGlove(const GloveOptions& o) {
   for (const auto& f : faults) plan.schedule(f, start);
 
   std::cout << "link glove-" << glove::handName(hand) << " " << deviceLink->path() << std::endl;
-  spdlog::info("emulating a {}-sensor {}-hand CyberGlove at {} on {} ({})", o.sensors,
-               glove::handName(hand), line.toString(), deviceLink->path(),
-               script ? "motion " + o.motion : "hand at rest, every sensor " + std::to_string(o.restValue));
+  spdlog::info(
+      "emulating a {}-sensor {}-hand CyberGlove at {} on {} ({})", o.sensors, glove::handName(hand),
+      line.toString(), deviceLink->path(),
+      script ? "motion " + o.motion : "hand at rest, every sensor " + std::to_string(o.restValue));
   for (const auto& f : faults) spdlog::info("device fault scheduled: {}", f.describe());
 
   const int rc = io::runUntilSignal(runner);
   const auto& c = device.counters();
-  spdlog::info("served {} commands, {} records ({} with e s, {} with e g), {} unknown, {} bad numbers, "
-               "{} resets",
-               c.commands, c.records, c.recordsTooFast, c.recordsUnplugged, c.unknownCommands,
-               c.badNumbers, c.resets);
+  spdlog::info(
+      "served {} commands, {} records ({} with e s, {} with e g), {} unknown, {} bad numbers, "
+      "{} resets",
+      c.commands, c.records, c.recordsTooFast, c.recordsUnplugged, c.unknownCommands, c.badNumbers,
+      c.resets);
   return rc;
 }
 
@@ -123,11 +125,14 @@ void registerEmulateGloveCommand(CLI::App& emulate, Action& action) {
   glove->add_option("--baud", o->baud, "The CGIU's line rate (8N1; spec §1, §6.2)")
       ->check(CLI::IsMember(bauds))
       ->capture_default_str();
-  glove->add_option("--link", o->link, std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
+  glove
+      ->add_option("--link", o->link,
+                   std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
       ->capture_default_str();
-  glove->add_option("--motion", o->motion,
-                    "Raw-value script: timed raw sensor values, linearly interpolated, with "
-                    "switch and plug events (format in docs/cyberglove.md)")
+  glove
+      ->add_option("--motion", o->motion,
+                   "Raw-value script: timed raw sensor values, linearly interpolated, with "
+                   "switch and plug events (format in docs/cyberglove.md)")
       ->check(CLI::ExistingFile);
   glove->add_option("--rest", o->restValue, "Without --motion: the raw value of every sensor")
       ->check(CLI::Range(1, 254))

@@ -25,11 +25,13 @@ Bytes recordStream(const RecordFormat& f, std::size_t records, double damagedFra
     Record r;
     r.kind = RecordKind::Stream;
     r.count = f.sensors;
-    for (std::size_t i = 0; i < f.sensors; ++i) r.values[i] = static_cast<std::uint8_t>(rng.uniformInt(1, 254));
+    for (std::size_t i = 0; i < f.sensors; ++i)
+      r.values[i] = static_cast<std::uint8_t>(rng.uniformInt(1, 254));
     if (f.timestamp) r.timestamp = static_cast<std::uint32_t>(k * 1355);
     if (f.status) r.statusByte = 0x81;
     Bytes b = encodeRecord(r);
-    if (rng.chance(damagedFraction)) b.erase(b.begin() + rng.uniformInt(0, static_cast<std::int64_t>(b.size()) - 1));
+    if (rng.chance(damagedFraction))
+      b.erase(b.begin() + rng.uniformInt(0, static_cast<std::int64_t>(b.size()) - 1));
     out.insert(out.end(), b.begin(), b.end());
   }
   return out;
@@ -38,7 +40,8 @@ Bytes recordStream(const RecordFormat& f, std::size_t records, double damagedFra
 /// Decoder throughput: arg0 = sensors, arg1 = D and U on, arg2 = chunk size
 /// (1: SimWire delivers byte by byte; 64: a pty read).
 void BM_DecodeStream(benchmark::State& state) {
-  const RecordFormat f{static_cast<std::uint8_t>(state.range(0)), state.range(1) != 0, state.range(1) != 0};
+  const RecordFormat f{static_cast<std::uint8_t>(state.range(0)), state.range(1) != 0,
+                       state.range(1) != 0};
   const auto chunk = static_cast<std::size_t>(state.range(2));
   const Bytes stream = recordStream(f, 4096, 0.0, 1);
   HostDecoder d;
@@ -53,7 +56,8 @@ void BM_DecodeStream(benchmark::State& state) {
     events.clear();
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * stream.size()));
-  state.counters["records/s"] = benchmark::Counter(static_cast<double>(records), benchmark::Counter::kIsRate);
+  state.counters["records/s"] =
+      benchmark::Counter(static_cast<double>(records), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DecodeStream)->Args({18, 0, 1})->Args({18, 1, 1})->Args({22, 1, 1})->Args({22, 1, 64});
 
@@ -69,7 +73,8 @@ void BM_DecodeDamaged(benchmark::State& state) {
     events.clear();
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * stream.size()));
-  state.counters["resyncs/iter"] = static_cast<double>(d.counters().resyncs) / static_cast<double>(state.iterations());
+  state.counters["resyncs/iter"] =
+      static_cast<double>(d.counters().resyncs) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_DecodeDamaged);
 
@@ -176,7 +181,8 @@ void BM_PairVirtualTime(benchmark::State& state) {
     records += session.counters().samples;
     virtualSeconds += 60;
   }
-  state.counters["records"] = benchmark::Counter(static_cast<double>(records), benchmark::Counter::kIsRate);
+  state.counters["records"] =
+      benchmark::Counter(static_cast<double>(records), benchmark::Counter::kIsRate);
   state.counters["x_realtime"] = benchmark::Counter(virtualSeconds, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PairVirtualTime)->Unit(benchmark::kMillisecond);
@@ -186,8 +192,9 @@ BENCHMARK(BM_PairVirtualTime)->Unit(benchmark::kMillisecond);
 /// sample. arg0 selects the fault.
 void BM_Recovery(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
-  static const char* const kNames[] = {"replug", "garbage64", "lose-byte", "truncate", "silence2s",
-                                       "restart", "restart-no-banner", "session-reset"};
+  static const char* const kNames[] = {
+      "replug",    "garbage64", "lose-byte",         "truncate",
+      "silence2s", "restart",   "restart-no-banner", "session-reset"};
   double worstMs = 0;
   double lostRecords = 0;
   for (auto _ : state) {
@@ -215,14 +222,33 @@ void BM_Recovery(benchmark::State& state) {
       const Instant faultAt = sched.now();
       Instant back = faultAt;  // when the glove itself is fine again
       switch (which) {
-        case 0: device.unplug(); sched.runFor(300ms); back = sched.now(); device.replug(); break;
-        case 1: device.emitGarbage(64); break;
-        case 2: device.loseByteOfNextRecord(7); break;
-        case 3: device.truncateNextRecord(9); break;
-        case 4: device.silence(2s); back = faultAt + 2s; break;
+        case 0:
+          device.unplug();
+          sched.runFor(300ms);
+          back = sched.now();
+          device.replug();
+          break;
+        case 1:
+          device.emitGarbage(64);
+          break;
+        case 2:
+          device.loseByteOfNextRecord(7);
+          break;
+        case 3:
+          device.truncateNextRecord(9);
+          break;
+        case 4:
+          device.silence(2s);
+          back = faultAt + 2s;
+          break;
         case 5:
-        case 6: device.powerCycle(); back = faultAt + kResetDuration; break;
-        case 7: session.reset(); break;
+        case 6:
+          device.powerCycle();
+          back = faultAt + kResetDuration;
+          break;
+        case 7:
+          session.reset();
+          break;
       }
       from = back;
       sched.runUntil(back + 6s);

@@ -44,7 +44,9 @@ void encodeRecord(const Record& record, Bytes& out) {
   for (const FieldSpan& f : layout) {
     if (f.length == 0) continue;
     switch (f.field) {
-      case RecordField::Header: p[f.offset] = static_cast<std::uint8_t>(record.kind); break;
+      case RecordField::Header:
+        p[f.offset] = static_cast<std::uint8_t>(record.kind);
+        break;
       case RecordField::Sensors:
         std::copy_n(record.values.begin(), f.length, p + f.offset);
         break;
@@ -53,7 +55,9 @@ void encodeRecord(const Record& record, Bytes& out) {
         std::copy(ts.begin(), ts.end(), p + f.offset);
         break;
       }
-      case RecordField::Status: p[f.offset] = *record.statusByte; break;
+      case RecordField::Status:
+        p[f.offset] = *record.statusByte;
+        break;
       case RecordField::ErrorTail: {
         std::size_t i = f.offset;
         for (const auto& code : record.errors.ordered()) {
@@ -63,7 +67,9 @@ void encodeRecord(const Record& record, Bytes& out) {
         }
         break;
       }
-      case RecordField::Terminator: p[f.offset] = kNul; break;
+      case RecordField::Terminator:
+        p[f.offset] = kNul;
+        break;
     }
   }
 }
@@ -76,10 +82,18 @@ Bytes encodeRecord(const Record& record) {
 
 // --- host → device --------------------------------------------------------------------------
 
-Bytes encodePoll() { return {'G'}; }
-Bytes encodeStream() { return {'S'}; }
-Bytes encodeControl(std::uint8_t ctl) { return {ctl}; }
-Bytes encodeQuery(std::uint8_t letter) { return {kQuery, letter}; }
+Bytes encodePoll() {
+  return {'G'};
+}
+Bytes encodeStream() {
+  return {'S'};
+}
+Bytes encodeControl(std::uint8_t ctl) {
+  return {ctl};
+}
+Bytes encodeQuery(std::uint8_t letter) {
+  return {kQuery, letter};
+}
 
 Bytes encodeSet(std::uint8_t letter, ByteSpan args) {
   Bytes out;
@@ -98,7 +112,9 @@ Bytes encodeSetMask(std::uint32_t mask) {
   return encodeSet('M', b);
 }
 
-Bytes encodeSetCount(std::uint8_t n) { return {'N', n}; }
+Bytes encodeSetCount(std::uint8_t n) {
+  return {'N', n};
+}
 
 Bytes encodeSetPeriod(SamplePeriod period) {
   const auto b = period.toBytes();
@@ -136,17 +152,23 @@ Bytes encodeAsciiSet(std::uint8_t letter, std::span<const long> args) {
   return out;
 }
 
-Bytes encodeAsciiQuery(std::uint8_t letter) { return {asciiLetterOf(letter), ' ', '?', kCr}; }
+Bytes encodeAsciiQuery(std::uint8_t letter) {
+  return {asciiLetterOf(letter), ' ', '?', kCr};
+}
 
 // --- device → host -------------------------------------------------------------------------
 
-Bytes encodeSetAck(std::uint8_t letter) { return {letter, kNul}; }
+Bytes encodeSetAck(std::uint8_t letter) {
+  return {letter, kNul};
+}
 
 Bytes encodeSetError(std::uint8_t letter, ErrorCode code) {
   return {letter, kErrorLead, static_cast<std::uint8_t>(code), kNul};
 }
 
-Bytes encodeUnknownCommand() { return encodeError(ErrorCode::UnknownCommand); }
+Bytes encodeUnknownCommand() {
+  return encodeError(ErrorCode::UnknownCommand);
+}
 
 Bytes encodeError(ErrorCode code) {
   return {kErrorLead, static_cast<std::uint8_t>(code), kNul};
@@ -164,7 +186,9 @@ Bytes encodeControlReply(std::uint8_t ctl) {
   return {ctl, kCr, kLf, kNul};
 }
 
-Bytes encodeCaretReply(std::uint8_t letter) { return {kCaret, letter, kCr, kLf, kNul}; }
+Bytes encodeCaretReply(std::uint8_t letter) {
+  return {kCaret, letter, kCr, kLf, kNul};
+}
 
 // --- ASCII dialect ----------------------------------------------------------------------------
 
@@ -320,7 +344,7 @@ Bytes encodeAsciiValues(std::span<const long> values) {
 
 namespace {
 
-constexpr std::size_t kMaxTailPairs = 5;   // one per error code
+constexpr std::size_t kMaxTailPairs = 5;  // one per error code
 constexpr std::size_t kMaxTextReply = 8192;
 constexpr std::size_t kMaxAsciiReply = 1024;
 
@@ -331,7 +355,8 @@ bool isCaretLetter(std::uint8_t b) {
 }  // namespace
 
 void HostDecoder::setRecordFormat(std::optional<RecordFormat> format) {
-  if (format) format->sensors = static_cast<std::uint8_t>(std::min<std::size_t>(format->sensors, kMaskBits));
+  if (format)
+    format->sensors = static_cast<std::uint8_t>(std::min<std::size_t>(format->sensors, kMaskBits));
   format_ = format;
   fixed_ = 0;
   if (!format_) return;
@@ -368,9 +393,14 @@ void HostDecoder::push(std::uint8_t b, Instant at, std::vector<DecoderEvent>& ou
   buf_.push_back(b);
   at_.push_back(at);
   switch (step(b)) {
-    case Step::More: return;
-    case Step::Done: complete(out); return;
-    case Step::Invalid: fail(out); return;
+    case Step::More:
+      return;
+    case Step::Done:
+      complete(out);
+      return;
+    case Step::Invalid:
+      fail(out);
+      return;
   }
 }
 
@@ -417,7 +447,8 @@ bool HostDecoder::begin(std::uint8_t b) {
     case Expectation::Kind::Ascii:
       frame_ = Frame::Ascii;
       return true;
-    case Expectation::Kind::None: break;
+    case Expectation::Kind::None:
+      break;
   }
   return false;
 }
@@ -470,8 +501,10 @@ HostDecoder::Step HostDecoder::step(std::uint8_t b) {
           return b != kNul ? Step::More : Step::Invalid;
       }
     }
-    case Frame::SetAck: return stepTail(b, 1);
-    case Frame::ErrorOnly: return stepTail(b, 0);
+    case Frame::SetAck:
+      return stepTail(b, 1);
+    case Frame::ErrorOnly:
+      return stepTail(b, 0);
     case Frame::Query: {
       if (pos == 1) return b == expect_.letter ? Step::More : Step::Invalid;
       const std::size_t end = 2 + expect_.payloadBytes;
@@ -516,7 +549,8 @@ HostDecoder::Step HostDecoder::step(std::uint8_t b) {
     case Frame::Ascii:
       if (b == kNul) return Step::Done;
       return pos < kMaxAsciiReply ? Step::More : Step::Invalid;
-    case Frame::None: break;
+    case Frame::None:
+      break;
   }
   return Step::Invalid;
 }
@@ -598,7 +632,8 @@ void HostDecoder::complete(std::vector<DecoderEvent>& out) {
       break;
     }
     case Frame::Record:
-    case Frame::None: break;
+    case Frame::None:
+      break;
   }
   ++counters_.replies;
   if (reply.kind == ReplyKind::Control && !reply.solicited) {

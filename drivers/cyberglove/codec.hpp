@@ -26,8 +26,8 @@
 
 namespace director::glove {
 
-using bytes::ByteSpan;
 using bytes::Bytes;
+using bytes::ByteSpan;
 
 // --- §4.1 record layout -------------------------------------------------------------
 
@@ -53,8 +53,7 @@ struct FieldSpan {
 
 /// §4.1 as a table: header, N sensor bytes, 5-byte timestamp (D), status
 /// byte (U), 2k error bytes, NUL. Encoder, decoder and tests all use it.
-[[nodiscard]] std::array<FieldSpan, 6> recordLayout(const RecordFormat& format,
-                                                    int errorPairs = 0);
+[[nodiscard]] std::array<FieldSpan, 6> recordLayout(const RecordFormat& format, int errorPairs = 0);
 /// Bytes before the error tail: 1 + N + 5·D + U (§10 step 6).
 [[nodiscard]] std::size_t fixedLength(const RecordFormat& format);
 [[nodiscard]] std::size_t recordLength(const RecordFormat& format, ErrorSet errors = {});
@@ -62,13 +61,15 @@ struct FieldSpan {
 /// One decoded (or to-be-encoded) record.
 struct Record {
   RecordKind kind = RecordKind::Stream;
-  std::uint8_t count = 0;                      ///< sensor values carried
+  std::uint8_t count = 0;                        ///< sensor values carried
   std::array<std::uint8_t, kMaskBits> values{};  ///< in record order (§5.1 / §5.2)
-  std::optional<std::uint32_t> timestamp;      ///< §4.3 counter, when D = 1
-  std::optional<std::uint8_t> statusByte;      ///< §4.4, when U = 1
-  ErrorSet errors;                             ///< §4.5 tail
+  std::optional<std::uint32_t> timestamp;        ///< §4.3 counter, when D = 1
+  std::optional<std::uint8_t> statusByte;        ///< §4.4, when U = 1
+  ErrorSet errors;                               ///< §4.5 tail
 
-  [[nodiscard]] std::span<const std::uint8_t> sensorValues() const { return {values.data(), count}; }
+  [[nodiscard]] std::span<const std::uint8_t> sensorValues() const {
+    return {values.data(), count};
+  }
   [[nodiscard]] RecordFormat format() const {
     return {count, timestamp.has_value(), statusByte.has_value()};
   }
@@ -88,18 +89,18 @@ void encodeRecord(const Record& record, Bytes& out);
 
 // --- host → device -------------------------------------------------------------------
 
-[[nodiscard]] Bytes encodePoll();                     ///< `G` (§3.1)
-[[nodiscard]] Bytes encodeStream();                   ///< `S` (§3.1)
-[[nodiscard]] Bytes encodeControl(std::uint8_t ctl);  ///< 0x03, 0x09, 0x12 (§2.1)
-[[nodiscard]] Bytes encodeQuery(std::uint8_t letter); ///< `? X` (§2)
+[[nodiscard]] Bytes encodePoll();                      ///< `G` (§3.1)
+[[nodiscard]] Bytes encodeStream();                    ///< `S` (§3.1)
+[[nodiscard]] Bytes encodeControl(std::uint8_t ctl);   ///< 0x03, 0x09, 0x12 (§2.1)
+[[nodiscard]] Bytes encodeQuery(std::uint8_t letter);  ///< `? X` (§2)
 /// `X args...`; the argument bytes are taken as given (they may contain 0x00,
 /// §9.1). Prefer the typed helpers below.
 [[nodiscard]] Bytes encodeSet(std::uint8_t letter, ByteSpan args);
 [[nodiscard]] Bytes encodeSetBool(std::uint8_t letter, bool on);
-[[nodiscard]] Bytes encodeSetMask(std::uint32_t mask);         ///< `M b0 b1 b2` (§5)
-[[nodiscard]] Bytes encodeSetCount(std::uint8_t n);            ///< `N n`
-[[nodiscard]] Bytes encodeSetPeriod(SamplePeriod period);      ///< `T w1 w2` big-endian (§6.1)
-[[nodiscard]] Bytes encodeSetFlags(std::uint32_t flags);       ///< `P b0 b1 b2` (§3.3)
+[[nodiscard]] Bytes encodeSetMask(std::uint32_t mask);     ///< `M b0 b1 b2` (§5)
+[[nodiscard]] Bytes encodeSetCount(std::uint8_t n);        ///< `N n`
+[[nodiscard]] Bytes encodeSetPeriod(SamplePeriod period);  ///< `T w1 w2` big-endian (§6.1)
+[[nodiscard]] Bytes encodeSetFlags(std::uint32_t flags);   ///< `P b0 b1 b2` (§3.3)
 /// §2 ASCII form: lower-case letter, decimal arguments separated by spaces,
 /// CR: `t 1152 1\r`. `letter` is the binary letter; its ASCII form is used.
 [[nodiscard]] Bytes encodeAsciiSet(std::uint8_t letter, std::span<const long> args);
@@ -166,8 +167,8 @@ struct AsciiParse {
 struct Expectation {
   enum class Kind : std::uint8_t { None, SetAck, Query, QueryText, Control, Ascii };
   Kind kind = Kind::None;
-  std::uint8_t letter = 0;        ///< SetAck/Query: the letter; Control: the control byte
-  std::size_t payloadBytes = 0;   ///< Query: fixed payload length
+  std::uint8_t letter = 0;       ///< SetAck/Query: the letter; Control: the control byte
+  std::size_t payloadBytes = 0;  ///< Query: fixed payload length
 
   static Expectation none() { return {}; }
   static Expectation setAck(std::uint8_t letter) { return {Kind::SetAck, letter, 0}; }
@@ -208,13 +209,13 @@ using DecoderEvent = std::variant<RecordEvent, Reply>;
 /// bytesInFrames + bytesDiscarded + bytes held in the frame being parsed.
 struct DecoderCounters {
   std::uint64_t bytesIn = 0;
-  std::uint64_t bytesInFrames = 0;    ///< bytes of complete records and replies
-  std::uint64_t bytesDiscarded = 0;   ///< bytes that belonged to no valid frame
+  std::uint64_t bytesInFrames = 0;   ///< bytes of complete records and replies
+  std::uint64_t bytesDiscarded = 0;  ///< bytes that belonged to no valid frame
   std::uint64_t records = 0;
   std::uint64_t recordsWithErrors = 0;  ///< records carrying an `e` tail
   std::uint64_t replies = 0;
-  std::uint64_t unsolicited = 0;      ///< control replies nobody expected
-  std::uint64_t resyncs = 0;          ///< frames abandoned part-way (then rescanned)
+  std::uint64_t unsolicited = 0;  ///< control replies nobody expected
+  std::uint64_t resyncs = 0;      ///< frames abandoned part-way (then rescanned)
 };
 
 /// Host-side incremental decoder. Feed it any fragment; it yields records
@@ -257,7 +258,14 @@ class HostDecoder {
 
  private:
   enum class Frame : std::uint8_t {
-    None, Record, SetAck, ErrorOnly, Query, QueryText, Control, Ascii
+    None,
+    Record,
+    SetAck,
+    ErrorOnly,
+    Query,
+    QueryText,
+    Control,
+    Ascii
   };
   enum class Step : std::uint8_t { More, Done, Invalid };
 
@@ -277,8 +285,8 @@ class HostDecoder {
   DecoderCounters counters_;
 
   Frame frame_ = Frame::None;
-  Bytes buf_;                  ///< bytes of the frame being parsed
-  std::vector<Instant> at_;    ///< their arrival instants
+  Bytes buf_;                ///< bytes of the frame being parsed
+  std::vector<Instant> at_;  ///< their arrival instants
   ErrorSet tailErrors_;
   bool queryErrorCandidate_ = false;
   bool bareErrorRecord_ = false;  ///< `G e g 00`: no sensor bytes (§12.3 variant)

@@ -9,34 +9,47 @@ namespace director::glove {
 
 std::optional<ErrorCode> errorCodeFromByte(std::uint8_t b) {
   switch (b) {
-    case '?': return ErrorCode::UnknownCommand;
-    case 'n': return ErrorCode::BadNumber;
-    case 'g': return ErrorCode::GloveNotPlugged;
-    case 's': return ErrorCode::SamplingTooFast;
-    case 'y': return ErrorCode::SyncTooFast;
-    default: return std::nullopt;
+    case '?':
+      return ErrorCode::UnknownCommand;
+    case 'n':
+      return ErrorCode::BadNumber;
+    case 'g':
+      return ErrorCode::GloveNotPlugged;
+    case 's':
+      return ErrorCode::SamplingTooFast;
+    case 'y':
+      return ErrorCode::SyncTooFast;
+    default:
+      return std::nullopt;
   }
 }
 
 std::string_view errorCodeName(ErrorCode code) {
   switch (code) {
-    case ErrorCode::UnknownCommand: return "unknown command (e?)";
-    case ErrorCode::BadNumber: return "bad numeric entry (en)";
-    case ErrorCode::GloveNotPlugged: return "glove not plugged in (eg)";
-    case ErrorCode::SamplingTooFast: return "sampling rate too fast (es)";
-    case ErrorCode::SyncTooFast: return "external-sync rate too fast (ey)";
+    case ErrorCode::UnknownCommand:
+      return "unknown command (e?)";
+    case ErrorCode::BadNumber:
+      return "bad numeric entry (en)";
+    case ErrorCode::GloveNotPlugged:
+      return "glove not plugged in (eg)";
+    case ErrorCode::SamplingTooFast:
+      return "sampling rate too fast (es)";
+    case ErrorCode::SyncTooFast:
+      return "external-sync rate too fast (ey)";
   }
   return "?";
 }
 
-int ErrorSet::count() const { return std::popcount(bits_); }
+int ErrorSet::count() const {
+  return std::popcount(bits_);
+}
 
 std::array<std::optional<ErrorCode>, 5> ErrorSet::ordered() const {
   std::array<std::optional<ErrorCode>, 5> out{};
   std::size_t n = 0;
-  for (ErrorCode c : {ErrorCode::SamplingTooFast, ErrorCode::SyncTooFast,
-                      ErrorCode::GloveNotPlugged, ErrorCode::UnknownCommand,
-                      ErrorCode::BadNumber}) {
+  for (ErrorCode c :
+       {ErrorCode::SamplingTooFast, ErrorCode::SyncTooFast, ErrorCode::GloveNotPlugged,
+        ErrorCode::UnknownCommand, ErrorCode::BadNumber}) {
     if (has(c)) out[n++] = c;
   }
   return out;
@@ -70,27 +83,22 @@ constexpr std::array kCommands{
     CommandSpec{'G', "poll one record / glove OK", Poll, NoArgs, 0, false, Bytes, 1, 'g', 0,
                 "§3.1, §3.5"},
     CommandSpec{'J', "wrist switch controls light", Set, Args, 1, true, Bytes, 1, 'j', 1, "§3.2"},
-    CommandSpec{'K', "hardware sensor mask", QueryOnly, NoArgs, 0, false, Bytes, 3, 0, 0,
-                "§3.5"},
+    CommandSpec{'K', "hardware sensor mask", QueryOnly, NoArgs, 0, false, Bytes, 3, 0, 0, "§3.5"},
     CommandSpec{'L', "wrist light", Set, Args, 1, true, Bytes, 1, 'l', 1, "§3.2"},
     CommandSpec{'M', "software sensor mask", Set, Args, 3, false, Bytes, 3, 'm', 3, "§3.2, §5"},
     CommandSpec{'N', "values per record", Set, Args, 1, false, Bytes, 1, 'n', 1, "§3.2, §4.1"},
     CommandSpec{'P', "parameter flags", Set, Args, 3, false, Bytes, 3, 'p', 3, "§3.3"},
     CommandSpec{'Q', "quantized values", Set, Args, 1, true, Bytes, 1, 'q', 1, "§3.2"},
     CommandSpec{'R', "right hand", QueryOnly, NoArgs, 0, false, Bytes, 1, 0, 0, "§3.5"},
-    CommandSpec{'S', "stream records / sensor count", Stream, NoArgs, 0, false, Bytes, 1,
-                's', 0, "§3.1, §3.5"},
+    CommandSpec{'S', "stream records / sensor count", Stream, NoArgs, 0, false, Bytes, 1, 's', 0,
+                "§3.1, §3.5"},
     CommandSpec{'T', "sample period", Set, Args, 4, false, Bytes, 4, 't', 2, "§3.2, §6.1"},
-    CommandSpec{'U', "status byte in records", Set, Args, 1, true, Bytes, 1, 'u', 1,
-                "§3.2, §4.4"},
+    CommandSpec{'U', "status byte in records", Set, Args, 1, true, Bytes, 1, 'u', 1, "§3.2, §4.4"},
     CommandSpec{'V', "version", QueryOnly, NoArgs, 0, false, Bytes, 4, 0, 0, "§3.5"},
     CommandSpec{'W', "wrist switch", Set, Args, 1, true, Bytes, 1, 'w', 1, "§3.2"},
-    CommandSpec{'Y', "external sync, binary records", Set, Args, 1, true, Bytes, 1, 0, 0,
-                "§3.2"},
-    CommandSpec{'i', "information text", QueryOnly, NoArgs, 0, false, Text, 0, 0, 0,
-                "§3.5"},
-    CommandSpec{'y', "external sync, ASCII records", Set, Args, 1, true, Bytes, 1, 0, 0,
-                "§3.2"},
+    CommandSpec{'Y', "external sync, binary records", Set, Args, 1, true, Bytes, 1, 0, 0, "§3.2"},
+    CommandSpec{'i', "information text", QueryOnly, NoArgs, 0, false, Text, 0, 0, 0, "§3.5"},
+    CommandSpec{'y', "external sync, ASCII records", Set, Args, 1, true, Bytes, 1, 0, 0, "§3.2"},
 };
 
 constexpr std::array<SensorInfo, kMaskBits> kSensors{{
@@ -111,13 +119,11 @@ constexpr std::array<SensorInfo, kMaskBits> kSensors{{
     {Sensor::RingMcp, "ring_mcp", "RING MCP", "ring MCPJ"},
     {Sensor::RingPip, "ring_pip", "RING PIP", "ring PIPJ"},
     {Sensor::RingDip, "ring_dip", "RING DIP", "ring DIPJ"},
-    {Sensor::RingMiddleAbduction, "ring_middle_abduction", "RING ABDUCT",
-     "ring-middle abduction"},
+    {Sensor::RingMiddleAbduction, "ring_middle_abduction", "RING ABDUCT", "ring-middle abduction"},
     {Sensor::PinkyMcp, "pinky_mcp", "PINKY MCP", "pinkie MCPJ"},
     {Sensor::PinkyPip, "pinky_pip", "PINKY PIP", "pinkie PIPJ"},
     {Sensor::PinkyDip, "pinky_dip", "PINKY DIP", "pinkie DIPJ"},
-    {Sensor::PinkyRingAbduction, "pinky_ring_abduction", "PINKY ABDUCT",
-     "pinkie-ring abduction"},
+    {Sensor::PinkyRingAbduction, "pinky_ring_abduction", "PINKY ABDUCT", "pinkie-ring abduction"},
     {Sensor::PalmArch, "palm_arch", "CARPUS 0", "palm arch"},
     {Sensor::WristPitch, "wrist_pitch", "CARPUS 1", "wrist pitch (flexion/extension)"},
     {Sensor::WristYaw, "wrist_yaw", "CARPUS 2", "wrist yaw (abduction/adduction)"},
@@ -128,7 +134,9 @@ constexpr std::array<std::uint32_t, 6> kListedBauds{115200, 57600, 38400, 28800,
 
 }  // namespace
 
-std::span<const CommandSpec> commandTable() { return kCommands; }
+std::span<const CommandSpec> commandTable() {
+  return kCommands;
+}
 
 const CommandSpec* findCommand(std::uint8_t letter) {
   for (const CommandSpec& c : kCommands) {
@@ -147,19 +155,26 @@ const CommandSpec* findAsciiCommand(std::uint8_t letter) {
 
 std::optional<std::size_t> queryPayloadBytes(const CommandSpec& spec, std::size_t sensors) {
   switch (spec.reply) {
-    case PayloadShape::Fixed: return spec.replyBytes;
-    case PayloadShape::PerSensorPair: return 2 * sensors;
+    case PayloadShape::Fixed:
+      return spec.replyBytes;
+    case PayloadShape::PerSensorPair:
+      return 2 * sensors;
     case PayloadShape::None:
-    case PayloadShape::Text: return std::nullopt;
+    case PayloadShape::Text:
+      return std::nullopt;
   }
   return std::nullopt;
 }
 
 // --- sensors ----------------------------------------------------------------------
 
-std::span<const SensorInfo, kMaskBits> sensorTable() { return kSensors; }
+std::span<const SensorInfo, kMaskBits> sensorTable() {
+  return kSensors;
+}
 
-const SensorInfo& sensorInfo(Sensor s) { return kSensors[static_cast<std::size_t>(s)]; }
+const SensorInfo& sensorInfo(Sensor s) {
+  return kSensors[static_cast<std::size_t>(s)];
+}
 
 std::optional<Sensor> sensorFromId(std::string_view id) {
   for (const SensorInfo& s : kSensors) {
@@ -174,7 +189,9 @@ std::optional<std::uint32_t> hardwareMaskFor(std::size_t sensors) {
   return std::nullopt;
 }
 
-int popcount24(std::uint32_t mask) { return std::popcount(mask & kMaskAll); }
+int popcount24(std::uint32_t mask) {
+  return std::popcount(mask & kMaskAll);
+}
 
 std::size_t recordOrder(std::uint32_t mask, std::size_t count, std::span<Sensor> out) {
   std::size_t n = 0;
@@ -194,7 +211,9 @@ std::uint32_t maskFromBytes(bytes::ByteSpan b, std::size_t at) {
          (static_cast<std::uint32_t>(b[at + 2]) << 16);
 }
 
-std::string_view handName(Hand h) { return h == Hand::Left ? "left" : "right"; }
+std::string_view handName(Hand h) {
+  return h == Hand::Left ? "left" : "right";
+}
 
 std::optional<Hand> parseHand(std::string_view text) {
   if (text == "left") return Hand::Left;
@@ -248,8 +267,8 @@ std::uint32_t timerCount(Instant epoch, Instant t, std::uint32_t startCount) {
 }
 
 Duration ticksToDuration(std::int64_t ticks) {
-  return Duration{static_cast<std::int64_t>(static_cast<Int128>(ticks) * 1'000'000'000LL /
-                                            kTimerHz)};
+  return Duration{
+      static_cast<std::int64_t>(static_cast<Int128>(ticks) * 1'000'000'000LL / kTimerHz)};
 }
 
 // --- sample period --------------------------------------------------------------------
@@ -313,6 +332,8 @@ std::optional<std::uint8_t> codeForBaud(std::uint32_t baud) {
   return std::nullopt;
 }
 
-std::span<const std::uint32_t> listedBauds() { return kListedBauds; }
+std::span<const std::uint32_t> listedBauds() {
+  return kListedBauds;
+}
 
 }  // namespace director::glove

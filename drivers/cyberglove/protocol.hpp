@@ -24,13 +24,13 @@ namespace director::glove {
 
 // --- §2 framing and §2.1 control characters --------------------------------
 
-inline constexpr std::uint8_t kNul = 0x00;      ///< §2: every reply ends with NUL
-inline constexpr std::uint8_t kStop = 0x03;     ///< §2.1 Ctrl-C: stop streaming, reply `03 00`
-inline constexpr std::uint8_t kReinit = 0x09;   ///< §2.1 Ctrl-I: re-initialise glove information
-inline constexpr std::uint8_t kReset = 0x12;    ///< §2.1 Ctrl-R: restart the CGIU firmware
-inline constexpr std::uint8_t kQuery = '?';     ///< §2: `?` + letter
-inline constexpr std::uint8_t kCaret = '^';     ///< §2.1 caret form (`^R`, `^I`, `^c`)
-inline constexpr std::uint8_t kErrorLead = 'e'; ///< §2: `e` + code inside a reply
+inline constexpr std::uint8_t kNul = 0x00;       ///< §2: every reply ends with NUL
+inline constexpr std::uint8_t kStop = 0x03;      ///< §2.1 Ctrl-C: stop streaming, reply `03 00`
+inline constexpr std::uint8_t kReinit = 0x09;    ///< §2.1 Ctrl-I: re-initialise glove information
+inline constexpr std::uint8_t kReset = 0x12;     ///< §2.1 Ctrl-R: restart the CGIU firmware
+inline constexpr std::uint8_t kQuery = '?';      ///< §2: `?` + letter
+inline constexpr std::uint8_t kCaret = '^';      ///< §2.1 caret form (`^R`, `^I`, `^c`)
+inline constexpr std::uint8_t kErrorLead = 'e';  ///< §2: `e` + code inside a reply
 inline constexpr std::uint8_t kCr = 0x0D;
 inline constexpr std::uint8_t kLf = 0x0A;
 
@@ -66,11 +66,16 @@ class ErrorSet {
  private:
   static constexpr std::uint8_t bit(ErrorCode c) {
     switch (c) {
-      case ErrorCode::SamplingTooFast: return 0x01;
-      case ErrorCode::SyncTooFast: return 0x02;
-      case ErrorCode::GloveNotPlugged: return 0x04;
-      case ErrorCode::UnknownCommand: return 0x08;
-      case ErrorCode::BadNumber: return 0x10;
+      case ErrorCode::SamplingTooFast:
+        return 0x01;
+      case ErrorCode::SyncTooFast:
+        return 0x02;
+      case ErrorCode::GloveNotPlugged:
+        return 0x04;
+      case ErrorCode::UnknownCommand:
+        return 0x08;
+      case ErrorCode::BadNumber:
+        return 0x10;
     }
     return 0;
   }
@@ -133,37 +138,37 @@ struct CommandSpec {
 
 // --- §5 sensors, masks and index tables ----------------------------------------
 
-inline constexpr std::size_t kMaskBits = 24;     ///< 6 groups × 4 joints (§5)
-inline constexpr std::size_t kMaxSensors = 22;   ///< bits actually populated on any glove
+inline constexpr std::size_t kMaskBits = 24;        ///< 6 groups × 4 joints (§5)
+inline constexpr std::size_t kMaxSensors = 22;      ///< bits actually populated on any glove
 inline constexpr std::uint32_t kMask18 = 0x7BBB3F;  ///< §5 `CG_MASK18`, sent `3F BB 7B`
 inline constexpr std::uint32_t kMask22 = 0x7FFF7F;  ///< §5 `CG_MASK22`, sent `7F FF 7F`
 inline constexpr std::uint32_t kMaskAll = 0xFFFFFF;
 
 /// A sensor named by its mask bit (§5 table; bit = 4 × group + joint).
 enum class Sensor : std::uint8_t {
-  ThumbRotation = 0,          ///< VT THUMB MCP; manual "rotation / TMJ"
-  ThumbMcp = 1,               ///< VT THUMB PIP; manual thumb MCPJ ("MPJ", inner)
-  ThumbIp = 2,                ///< VT THUMB DIP; manual thumb IPJ ("IJ", outer)
-  ThumbAbduction = 3,         ///< thumb–index angle
+  ThumbRotation = 0,   ///< VT THUMB MCP; manual "rotation / TMJ"
+  ThumbMcp = 1,        ///< VT THUMB PIP; manual thumb MCPJ ("MPJ", inner)
+  ThumbIp = 2,         ///< VT THUMB DIP; manual thumb IPJ ("IJ", outer)
+  ThumbAbduction = 3,  ///< thumb–index angle
   IndexMcp = 4,
   IndexPip = 5,
-  IndexDip = 6,               ///< 22-sensor only
-  IndexAbduction = 7,         ///< absolute; "not yet implemented", never populated
+  IndexDip = 6,        ///< 22-sensor only
+  IndexAbduction = 7,  ///< absolute; "not yet implemented", never populated
   MiddleMcp = 8,
   MiddlePip = 9,
   MiddleDip = 10,             ///< 22-sensor only
   MiddleIndexAbduction = 11,  ///< what application code calls "index abduction"
   RingMcp = 12,
   RingPip = 13,
-  RingDip = 14,               ///< 22-sensor only
+  RingDip = 14,  ///< 22-sensor only
   RingMiddleAbduction = 15,
   PinkyMcp = 16,
   PinkyPip = 17,
-  PinkyDip = 18,              ///< 22-sensor only
+  PinkyDip = 18,  ///< 22-sensor only
   PinkyRingAbduction = 19,
-  PalmArch = 20,              ///< CARPUS 0
-  WristPitch = 21,            ///< CARPUS 1, flexion/extension
-  WristYaw = 22,              ///< CARPUS 2, abduction/adduction
+  PalmArch = 20,    ///< CARPUS 0
+  WristPitch = 21,  ///< CARPUS 1, flexion/extension
+  WristYaw = 22,    ///< CARPUS 2, abduction/adduction
   Unused = 23,
 };
 

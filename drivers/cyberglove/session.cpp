@@ -8,18 +8,30 @@ namespace director::glove {
 
 std::string_view sessionStateName(SessionState s) {
   switch (s) {
-    case SessionState::Idle: return "idle";
-    case SessionState::Draining: return "draining";
-    case SessionState::Resetting: return "resetting";
-    case SessionState::Identifying: return "identifying";
-    case SessionState::WaitingForGlove: return "waiting-for-glove";
-    case SessionState::Configuring: return "configuring";
-    case SessionState::Streaming: return "streaming";
-    case SessionState::Polling: return "polling";
-    case SessionState::Stopping: return "stopping";
-    case SessionState::Ready: return "ready";
-    case SessionState::Retrying: return "retrying";
-    case SessionState::Failed: return "failed";
+    case SessionState::Idle:
+      return "idle";
+    case SessionState::Draining:
+      return "draining";
+    case SessionState::Resetting:
+      return "resetting";
+    case SessionState::Identifying:
+      return "identifying";
+    case SessionState::WaitingForGlove:
+      return "waiting-for-glove";
+    case SessionState::Configuring:
+      return "configuring";
+    case SessionState::Streaming:
+      return "streaming";
+    case SessionState::Polling:
+      return "polling";
+    case SessionState::Stopping:
+      return "stopping";
+    case SessionState::Ready:
+      return "ready";
+    case SessionState::Retrying:
+      return "retrying";
+    case SessionState::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -27,26 +39,46 @@ std::string_view sessionStateName(SessionState s) {
 std::string_view sessionEventName(SessionEvent::Kind k) {
   using K = SessionEvent::Kind;
   switch (k) {
-    case K::StateChanged: return "state";
-    case K::Identified: return "identified";
-    case K::Configured: return "configured";
-    case K::RateAboveAchievable: return "rate-above-achievable";
-    case K::GloveUnplugged: return "glove-unplugged";
-    case K::GlovePlugged: return "glove-plugged";
-    case K::SamplingTooFast: return "sampling-too-fast";
-    case K::SamplingOk: return "sampling-ok";
-    case K::SyncTooFast: return "sync-too-fast";
-    case K::ReplyTimeout: return "reply-timeout";
-    case K::CommandRejected: return "command-rejected";
-    case K::StopUnacknowledged: return "stop-unacknowledged";
-    case K::ResetDone: return "reset-done";
-    case K::ResetUnanswered: return "reset-unanswered";
-    case K::DeviceReset: return "device-reset";
-    case K::WatchdogExpired: return "watchdog-expired";
-    case K::Reinitialising: return "reinitialising";
-    case K::HandMismatch: return "hand-mismatch";
-    case K::AttemptFailed: return "attempt-failed";
-    case K::LinkHungUp: return "link-hung-up";
+    case K::StateChanged:
+      return "state";
+    case K::Identified:
+      return "identified";
+    case K::Configured:
+      return "configured";
+    case K::RateAboveAchievable:
+      return "rate-above-achievable";
+    case K::GloveUnplugged:
+      return "glove-unplugged";
+    case K::GlovePlugged:
+      return "glove-plugged";
+    case K::SamplingTooFast:
+      return "sampling-too-fast";
+    case K::SamplingOk:
+      return "sampling-ok";
+    case K::SyncTooFast:
+      return "sync-too-fast";
+    case K::ReplyTimeout:
+      return "reply-timeout";
+    case K::CommandRejected:
+      return "command-rejected";
+    case K::StopUnacknowledged:
+      return "stop-unacknowledged";
+    case K::ResetDone:
+      return "reset-done";
+    case K::ResetUnanswered:
+      return "reset-unanswered";
+    case K::DeviceReset:
+      return "device-reset";
+    case K::WatchdogExpired:
+      return "watchdog-expired";
+    case K::Reinitialising:
+      return "reinitialising";
+    case K::HandMismatch:
+      return "hand-mismatch";
+    case K::AttemptFailed:
+      return "attempt-failed";
+    case K::LinkHungUp:
+      return "link-hung-up";
   }
   return "?";
 }
@@ -132,8 +164,8 @@ void GloveSession::start() {
   target_ = wanted;
   const Status s = host_.setLineSettings(config_.line);
   if (!s && s.code() != Errc::Unsupported) {
-    emit(SessionEvent::Kind::AttemptFailed, "cannot set " + config_.line.toString() + ": " +
-                                                s.reason());
+    emit(SessionEvent::Kind::AttemptFailed,
+         "cannot set " + config_.line.toString() + ": " + s.reason());
   }
   beginAttempt(config_.resetOnStart);
 }
@@ -154,6 +186,7 @@ void GloveSession::stop() {
       stepTimer_.armAfter(config_.replyTimeout, [this] {
         std::vector<DecoderEvent> none;
         decoder_.expire(none);
+        decoder_.expect(Expectation::none());
         emit(SessionEvent::Kind::StopUnacknowledged, "no 03 00 after Ctrl-C");
         setState(SessionState::Ready);
       });
@@ -161,8 +194,11 @@ void GloveSession::stop() {
     case SessionState::Idle:
     case SessionState::Ready:
     case SessionState::Failed:
-    case SessionState::Stopping: return;
-    default: target_ = Target::Ready; return;  // initialisation ends in Ready
+    case SessionState::Stopping:
+      return;
+    default:
+      target_ = Target::Ready;
+      return;  // initialisation ends in Ready
   }
 }
 
@@ -290,8 +326,7 @@ void GloveSession::queueIdentify() {
     if (config_.expectedHand && *config_.expectedHand != info_.hand) {
       const std::string why = "the glove on " + host_.name() + " is a " +
                               std::string(handName(info_.hand)) + " glove, expected " +
-                              std::string(handName(*config_.expectedHand)) +
-                              " (ports swapped?)";
+                              std::string(handName(*config_.expectedHand)) + " (ports swapped?)";
       emit(SessionEvent::Kind::HandMismatch, why);
       stepTimer_.cancel();
       steps_.clear();
@@ -328,9 +363,8 @@ void GloveSession::queueIdentify() {
   Step done;
   done.state = SessionState::Identifying;
   done.onReply = [this](const Reply&) {
-    std::string d = std::to_string(info_.sensors) + "-sensor " +
-                    std::string(handName(info_.hand)) + " glove, K=" +
-                    hex2(info_.hardwareMask, 6);
+    std::string d = std::to_string(info_.sensors) + "-sensor " + std::string(handName(info_.hand)) +
+                    " glove, K=" + hex2(info_.hardwareMask, 6);
     if (info_.firmwareVersion) {
       d += ", version " + std::to_string(*info_.firmwareVersion) + "/" +
            std::to_string(*info_.formatVersion);
@@ -372,8 +406,8 @@ bool GloveSession::queueConfigure() {
     return false;
   }
   const int available = popcount24(mask);
-  const int n = std::min<int>(config_.valuesPerRecord.value_or(static_cast<std::uint8_t>(available)),
-                              available);
+  const int n = std::min<int>(
+      config_.valuesPerRecord.value_or(static_cast<std::uint8_t>(available)), available);
   const auto period = SamplePeriod::nearestTo(config_.rateHz).value_or(SamplePeriod{});
   setup_.sensorMask = mask;
   setup_.format = RecordFormat{static_cast<std::uint8_t>(n), config_.timestamp, config_.statusByte};
@@ -421,10 +455,10 @@ bool GloveSession::queueConfigure() {
     emit(SessionEvent::Kind::Configured, d);
     // §6.2: warn when the line and the digitiser cannot keep up with T.
     const link::LineSettings line = host_.lineSettings();
-    const Duration cycle = acquisitionTime(setup_.format.sensors, setup_.filter) +
-                           (line.charactersEnd(kTimeZero,
-                                               static_cast<std::int64_t>(recordLength(setup_.format))) -
-                            kTimeZero);
+    const Duration cycle =
+        acquisitionTime(setup_.format.sensors, setup_.filter) +
+        (line.charactersEnd(kTimeZero, static_cast<std::int64_t>(recordLength(setup_.format))) -
+         kTimeZero);
     if (config_.mode == SessionMode::Stream && !setup_.period.fastest() &&
         setup_.period.period() < cycle) {
       char w[200];
@@ -499,7 +533,9 @@ void GloveSession::attemptFailed(const std::string& why) {
 
 void GloveSession::enterTarget() {
   switch (target_) {
-    case Target::Ready: setState(SessionState::Ready); return;
+    case Target::Ready:
+      setState(SessionState::Ready);
+      return;
     case Target::Stream:
       host_.write(encodeStream());
       setState(SessionState::Streaming);
@@ -523,8 +559,7 @@ void GloveSession::reinitialise(const std::string& why) {
 void GloveSession::armWatchdog() {
   watchdog_.armAfter(watchdogTimeout(), [this] {
     ++counters_.watchdogExpiries;
-    emit(SessionEvent::Kind::WatchdogExpired,
-         "no record for " + formatDuration(watchdogTimeout()));
+    emit(SessionEvent::Kind::WatchdogExpired, "no record for " + formatDuration(watchdogTimeout()));
     reinitialise("watchdog");
   });
 }
@@ -648,8 +683,8 @@ void GloveSession::handleRecord(const RecordEvent& ev) {
   if (r.timestamp) {
     s.deviceTicks = *r.timestamp;
     Duration deviceTime{};
-    s.timing.measured = mapDeviceTime(*r.timestamp, ev.lastByte,
-                                      recordLength(r.format(), r.errors), &deviceTime);
+    s.timing.measured =
+        mapDeviceTime(*r.timestamp, ev.lastByte, recordLength(r.format(), r.errors), &deviceTime);
     s.deviceTime = deviceTime;
   }
   ++counters_.samples;
@@ -660,8 +695,7 @@ void GloveSession::handleRecord(const RecordEvent& ev) {
 }
 
 void GloveSession::noteErrors(const ErrorSet& errors, std::optional<GloveStatus> status) {
-  const bool unplugged =
-      errors.has(ErrorCode::GloveNotPlugged) || (status && !status->plugged);
+  const bool unplugged = errors.has(ErrorCode::GloveNotPlugged) || (status && !status->plugged);
   if (unplugged != unplugged_) {
     unplugged_ = unplugged;
     emit(unplugged ? SessionEvent::Kind::GloveUnplugged : SessionEvent::Kind::GlovePlugged,
@@ -701,8 +735,8 @@ std::optional<Instant> GloveSession::mapDeviceTime(std::uint32_t ticks, Instant 
   // 256 records estimates the device epoch on the host timeline. The
   // estimate is late by the device's own constant digitising time.
   const link::LineSettings line = host_.lineSettings();
-  const Duration wire = line.charactersEnd(kTimeZero, static_cast<std::int64_t>(recordBytes)) -
-                        kTimeZero;
+  const Duration wire =
+      line.charactersEnd(kTimeZero, static_cast<std::int64_t>(recordBytes)) - kTimeZero;
   const Duration candidate = lastByte.time_since_epoch() - wire - *deviceTime;
   const std::uint64_t seq = sequence_;
   while (!offsetWindow_.empty() && offsetWindow_.back().second >= candidate) {

@@ -56,15 +56,15 @@ struct SessionConfig {
   bool resetOnStart = false;  ///< §10 step 3: Ctrl-R first (not fatal if unanswered)
   bool queryVersion = true;   ///< `?V` and `?i` (optional; failure is not fatal)
 
-  Duration drainTime = 250ms;       ///< §10 step 2: wait after Ctrl-C, then drain
-  Duration replyTimeout = 200ms;    ///< per command (VT 0.1 s inter-byte, ASR 1 s)
-  Duration textReplyTimeout = 1s;   ///< `?i` needs longer (§9.9)
-  Duration resetTimeout = 3s;       ///< §2.1: the reply comes ~1.75 s after Ctrl-R
+  Duration drainTime = 250ms;      ///< §10 step 2: wait after Ctrl-C, then drain
+  Duration replyTimeout = 200ms;   ///< per command (VT 0.1 s inter-byte, ASR 1 s)
+  Duration textReplyTimeout = 1s;  ///< `?i` needs longer (§9.9)
+  Duration resetTimeout = 3s;      ///< §2.1: the reply comes ~1.75 s after Ctrl-R
   /// No record for this long while streaming → re-initialise. Zero picks
   /// max(250 ms, 8 periods).
   Duration watchdog = Duration::zero();
-  Duration retryDelay = 500ms;      ///< between failed initialisation attempts
-  int pollTimeoutsBeforeReinit = 3; ///< consecutive unanswered polls
+  Duration retryDelay = 500ms;       ///< between failed initialisation attempts
+  int pollTimeoutsBeforeReinit = 3;  ///< consecutive unanswered polls
 };
 
 enum class SessionState : std::uint8_t {
@@ -76,22 +76,22 @@ enum class SessionState : std::uint8_t {
   Configuring,      ///< M, N, U, D, F, T
   Streaming,
   Polling,
-  Stopping,         ///< Ctrl-C sent after streaming; waiting for `03 00`
-  Ready,            ///< configured, not sampling (after stop())
-  Retrying,         ///< an attempt failed; next one after retryDelay
-  Failed,           ///< refused (wrong hand); start() tries again
+  Stopping,  ///< Ctrl-C sent after streaming; waiting for `03 00`
+  Ready,     ///< configured, not sampling (after stop())
+  Retrying,  ///< an attempt failed; next one after retryDelay
+  Failed,    ///< refused (wrong hand); start() tries again
 };
 
 [[nodiscard]] std::string_view sessionStateName(SessionState s);
 
 /// What the glove said about itself (§3.5).
 struct GloveInfo {
-  std::uint8_t sensors = 0;         ///< `?S`: 18 or 22
-  std::uint32_t hardwareMask = 0;   ///< `?K`
-  Hand hand = Hand::Right;          ///< `?R`
+  std::uint8_t sensors = 0;                      ///< `?S`: 18 or 22
+  std::uint32_t hardwareMask = 0;                ///< `?K`
+  Hand hand = Hand::Right;                       ///< `?R`
   std::optional<std::uint16_t> firmwareVersion;  ///< `?V` word 1
   std::optional<std::uint16_t> formatVersion;    ///< `?V` word 2
-  std::string infoText;             ///< `?i`
+  std::string infoText;                          ///< `?i`
 };
 
 /// How the session set the glove up.
@@ -130,25 +130,25 @@ struct Sample {
 struct SessionEvent {
   enum class Kind : std::uint8_t {
     StateChanged,
-    Identified,         ///< ?G/?S/?K/?R answered; detail has the summary
+    Identified,  ///< ?G/?S/?K/?R answered; detail has the summary
     Configured,
     RateAboveAchievable,  ///< §6.2 model: the glove will flag records with es
-    GloveUnplugged,     ///< ?G ≠ 3, `e g` in records, or status bit 0 (edge)
-    GlovePlugged,       ///< back (edge)
-    SamplingTooFast,    ///< `e s` in records (edge)
-    SamplingOk,         ///< `e s` gone (edge)
-    SyncTooFast,        ///< `e y` in records (edge)
-    ReplyTimeout,       ///< a command went unanswered
-    CommandRejected,    ///< a set command came back with `e c`
-    StopUnacknowledged, ///< no `03 00` after Ctrl-C (§10 step 8 expects it)
-    ResetDone,          ///< `12 0D 0A 00` arrived
-    ResetUnanswered,    ///< no reply to Ctrl-R (not fatal, §10 step 3)
-    DeviceReset,        ///< an unsolicited `12 0D 0A 00`: the CGIU restarted by itself
+    GloveUnplugged,       ///< ?G ≠ 3, `e g` in records, or status bit 0 (edge)
+    GlovePlugged,         ///< back (edge)
+    SamplingTooFast,      ///< `e s` in records (edge)
+    SamplingOk,           ///< `e s` gone (edge)
+    SyncTooFast,          ///< `e y` in records (edge)
+    ReplyTimeout,         ///< a command went unanswered
+    CommandRejected,      ///< a set command came back with `e c`
+    StopUnacknowledged,   ///< no `03 00` after Ctrl-C (§10 step 8 expects it)
+    ResetDone,            ///< `12 0D 0A 00` arrived
+    ResetUnanswered,      ///< no reply to Ctrl-R (not fatal, §10 step 3)
+    DeviceReset,          ///< an unsolicited `12 0D 0A 00`: the CGIU restarted by itself
     WatchdogExpired,
     Reinitialising,
     HandMismatch,
-    AttemptFailed,      ///< an initialisation attempt failed; detail says why
-    LinkHungUp,         ///< the port went away; the session is Idle
+    AttemptFailed,  ///< an initialisation attempt failed; detail says why
+    LinkHungUp,     ///< the port went away; the session is Idle
   };
   Kind kind = Kind::StateChanged;
   Instant at{};
@@ -168,9 +168,9 @@ struct SessionCounters {
   std::uint64_t replyTimeouts = 0;
   std::uint64_t pollsSent = 0;
   std::uint64_t pollTimeouts = 0;
-  std::uint64_t pollsSkipped = 0;       ///< a poll tick found the previous poll unanswered
-  std::uint64_t bytesDrained = 0;       ///< dropped on purpose while draining
-  std::uint64_t deviceResets = 0;       ///< unsolicited reset banners
+  std::uint64_t pollsSkipped = 0;  ///< a poll tick found the previous poll unanswered
+  std::uint64_t bytesDrained = 0;  ///< dropped on purpose while draining
+  std::uint64_t deviceResets = 0;  ///< unsolicited reset banners
 };
 
 class GloveSession {
@@ -216,7 +216,7 @@ class GloveSession {
     /// Runs on the reply (or at once for an action step, which has no
     /// bytes). False: stop here (the handler failed the attempt or paused it).
     std::function<bool(const Reply&)> onReply;
-    std::function<void()> onTimeout;  ///< optional steps: what to note on a timeout
+    std::function<void()> onTimeout;    ///< optional steps: what to note on a timeout
     std::optional<SessionState> state;  ///< the state while this step runs
   };
   enum class Target : std::uint8_t { Ready, Stream, Poll };

@@ -39,7 +39,9 @@ GloveDevice::GloveDevice(Executor& executor, link::DeviceEnd& device, SensorSour
   epoch_ = executor_.now();
 }
 
-GloveDevice::~GloveDevice() { device_.onReceive({}); }
+GloveDevice::~GloveDevice() {
+  device_.onReceive({});
+}
 
 void GloveDevice::powerUpState() {
   // §11 state with defaults.
@@ -106,17 +108,30 @@ void GloveDevice::receive(std::span<const std::uint8_t> data, Instant at) {
 void GloveDevice::handle(const HostCommand& cmd) {
   using K = HostCommand::Kind;
   switch (cmd.kind) {
-    case K::Poll: ++counters_.commands; poll(false); return;
-    case K::AsciiPoll: ++counters_.commands; poll(true); return;
-    case K::Stream: ++counters_.commands; startStream(false); return;
-    case K::AsciiStream: ++counters_.commands; startStream(true); return;
+    case K::Poll:
+      ++counters_.commands;
+      poll(false);
+      return;
+    case K::AsciiPoll:
+      ++counters_.commands;
+      poll(true);
+      return;
+    case K::Stream:
+      ++counters_.commands;
+      startStream(false);
+      return;
+    case K::AsciiStream:
+      ++counters_.commands;
+      startStream(true);
+      return;
     case K::Set: {
       ++counters_.commands;
       const auto error = applySet(cmd.letter, cmd.args);
       if (error) {
         ++(*error == ErrorCode::UnknownCommand ? counters_.unknownCommands : counters_.badNumbers);
         // §2: the error inside the reply, before the NUL.
-        send(config_.variants.setErrorBare ? encodeError(*error) : encodeSetError(cmd.letter, *error));
+        send(config_.variants.setErrorBare ? encodeError(*error)
+                                           : encodeSetError(cmd.letter, *error));
         return;
       }
       send(encodeSetAck(cmd.letter));
@@ -171,8 +186,13 @@ void GloveDevice::handle(const HostCommand& cmd) {
         send(encodeCaretReply(cmd.letter));
       }
       return;
-    case K::Echo: send(Bytes{cmd.letter}); return;
-    case K::AsciiLine: ++counters_.commands; handleAsciiLine(cmd.line); return;
+    case K::Echo:
+      send(Bytes{cmd.letter});
+      return;
+    case K::AsciiLine:
+      ++counters_.commands;
+      handleAsciiLine(cmd.line);
+      return;
     case K::LineTooLong:
       ++counters_.badNumbers;
       send(encodeError(ErrorCode::BadNumber));
@@ -226,15 +246,33 @@ std::optional<ErrorCode> GloveDevice::applySet(std::uint8_t letter, ByteSpan arg
       const auto v = boolArg(args);
       if (!v) return ErrorCode::BadNumber;
       switch (letter) {
-        case 'D': state_.timestamp = *v; break;
-        case 'F': state_.filter = *v; break;
-        case 'J': state_.switchLight = *v; break;
-        case 'L': state_.light = *v; break;
-        case 'Q': state_.quantized = *v; break;
-        case 'U': state_.statusByte = *v; break;
-        case 'W': state_.switchOn = *v; break;
-        case 'Y': state_.binarySync = *v; break;
-        default: state_.asciiSync = *v; break;
+        case 'D':
+          state_.timestamp = *v;
+          break;
+        case 'F':
+          state_.filter = *v;
+          break;
+        case 'J':
+          state_.switchLight = *v;
+          break;
+        case 'L':
+          state_.light = *v;
+          break;
+        case 'Q':
+          state_.quantized = *v;
+          break;
+        case 'U':
+          state_.statusByte = *v;
+          break;
+        case 'W':
+          state_.switchOn = *v;
+          break;
+        case 'Y':
+          state_.binarySync = *v;
+          break;
+        default:
+          state_.asciiSync = *v;
+          break;
       }
       return std::nullopt;
     }
@@ -245,7 +283,8 @@ std::optional<ErrorCode> GloveDevice::applySet(std::uint8_t letter, ByteSpan arg
       return std::nullopt;
     case 'N':
       // Our choice: N is 1..sensors; anything else is a bad number.
-      if (args.size() != 1 || args[0] == 0 || args[0] > config_.sensors) return ErrorCode::BadNumber;
+      if (args.size() != 1 || args[0] == 0 || args[0] > config_.sensors)
+        return ErrorCode::BadNumber;
       state_.valuesPerRecord = args[0];
       return std::nullopt;
     case 'P': {
@@ -284,7 +323,8 @@ std::optional<ErrorCode> GloveDevice::applySet(std::uint8_t letter, ByteSpan arg
       for (std::size_t i = 0; i < n; ++i) state_.actuators[args[1 + 2 * i]] = args[2 + 2 * i];
       return std::nullopt;
     }
-    default: return ErrorCode::UnknownCommand;
+    default:
+      return ErrorCode::UnknownCommand;
   }
 }
 
@@ -329,9 +369,12 @@ std::optional<Bytes> GloveDevice::queryPayload(std::uint8_t letter) {
       refreshInputs(source_->read(executor_.now()));
       return Bytes{static_cast<std::uint8_t>(kGloveValid | (plugged_ ? kGlovePlugged : 0))};
     }
-    case 'S': return Bytes{config_.sensors};
-    case 'K': return three(hardwareMask_);
-    case 'R': return one(config_.hand == Hand::Right);
+    case 'S':
+      return Bytes{config_.sensors};
+    case 'K':
+      return three(hardwareMask_);
+    case 'R':
+      return one(config_.hand == Hand::Right);
     case 'V': {
       if (!config_.variants.knowsVersion) return std::nullopt;
       Bytes v;
@@ -347,32 +390,46 @@ std::optional<Bytes> GloveDevice::queryPayload(std::uint8_t letter) {
       const std::string t = summaryText();
       return Bytes(t.begin(), t.end());
     }
-    case 'B': return Bytes{state_.baudCode};
+    case 'B':
+      return Bytes{state_.baudCode};
     case 'C': {
       Bytes v(state_.offsets.begin(), state_.offsets.begin() + config_.sensors);
       v.insert(v.end(), state_.gains.begin(), state_.gains.begin() + config_.sensors);
       return v;
     }
-    case 'D': return one(state_.timestamp);
-    case 'F': return one(state_.filter);
-    case 'J': return one(state_.switchLight);
-    case 'L': return one(state_.light);
-    case 'M': return three(state_.mask);
-    case 'N': return Bytes{state_.valuesPerRecord};
-    case 'P': return three(flags());
-    case 'Q': return one(state_.quantized);
+    case 'D':
+      return one(state_.timestamp);
+    case 'F':
+      return one(state_.filter);
+    case 'J':
+      return one(state_.switchLight);
+    case 'L':
+      return one(state_.light);
+    case 'M':
+      return three(state_.mask);
+    case 'N':
+      return Bytes{state_.valuesPerRecord};
+    case 'P':
+      return three(flags());
+    case 'Q':
+      return one(state_.quantized);
     case 'T': {
       const auto b = state_.period.toBytes();
       return Bytes(b.begin(), b.end());
     }
-    case 'U': return one(state_.statusByte);
+    case 'U':
+      return one(state_.statusByte);
     case 'W':
       refreshInputs(source_->read(executor_.now()));
       return one(state_.switchOn);
-    case 'Y': return one(state_.binarySync);
-    case 'y': return one(state_.asciiSync);
-    case 'A': return Bytes(state_.actuators.begin(), state_.actuators.end());
-    default: return std::nullopt;
+    case 'Y':
+      return one(state_.binarySync);
+    case 'y':
+      return one(state_.asciiSync);
+    case 'A':
+      return Bytes(state_.actuators.begin(), state_.actuators.end());
+    default:
+      return std::nullopt;
   }
 }
 
@@ -422,7 +479,9 @@ void GloveDevice::handleAsciiLine(const std::string& line) {
       for (int row = 0; row < 3; ++row) {
         std::vector<long> v;
         for (std::size_t i = 0; i < config_.sensors; ++i) {
-          v.push_back(row == 0 ? static_cast<long>(i) : row == 1 ? state_.offsets[i] : state_.gains[i]);
+          v.push_back(row == 0   ? static_cast<long>(i)
+                      : row == 1 ? state_.offsets[i]
+                                 : state_.gains[i]);
         }
         Bytes text = encodeAsciiValues(v);
         text.pop_back();  // one NUL at the very end
@@ -638,17 +697,17 @@ void GloveDevice::acquireStreamRecord(Instant t, bool fromSync) {
   Bytes bytes = ascii ? encodeAsciiRecord(r) : encodeBinaryRecord(r);
   const Instant sendAt = t + acquisitionTime(r.count, state_.filter);
   // The record is on the wire until its last stop bit (at the device baud).
-  const Instant wireFree = device_.lineSettings().charactersEnd(
-      sendAt, static_cast<std::int64_t>(bytes.size()));
+  const Instant wireFree =
+      device_.lineSettings().charactersEnd(sendAt, static_cast<std::int64_t>(bytes.size()));
   acquiring_ = true;
-  sendTimer_.armAt(sendAt, [this, fromSync, wireFree, errors = r.errors,
-                            bytes = std::move(bytes)]() mutable {
-    acquiring_ = false;
-    sendRecordBytes(std::move(bytes), errors);
-    readyAt_ = wireFree;
-    ++streamIndex_;
-    if (streaming_ && !fromSync) scheduleStreamRecord();
-  });
+  sendTimer_.armAt(
+      sendAt, [this, fromSync, wireFree, errors = r.errors, bytes = std::move(bytes)]() mutable {
+        acquiring_ = false;
+        sendRecordBytes(std::move(bytes), errors);
+        readyAt_ = wireFree;
+        ++streamIndex_;
+        if (streaming_ && !fromSync) scheduleStreamRecord();
+      });
 }
 
 void GloveDevice::syncPulse() {
@@ -682,7 +741,10 @@ void GloveDevice::restart(std::uint8_t replyLetter, bool caret, bool announce) {
   });
 }
 
-void GloveDevice::unplug() { faultUnplugged_ = true; plugged_ = false; }
+void GloveDevice::unplug() {
+  faultUnplugged_ = true;
+  plugged_ = false;
+}
 
 void GloveDevice::replug() {
   faultUnplugged_ = false;
@@ -696,13 +758,21 @@ void GloveDevice::emitGarbage(std::size_t count) {
   send(g);
 }
 
-void GloveDevice::loseByteOfNextRecord(std::size_t offset) { loseByte_ = offset; }
+void GloveDevice::loseByteOfNextRecord(std::size_t offset) {
+  loseByte_ = offset;
+}
 
-void GloveDevice::truncateNextRecord(std::size_t keep) { truncateTo_ = keep; }
+void GloveDevice::truncateNextRecord(std::size_t keep) {
+  truncateTo_ = keep;
+}
 
-void GloveDevice::silence(Duration d) { silentUntil_ = executor_.now() + d; }
+void GloveDevice::silence(Duration d) {
+  silentUntil_ = executor_.now() + d;
+}
 
-void GloveDevice::powerCycle() { restart(kReset, false, config_.bannerOnRestart); }
+void GloveDevice::powerCycle() {
+  restart(kReset, false, config_.bannerOnRestart);
+}
 
 void GloveDevice::send(const Bytes& bytes) {
   if (executor_.now() < silentUntil_) {

@@ -36,14 +36,14 @@ namespace director::glove {
 /// the others exist so that driver tests can prove the driver accepts
 /// every variant the spec lists.
 struct DeviceVariants {
-  bool timestampFlagBit7 = true;      ///< §4.3: VISTA never saw bit 7 set
+  bool timestampFlagBit7 = true;         ///< §4.3: VISTA never saw bit 7 set
   std::uint8_t timestampStandIn = 0x01;  ///< §4.3: the non-zero stand-in for a 0 byte
-  bool unknownEchoesCommand = false;  ///< §2: `? X e ? 00` (PYSER's order) instead of `e ? 00`
-  bool setErrorBare = false;          ///< §2: `e n 00` instead of `X e n 00`
-  bool unpluggedSendsSensors = true;  ///< §4.5 / §12.3: false sends `G e g 00`
-  bool stopReply = true;              ///< §2.1: `03 00` after Ctrl-C (LIKELY only)
-  bool answersReset = true;           ///< §9.13: PUPPET's hardware ignored ^R
-  bool knowsVersion = true;           ///< §3.5: `?V` is LIKELY only; false answers it as unknown
+  bool unknownEchoesCommand = false;     ///< §2: `? X e ? 00` (PYSER's order) instead of `e ? 00`
+  bool setErrorBare = false;             ///< §2: `e n 00` instead of `X e n 00`
+  bool unpluggedSendsSensors = true;     ///< §4.5 / §12.3: false sends `G e g 00`
+  bool stopReply = true;                 ///< §2.1: `03 00` after Ctrl-C (LIKELY only)
+  bool answersReset = true;              ///< §9.13: PUPPET's hardware ignored ^R
+  bool knowsVersion = true;  ///< §3.5: `?V` is LIKELY only; false answers it as unknown
 };
 
 struct DeviceConfig {
@@ -54,10 +54,10 @@ struct DeviceConfig {
   /// `?V`: two big-endian words (§3.5). Our values: nothing documents real ones.
   std::uint16_t firmwareVersion = 0x0100;
   std::uint16_t formatVersion = 0x0001;
-  std::string infoText;  ///< `?i`; empty = a generated text containing "CyberGlove"
+  std::string infoText;          ///< `?i`; empty = a generated text containing "CyberGlove"
   SamplePeriod powerUpPeriod{};  ///< §11: T = (1152, 1), a choice (real default unknown)
   Duration resetDuration = kResetDuration;  ///< §2.1: ~1.75 s
-  std::uint32_t timerStart = 0;  ///< the §4.3 counter at power-up (to test the wrap)
+  std::uint32_t timerStart = 0;             ///< the §4.3 counter at power-up (to test the wrap)
   /// After a spontaneous restart (powerCycle()), send `12 0D 0A 00` as after
   /// Ctrl-R. UNCERTAIN: nothing says whether a CGIU announces a restart.
   bool bannerOnRestart = true;
@@ -67,36 +67,36 @@ struct DeviceConfig {
 
 /// The settable state (§3.2, §11 defaults).
 struct DeviceState {
-  std::uint32_t mask = kMask18;  ///< M as set (records use M & K)
+  std::uint32_t mask = kMask18;       ///< M as set (records use M & K)
   std::uint8_t valuesPerRecord = 18;  ///< N as set
-  bool statusByte = false;   ///< U
-  bool timestamp = false;    ///< D
-  bool filter = true;        ///< F
-  bool switchLight = true;   ///< J
-  bool light = false;        ///< L
-  bool switchOn = false;     ///< W / the wrist switch
-  bool quantized = false;    ///< Q (stored; no effect on values is documented)
-  bool binarySync = false;   ///< Y
-  bool asciiSync = false;    ///< y
-  SamplePeriod period;       ///< T
-  std::uint8_t baudCode = 0x00;  ///< B
+  bool statusByte = false;            ///< U
+  bool timestamp = false;             ///< D
+  bool filter = true;                 ///< F
+  bool switchLight = true;            ///< J
+  bool light = false;                 ///< L
+  bool switchOn = false;              ///< W / the wrist switch
+  bool quantized = false;             ///< Q (stored; no effect on values is documented)
+  bool binarySync = false;            ///< Y
+  bool asciiSync = false;             ///< y
+  SamplePeriod period;                ///< T
+  std::uint8_t baudCode = 0x00;       ///< B
   std::array<std::uint8_t, kMaxSensors> offsets{};  ///< C (stored and echoed, §3.4)
   std::array<std::uint8_t, kMaxSensors> gains{};
   std::array<std::uint8_t, 6> actuators{};  ///< A (CyberTouch)
 };
 
 struct DeviceCounters {
-  std::uint64_t commands = 0;        ///< commands acted on
-  std::uint64_t unknownCommands = 0; ///< answered e?
-  std::uint64_t badNumbers = 0;      ///< answered en
-  std::uint64_t records = 0;         ///< records sent (binary and ASCII; damaged ones too)
-  std::uint64_t recordsTooFast = 0;  ///< of those, with e s
-  std::uint64_t recordsUnplugged = 0;///< with e g
-  std::uint64_t bytesIgnored = 0;    ///< input dropped while streaming, restarting or hung
-  std::uint64_t bytesSuppressed = 0; ///< output dropped by silence() or truncateNextRecord()
+  std::uint64_t commands = 0;          ///< commands acted on
+  std::uint64_t unknownCommands = 0;   ///< answered e?
+  std::uint64_t badNumbers = 0;        ///< answered en
+  std::uint64_t records = 0;           ///< records sent (binary and ASCII; damaged ones too)
+  std::uint64_t recordsTooFast = 0;    ///< of those, with e s
+  std::uint64_t recordsUnplugged = 0;  ///< with e g
+  std::uint64_t bytesIgnored = 0;      ///< input dropped while streaming, restarting or hung
+  std::uint64_t bytesSuppressed = 0;   ///< output dropped by silence() or truncateNextRecord()
   std::uint64_t garbageBytes = 0;
   std::uint64_t resets = 0;
-  std::uint64_t syncPulsesMissed = 0;///< external-sync pulses that came while busy (e y)
+  std::uint64_t syncPulsesMissed = 0;  ///< external-sync pulses that came while busy (e y)
 };
 
 class GloveDevice {
@@ -197,10 +197,10 @@ class GloveDevice {
   bool streamAscii_ = false;
   bool restarting_ = false;
   bool caretPending_ = false;  ///< streaming: saw `^`, a `c` stops (§2.1, §11)
-  Instant commandAt_{};       ///< arrival of the command being handled
+  Instant commandAt_{};        ///< arrival of the command being handled
   Instant streamStart_{};
   std::int64_t streamIndex_ = 0;
-  Instant readyAt_{};         ///< the previous record has left the device (device timeline)
+  Instant readyAt_{};  ///< the previous record has left the device (device timeline)
   bool acquiring_ = false;
   bool syncMissed_ = false;
   Timer acquireTimer_;

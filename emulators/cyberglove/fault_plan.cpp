@@ -51,9 +51,14 @@ std::string DeviceFault::describe() const {
   switch (kind) {
     case Kind::Garbage:
     case Kind::LoseByte:
-    case Kind::Truncate: t += ":" + std::to_string(count); break;
-    case Kind::Silence: t += ":" + formatSeconds(duration); break;
-    default: break;
+    case Kind::Truncate:
+      t += ":" + std::to_string(count);
+      break;
+    case Kind::Silence:
+      t += ":" + formatSeconds(duration);
+      break;
+    default:
+      break;
   }
   return t;
 }
@@ -85,7 +90,8 @@ std::optional<DeviceFault> parseDeviceFault(std::string_view text, std::string* 
   f.kind = kind->kind;
   f.at = fromSeconds(*when);
   if (kind->needsArg == arg.empty()) {
-    return fail(kind->needsArg ? std::string(name) + " needs :ARG" : std::string(name) + " takes no :ARG");
+    return fail(kind->needsArg ? std::string(name) + " needs :ARG"
+                               : std::string(name) + " takes no :ARG");
   }
   if (f.kind == DeviceFault::Kind::Silence) {
     const auto d = seconds(arg);
@@ -105,13 +111,27 @@ std::optional<DeviceFault> parseDeviceFault(std::string_view text, std::string* 
 
 void applyFault(GloveDevice& device, const DeviceFault& fault) {
   switch (fault.kind) {
-    case DeviceFault::Kind::Unplug: device.unplug(); return;
-    case DeviceFault::Kind::Replug: device.replug(); return;
-    case DeviceFault::Kind::Garbage: device.emitGarbage(fault.count); return;
-    case DeviceFault::Kind::LoseByte: device.loseByteOfNextRecord(fault.count); return;
-    case DeviceFault::Kind::Truncate: device.truncateNextRecord(fault.count); return;
-    case DeviceFault::Kind::Silence: device.silence(fault.duration); return;
-    case DeviceFault::Kind::Reset: device.powerCycle(); return;
+    case DeviceFault::Kind::Unplug:
+      device.unplug();
+      return;
+    case DeviceFault::Kind::Replug:
+      device.replug();
+      return;
+    case DeviceFault::Kind::Garbage:
+      device.emitGarbage(fault.count);
+      return;
+    case DeviceFault::Kind::LoseByte:
+      device.loseByteOfNextRecord(fault.count);
+      return;
+    case DeviceFault::Kind::Truncate:
+      device.truncateNextRecord(fault.count);
+      return;
+    case DeviceFault::Kind::Silence:
+      device.silence(fault.duration);
+      return;
+    case DeviceFault::Kind::Reset:
+      device.powerCycle();
+      return;
   }
 }
 

@@ -33,9 +33,9 @@ namespace director::glove {
 struct DeviceFault {
   enum class Kind : std::uint8_t { Unplug, Replug, Garbage, LoseByte, Truncate, Silence, Reset };
   Kind kind = Kind::Unplug;
-  Duration at{};              ///< from the plan's origin
-  std::uint32_t count = 0;    ///< Garbage: bytes; LoseByte: offset; Truncate: bytes kept
-  Duration duration{};        ///< Silence
+  Duration at{};            ///< from the plan's origin
+  std::uint32_t count = 0;  ///< Garbage: bytes; LoseByte: offset; Truncate: bytes kept
+  Duration duration{};      ///< Silence
 
   [[nodiscard]] std::string describe() const;  ///< the text form
 };

@@ -76,7 +76,8 @@ std::optional<RawScript> RawScript::parse(std::string_view text, std::string* er
       for (std::size_t i = 1; i < t.size(); ++i) {
         const auto sensor = sensorFromId(t[i]);
         if (!sensor || *sensor == Sensor::Unused) {
-          return fail("unknown sensor id '" + std::string(t[i]) + "' (ids: thumb_rotation, ..., wrist_yaw)");
+          return fail("unknown sensor id '" + std::string(t[i]) +
+                      "' (ids: thumb_rotation, ..., wrist_yaw)");
         }
         if (std::find(s.columns_.begin(), s.columns_.end(), *sensor) != s.columns_.end()) {
           return fail("sensor '" + std::string(t[i]) + "' is listed twice");
@@ -94,7 +95,8 @@ std::optional<RawScript> RawScript::parse(std::string_view text, std::string* er
       const bool isSwitch = t[0] == "switch";
       const auto when = t.size() == 3 ? number(t[1]) : std::nullopt;
       if (!when || *when < 0) {
-        return fail(isSwitch ? "expected 'switch SECONDS down|up'" : "expected 'plugged SECONDS yes|no'");
+        return fail(isSwitch ? "expected 'switch SECONDS down|up'"
+                             : "expected 'plugged SECONDS yes|no'");
       }
       Event e;
       e.seconds = *when;
@@ -108,7 +110,8 @@ std::optional<RawScript> RawScript::parse(std::string_view text, std::string* er
       }
       s.events_.push_back(e);
     } else if (isNumberStart(t[0])) {
-      if (s.columns_.empty()) return fail("declare 'sensors 18|22' or 'columns ...' before the first row");
+      if (s.columns_.empty())
+        return fail("declare 'sensors 18|22' or 'columns ...' before the first row");
       const auto when = number(t[0]);
       if (!when || *when < 0) return fail("a row starts with its time in seconds (>= 0)");
       if (!s.rows_.empty() && *when <= s.rows_.back().seconds) {

@@ -70,9 +70,7 @@ class RawScript {
 class RawScriptSource final : public SensorSource {
  public:
   RawScriptSource(RawScript script, Instant start) : script_(std::move(script)), start_(start) {}
-  [[nodiscard]] SensorFrame read(Instant t) override {
-    return script_.at(toSeconds(t - start_));
-  }
+  [[nodiscard]] SensorFrame read(Instant t) override { return script_.at(toSeconds(t - start_)); }
   void restartAt(Instant start) { start_ = start; }
   [[nodiscard]] const RawScript& script() const { return script_; }
 

@@ -98,7 +98,9 @@ TEST(GloveCodec, Example8_1PollWithDefaults) {
   const Bytes reply = hex(std::string("47 ") + kSensors10to27 + " 00");
   ASSERT_EQ(reply.size(), 20u);  // "20 bytes, 1.74 ms at 115200"
   EXPECT_EQ(encodeRecord(exampleRecord()), reply);
-  const auto d = decodeAtEveryChunkSize(reply, [](HostDecoder& h) { h.setRecordFormat(RecordFormat{18, false, false}); });
+  const auto d = decodeAtEveryChunkSize(reply, [](HostDecoder& h) {
+    h.setRecordFormat(RecordFormat{18, false, false});
+  });
   ASSERT_EQ(d.records.size(), 1u);
   EXPECT_EQ(d.records[0], exampleRecord());
 }
@@ -106,7 +108,8 @@ TEST(GloveCodec, Example8_1PollWithDefaults) {
 TEST(GloveCodec, Example8_2PollWithStatusByte) {
   EXPECT_EQ(encodeSetBool('U', true), hex("55 01"));
   EXPECT_EQ(encodeSetAck('U'), hex("55 00"));
-  const auto ack = decodeAtEveryChunkSize(hex("55 00"), [](HostDecoder& h) { h.expect(Expectation::setAck('U')); });
+  const auto ack = decodeAtEveryChunkSize(
+      hex("55 00"), [](HostDecoder& h) { h.expect(Expectation::setAck('U')); });
   ASSERT_EQ(ack.replies.size(), 1u);
   EXPECT_EQ(ack.replies[0].kind, ReplyKind::SetAck);
   EXPECT_EQ(ack.replies[0].letter, 'U');
@@ -117,7 +120,9 @@ TEST(GloveCodec, Example8_2PollWithStatusByte) {
   const Bytes reply = hex(std::string("47 ") + kSensors10to27 + " 81 00");
   ASSERT_EQ(reply.size(), 21u);
   EXPECT_EQ(encodeRecord(r), reply);
-  const auto d = decodeAtEveryChunkSize(reply, [](HostDecoder& h) { h.setRecordFormat(RecordFormat{18, false, true}); });
+  const auto d = decodeAtEveryChunkSize(reply, [](HostDecoder& h) {
+    h.setRecordFormat(RecordFormat{18, false, true});
+  });
   ASSERT_EQ(d.records.size(), 1u);
   EXPECT_EQ(d.records[0], r);
   EXPECT_EQ(decodeStatusByte(*d.records[0].statusByte), (GloveStatus{true, false, false}));
@@ -131,7 +136,9 @@ TEST(GloveCodec, Example8_3StatusAndTimestamp) {
   const Bytes reply = hex(std::string("47 ") + kSensors10to27 + " 88 45 23 01 01 81 00");
   ASSERT_EQ(reply.size(), 26u);
   EXPECT_EQ(encodeRecord(r), reply);
-  const auto d = decodeAtEveryChunkSize(reply, [](HostDecoder& h) { h.setRecordFormat(RecordFormat{18, true, true}); });
+  const auto d = decodeAtEveryChunkSize(reply, [](HostDecoder& h) {
+    h.setRecordFormat(RecordFormat{18, true, true});
+  });
   ASSERT_EQ(d.records.size(), 1u);
   EXPECT_EQ(d.records[0], r);
 }
@@ -165,10 +172,14 @@ TEST(GloveCodec, Example8_5ErrorsInsideRecords) {
   const Bytes es = hex(std::string("53 ") + kSensors10to27 + " 65 73 00");
   EXPECT_EQ(encodeRecord(fast), es);
 
-  const auto d1 = decodeAtEveryChunkSize(eg, [](HostDecoder& h) { h.setRecordFormat(RecordFormat{18, false, true}); });
+  const auto d1 = decodeAtEveryChunkSize(eg, [](HostDecoder& h) {
+    h.setRecordFormat(RecordFormat{18, false, true});
+  });
   ASSERT_EQ(d1.records.size(), 1u);
   EXPECT_EQ(d1.records[0], unplugged);
-  const auto d2 = decodeAtEveryChunkSize(es, [](HostDecoder& h) { h.setRecordFormat(RecordFormat{18, false, false}); });
+  const auto d2 = decodeAtEveryChunkSize(es, [](HostDecoder& h) {
+    h.setRecordFormat(RecordFormat{18, false, false});
+  });
   ASSERT_EQ(d2.records.size(), 1u);
   EXPECT_EQ(d2.records[0], fast);
 
@@ -179,7 +190,9 @@ TEST(GloveCodec, Example8_5ErrorsInsideRecords) {
   EXPECT_EQ(encodeRecord(both), hex(std::string("53 ") + kSensors10to27 + " 65 73 65 67 00"));
   // The decoder takes the pairs in any order.
   const auto d3 = decodeInChunks(hex(std::string("53 ") + kSensors10to27 + " 65 67 65 73 00"), 64,
-                                 [](HostDecoder& h) { h.setRecordFormat(RecordFormat{18, false, false}); });
+                                 [](HostDecoder& h) {
+                                   h.setRecordFormat(RecordFormat{18, false, false});
+                                 });
   ASSERT_EQ(d3.records.size(), 1u);
   EXPECT_EQ(d3.records[0].errors, both.errors);
 }
@@ -199,7 +212,9 @@ TEST(GloveCodec, UnpluggedRecordWithoutSensorBytesIsAccepted) {
   Record r = exampleRecord();
   r.values[0] = 'e';
   r.values[1] = 'g';
-  const auto full = decodeAtEveryChunkSize(encodeRecord(r), [](HostDecoder& h) { h.setRecordFormat(RecordFormat{18, false, false}); });
+  const auto full = decodeAtEveryChunkSize(encodeRecord(r), [](HostDecoder& h) {
+    h.setRecordFormat(RecordFormat{18, false, false});
+  });
   ASSERT_EQ(full.records.size(), 1u);
   EXPECT_EQ(full.records[0], r);
 }
@@ -250,7 +265,8 @@ TEST(GloveCodec, Example8_6Sets) {
   EXPECT_EQ(encodeSetFlags(0x00D881), hex("50 81 D8 00"));
   for (const char* ack : {"4E 00", "4D 00", "46 00", "4C 00", "54 00"}) {
     const Bytes b = hex(ack);
-    const auto d = decodeAtEveryChunkSize(b, [&](HostDecoder& h) { h.expect(Expectation::setAck(b[0])); });
+    const auto d =
+        decodeAtEveryChunkSize(b, [&](HostDecoder& h) { h.expect(Expectation::setAck(b[0])); });
     ASSERT_EQ(d.replies.size(), 1u) << ack;
     EXPECT_EQ(d.replies[0].letter, b[0]);
     EXPECT_TRUE(d.replies[0].ok());
@@ -263,7 +279,8 @@ TEST(GloveCodec, Example8_6Reset) {
   EXPECT_EQ(encodeControlReply(kStop), hex("03 00"));
   EXPECT_EQ(encodeControlReply(kReinit), hex("09 0D 0A 00"));
   EXPECT_EQ(encodeCaretReply('R'), hex("5E 52 0D 0A 00"));
-  const auto d = decodeAtEveryChunkSize(hex("12 0D 0A 00"), [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
+  const auto d = decodeAtEveryChunkSize(
+      hex("12 0D 0A 00"), [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
   ASSERT_EQ(d.replies.size(), 1u);
   EXPECT_EQ(d.replies[0].letter, kReset);
   EXPECT_TRUE(d.replies[0].solicited);
@@ -272,16 +289,20 @@ TEST(GloveCodec, Example8_6Reset) {
   ASSERT_EQ(u.replies.size(), 1u);
   EXPECT_FALSE(u.replies[0].solicited);
   // The caret form (ASR) and, when expected, the short form are accepted too.
-  const auto c = decodeInChunks(hex("5E 52 0D 0A 00"), 1, [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
+  const auto c = decodeInChunks(hex("5E 52 0D 0A 00"), 1,
+                                [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
   ASSERT_EQ(c.replies.size(), 1u);
   EXPECT_TRUE(c.replies[0].caret);
   EXPECT_EQ(c.replies[0].letter, 'R');
-  const auto s = decodeInChunks(hex("12 00"), 1, [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
+  const auto s = decodeInChunks(hex("12 00"), 1,
+                                [](HostDecoder& h) { h.expect(Expectation::control(kReset)); });
   ASSERT_EQ(s.replies.size(), 1u);
   EXPECT_EQ(s.replies[0].letter, kReset);
   // Unasked, `12 00` is taken for garbage: random bytes spell it too often.
   DecoderCounters counters;
-  EXPECT_TRUE(decodeInChunks(hex("12 00 03 00"), 1, [](HostDecoder&) {}, &counters).replies.empty());
+  EXPECT_TRUE(decodeInChunks(
+                  hex("12 00 03 00"), 1, [](HostDecoder&) {}, &counters)
+                  .replies.empty());
   EXPECT_EQ(counters.bytesDiscarded, 4u);
 }
 
@@ -291,7 +312,8 @@ TEST(GloveCodec, SetErrorsInEitherForm) {
   EXPECT_EQ(encodeSetError('N', ErrorCode::BadNumber), hex("4E 65 6E 00"));
   EXPECT_EQ(encodeUnknownCommand(), hex("65 3F 00"));
   for (const char* bytesText : {"4E 65 6E 00", "65 6E 00"}) {
-    const auto d = decodeAtEveryChunkSize(hex(bytesText), [](HostDecoder& h) { h.expect(Expectation::setAck('N')); });
+    const auto d = decodeAtEveryChunkSize(
+        hex(bytesText), [](HostDecoder& h) { h.expect(Expectation::setAck('N')); });
     ASSERT_EQ(d.replies.size(), 1u) << bytesText;
     EXPECT_EQ(d.replies[0].kind, ReplyKind::SetAck);
     EXPECT_TRUE(d.replies[0].errors.has(ErrorCode::BadNumber)) << bytesText;
@@ -300,11 +322,13 @@ TEST(GloveCodec, SetErrorsInEitherForm) {
 
 TEST(GloveCodec, QueryErrorsInEveryForm) {
   // FREEVR's form: the reply starts with `e`.
-  auto d = decodeAtEveryChunkSize(hex("65 3F 00"), [](HostDecoder& h) { h.expect(Expectation::query('V', 4)); });
+  auto d = decodeAtEveryChunkSize(hex("65 3F 00"),
+                                  [](HostDecoder& h) { h.expect(Expectation::query('V', 4)); });
   ASSERT_EQ(d.replies.size(), 1u);
   EXPECT_TRUE(d.replies[0].errors.has(ErrorCode::UnknownCommand));
   // PYSER's order, one-byte payload: unambiguous at once.
-  d = decodeAtEveryChunkSize(hex("3F 53 65 3F 00"), [](HostDecoder& h) { h.expect(Expectation::query('S', 1)); });
+  d = decodeAtEveryChunkSize(hex("3F 53 65 3F 00"),
+                             [](HostDecoder& h) { h.expect(Expectation::query('S', 1)); });
   ASSERT_EQ(d.replies.size(), 1u);
   EXPECT_TRUE(d.replies[0].errors.has(ErrorCode::UnknownCommand));
   // Longer payload: `? V e ? 00` could be the start of a payload; it is
@@ -319,7 +343,8 @@ TEST(GloveCodec, QueryErrorsInEveryForm) {
   ASSERT_EQ(e.replies.size(), 1u);
   EXPECT_TRUE(e.replies[0].errors.has(ErrorCode::UnknownCommand));
   // ... and a payload that merely starts with `e ? 00` is a payload.
-  d = decodeAtEveryChunkSize(hex("3F 56 65 3F 00 00 00"), [](HostDecoder& x) { x.expect(Expectation::query('V', 4)); });
+  d = decodeAtEveryChunkSize(hex("3F 56 65 3F 00 00 00"),
+                             [](HostDecoder& x) { x.expect(Expectation::query('V', 4)); });
   ASSERT_EQ(d.replies.size(), 1u);
   EXPECT_EQ(d.replies[0].payload, hex("65 3F 00 00"));
   EXPECT_TRUE(d.replies[0].ok());
@@ -339,10 +364,12 @@ TEST(GloveCodec, QueryErrorsInEveryForm) {
 TEST(GloveCodec, TextQueries) {
   const std::string text = "CyberGlove\r\nv1\r\n";
   Bytes reply = encodeQueryReply('i', Bytes(text.begin(), text.end()));
-  const auto d = decodeAtEveryChunkSize(reply, [](HostDecoder& h) { h.expect(Expectation::queryText('i')); });
+  const auto d =
+      decodeAtEveryChunkSize(reply, [](HostDecoder& h) { h.expect(Expectation::queryText('i')); });
   ASSERT_EQ(d.replies.size(), 1u);
   EXPECT_EQ(std::string(d.replies[0].payload.begin(), d.replies[0].payload.end()), text);
-  const auto err = decodeInChunks(hex("3F 69 65 3F 00"), 1, [](HostDecoder& h) { h.expect(Expectation::queryText('i')); });
+  const auto err = decodeInChunks(hex("3F 69 65 3F 00"), 1,
+                                  [](HostDecoder& h) { h.expect(Expectation::queryText('i')); });
   ASSERT_EQ(err.replies.size(), 1u);
   EXPECT_TRUE(err.replies[0].errors.has(ErrorCode::UnknownCommand));
 }
@@ -379,7 +406,8 @@ TEST(GloveCodec, AsciiRepliesWithAndWithoutEcho) {
   for (const char* text : {"t 1152 1\r\n", "t 1152 1\r", ""}) {
     Bytes reply(text, text + std::strlen(text));
     reply.push_back(0);
-    const auto d = decodeAtEveryChunkSize(reply, [](HostDecoder& h) { h.expect(Expectation::ascii()); });
+    const auto d =
+        decodeAtEveryChunkSize(reply, [](HostDecoder& h) { h.expect(Expectation::ascii()); });
     ASSERT_EQ(d.replies.size(), 1u) << text;
     EXPECT_EQ(d.replies[0].kind, ReplyKind::Ascii);
     EXPECT_TRUE(d.replies[0].ok());
@@ -406,9 +434,9 @@ TEST(GloveCodec, AsciiRecordsRoundTrip) {
   const Bytes b2 = encodeAsciiRecord(r);
   EXPECT_EQ(parseAsciiRecord(std::string(b2.begin(), b2.end()), r.format()), r);
   // The SO sample (22 values).
-  const auto so = parseAsciiRecord(
-      "g 1 76 93 113 89 42 20 77 98 106 117 81 62 23 52 60 34 68 57 254 92 26\r",
-      RecordFormat{22, false, false});
+  const auto so =
+      parseAsciiRecord("g 1 76 93 113 89 42 20 77 98 106 117 81 62 23 52 60 34 68 57 254 92 26\r",
+                       RecordFormat{22, false, false});
   ASSERT_TRUE(so);
   EXPECT_EQ(so->values[0], 1);
   EXPECT_EQ(so->values[19], 254);
@@ -431,7 +459,8 @@ TEST(GloveCodec, RecordRoundTripEveryOptionCombination) {
               r.values[i] = static_cast<std::uint8_t>(1 + (i * 37 + errs * 11 + n) % 255);
             }
             if (d) r.timestamp = 0x01000000u * n + 0x00FF00u * static_cast<std::uint32_t>(errs);
-            if (u) r.statusByte = encodeStatusByte({(errs & 1) != 0, (errs & 2) != 0, (errs & 4) != 0});
+            if (u)
+              r.statusByte = encodeStatusByte({(errs & 1) != 0, (errs & 2) != 0, (errs & 4) != 0});
             const ErrorCode codes[] = {ErrorCode::SamplingTooFast, ErrorCode::SyncTooFast,
                                        ErrorCode::GloveNotPlugged, ErrorCode::UnknownCommand,
                                        ErrorCode::BadNumber};
@@ -440,9 +469,8 @@ TEST(GloveCodec, RecordRoundTripEveryOptionCombination) {
             }
             const Bytes b = encodeRecord(r);
             ASSERT_EQ(b.size(), recordLength(r.format(), r.errors));
-            const auto got = decodeInChunks(b, 1 + (checked % 7), [&](HostDecoder& h) {
-              h.setRecordFormat(r.format());
-            });
+            const auto got = decodeInChunks(b, 1 + (checked % 7),
+                                            [&](HostDecoder& h) { h.setRecordFormat(r.format()); });
             ASSERT_EQ(got.records.size(), 1u);
             ASSERT_EQ(got.records[0], r);
             ++checked;
@@ -501,11 +529,14 @@ class GloveResync : public ::testing::Test {
   }
 
   Decoded run(const Bytes& stream, DecoderCounters* counters = nullptr) {
-    const Decoded whole = decodeInChunks(stream, stream.size(), [](HostDecoder& h) { h.setRecordFormat(kFormat); }, counters);
+    const Decoded whole = decodeInChunks(
+        stream, stream.size(), [](HostDecoder& h) { h.setRecordFormat(kFormat); }, counters);
     // Same result at every chunk size.
     for (std::size_t chunk = 1; chunk < stream.size(); chunk += 5) {
-      EXPECT_EQ(decodeInChunks(stream, chunk, [](HostDecoder& h) { h.setRecordFormat(kFormat); }).records,
-                whole.records) << chunk;
+      EXPECT_EQ(
+          decodeInChunks(stream, chunk, [](HostDecoder& h) { h.setRecordFormat(kFormat); }).records,
+          whole.records)
+          << chunk;
     }
     return whole;
   }
@@ -642,7 +673,8 @@ TEST(GloveCodecDevice, CommandDecoderVariableArguments) {
   std::vector<HostCommand> out;
   Bytes ca{'C', 'A'};
   for (int i = 0; i < 36; ++i) ca.push_back(static_cast<std::uint8_t>(i));
-  for (std::uint8_t b : cat({ca, hex("43 4F 02 09"), hex("41 02 00 10 05 20"), hex("41 FF 01 02 03 04 05 06")})) {
+  for (std::uint8_t b :
+       cat({ca, hex("43 4F 02 09"), hex("41 02 00 10 05 20"), hex("41 FF 01 02 03 04 05 06")})) {
     d.feed(b, out);
   }
   ASSERT_EQ(out.size(), 4u);

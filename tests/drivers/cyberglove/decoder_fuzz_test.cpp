@@ -19,10 +19,10 @@ std::uint64_t heldBytes(const HostDecoder& d, std::uint64_t in) {
 
 TEST(GloveDecoderFuzz, RandomBytesUnderEveryExpectationSeed7) {
   Rng rng(7);
-  const Expectation expectations[] = {
-      Expectation::none(),           Expectation::setAck('T'),  Expectation::query('V', 4),
-      Expectation::query('S', 1),    Expectation::queryText('i'), Expectation::control(kStop),
-      Expectation::ascii(),          Expectation::query('C', 44)};
+  const Expectation expectations[] = {Expectation::none(),         Expectation::setAck('T'),
+                                      Expectation::query('V', 4),  Expectation::query('S', 1),
+                                      Expectation::queryText('i'), Expectation::control(kStop),
+                                      Expectation::ascii(),        Expectation::query('C', 44)};
   for (int round = 0; round < 400; ++round) {
     HostDecoder d;
     if (rng.chance(0.7)) {
@@ -65,7 +65,8 @@ Record randomRecord(Rng& rng, const RecordFormat& f) {
     r.values[i] = static_cast<std::uint8_t>(rng.uniformInt(1, 255));
   }
   if (f.timestamp) r.timestamp = static_cast<std::uint32_t>(rng.nextU64());
-  if (f.status) r.statusByte = encodeStatusByte({rng.chance(0.9), rng.chance(0.5), rng.chance(0.5)});
+  if (f.status)
+    r.statusByte = encodeStatusByte({rng.chance(0.9), rng.chance(0.5), rng.chance(0.5)});
   if (rng.chance(0.1)) r.errors.add(ErrorCode::GloveNotPlugged);
   if (rng.chance(0.1)) r.errors.add(ErrorCode::SamplingTooFast);
   return r;
@@ -90,19 +91,23 @@ TEST(GloveDecoderFuzz, DamagedStreamsKeepEveryUndamagedRecordSeed11) {
         b.erase(b.begin() + rng.uniformInt(0, static_cast<std::int64_t>(b.size()) - 1));
         hurt = true;
       } else if (what == 1) {  // an extra byte inside
-        b.insert(b.begin() + rng.uniformInt(1, static_cast<std::int64_t>(b.size()) - 1), rng.byte());
+        b.insert(b.begin() + rng.uniformInt(1, static_cast<std::int64_t>(b.size()) - 1),
+                 rng.byte());
         hurt = true;
       } else if (what == 2) {  // a flipped bit
-        auto& x = b[static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(b.size()) - 1))];
+        auto& x =
+            b[static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(b.size()) - 1))];
         x = static_cast<std::uint8_t>(x ^ (1u << rng.uniformInt(0, 7)));
         hurt = true;
       } else if (what == 3) {  // truncated
-        b.resize(static_cast<std::size_t>(rng.uniformInt(1, static_cast<std::int64_t>(b.size()) - 1)));
+        b.resize(
+            static_cast<std::size_t>(rng.uniformInt(1, static_cast<std::int64_t>(b.size()) - 1)));
         hurt = true;
       }
       stream.insert(stream.end(), b.begin(), b.end());
       if (what == 4) {  // garbage between records (hurts nobody, in principle)
-        for (int g = 0, n = static_cast<int>(rng.uniformInt(1, 30)); g < n; ++g) stream.push_back(rng.byte());
+        for (int g = 0, n = static_cast<int>(rng.uniformInt(1, 30)); g < n; ++g)
+          stream.push_back(rng.byte());
       }
       sent.push_back(r);
       damaged.push_back(hurt);
@@ -111,7 +116,8 @@ TEST(GloveDecoderFuzz, DamagedStreamsKeepEveryUndamagedRecordSeed11) {
     d.setRecordFormat(f);
     std::vector<DecoderEvent> events;
     for (std::size_t i = 0; i < stream.size();) {
-      const std::size_t n = std::min<std::size_t>(stream.size() - i, static_cast<std::size_t>(rng.uniformInt(1, 50)));
+      const std::size_t n =
+          std::min<std::size_t>(stream.size() - i, static_cast<std::size_t>(rng.uniformInt(1, 50)));
       d.feed(ByteSpan(stream).subspan(i, n), kTimeZero, events);
       i += n;
     }

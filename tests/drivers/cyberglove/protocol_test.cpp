@@ -32,21 +32,39 @@ TEST(GloveProtocol, MasksAreTheSpecsAndTravelByte0First) {
 
 TEST(GloveProtocol, EighteenSensorRecordOrderIsTable5_1) {
   using S = Sensor;
-  const std::vector<Sensor> expected{
-      S::ThumbRotation, S::ThumbMcp, S::ThumbIp, S::ThumbAbduction, S::IndexMcp, S::IndexPip,
-      S::MiddleMcp, S::MiddlePip, S::MiddleIndexAbduction, S::RingMcp, S::RingPip,
-      S::RingMiddleAbduction, S::PinkyMcp, S::PinkyPip, S::PinkyRingAbduction, S::PalmArch,
-      S::WristPitch, S::WristYaw};
+  const std::vector<Sensor> expected{S::ThumbRotation,  S::ThumbMcp,   S::ThumbIp,
+                                     S::ThumbAbduction, S::IndexMcp,   S::IndexPip,
+                                     S::MiddleMcp,      S::MiddlePip,  S::MiddleIndexAbduction,
+                                     S::RingMcp,        S::RingPip,    S::RingMiddleAbduction,
+                                     S::PinkyMcp,       S::PinkyPip,   S::PinkyRingAbduction,
+                                     S::PalmArch,       S::WristPitch, S::WristYaw};
   EXPECT_EQ(order(kMask18, 18), expected);
 }
 
 TEST(GloveProtocol, TwentyTwoSensorRecordOrderIsTable5_2) {
   using S = Sensor;
-  const std::vector<Sensor> expected{
-      S::ThumbRotation, S::ThumbMcp, S::ThumbIp, S::ThumbAbduction, S::IndexMcp, S::IndexPip,
-      S::IndexDip, S::MiddleMcp, S::MiddlePip, S::MiddleDip, S::MiddleIndexAbduction,
-      S::RingMcp, S::RingPip, S::RingDip, S::RingMiddleAbduction, S::PinkyMcp, S::PinkyPip,
-      S::PinkyDip, S::PinkyRingAbduction, S::PalmArch, S::WristPitch, S::WristYaw};
+  const std::vector<Sensor> expected{S::ThumbRotation,
+                                     S::ThumbMcp,
+                                     S::ThumbIp,
+                                     S::ThumbAbduction,
+                                     S::IndexMcp,
+                                     S::IndexPip,
+                                     S::IndexDip,
+                                     S::MiddleMcp,
+                                     S::MiddlePip,
+                                     S::MiddleDip,
+                                     S::MiddleIndexAbduction,
+                                     S::RingMcp,
+                                     S::RingPip,
+                                     S::RingDip,
+                                     S::RingMiddleAbduction,
+                                     S::PinkyMcp,
+                                     S::PinkyPip,
+                                     S::PinkyDip,
+                                     S::PinkyRingAbduction,
+                                     S::PalmArch,
+                                     S::WristPitch,
+                                     S::WristYaw};
   EXPECT_EQ(order(kMask22, 22), expected);
   // N smaller than the mask: only the first N (VISTA, §4.1).
   EXPECT_EQ(order(kMask22, 3), (std::vector<Sensor>{S::ThumbRotation, S::ThumbMcp, S::ThumbIp}));

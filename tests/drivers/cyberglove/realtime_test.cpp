@@ -89,10 +89,13 @@ TEST(GloveRealtime, TwoGlovesAt85HzOverPtysFor10Seconds) {
     EXPECT_EQ(g->samples.back().hand, g == &left ? Hand::Left : Hand::Right);
     EXPECT_EQ(g->samples.back().raw[0], g == &left ? 60 : 90);
     // Rate at the host, from arrival instants: within 1 % of T's 85.018 Hz.
-    ASSERT_GT(g->samples.size(), 800u) << g->model->counters().records << " records, "
-                                        << g->session->counters().reinitialisations << " reinits, "
-                                        << toSeconds(g->samples.back().timing.lastByte - g->samples.front().timing.lastByte) << " s";
-    const double seconds = toSeconds(g->samples.back().timing.lastByte - g->samples.front().timing.lastByte);
+    ASSERT_GT(g->samples.size(), 800u)
+        << g->model->counters().records << " records, " << g->session->counters().reinitialisations
+        << " reinits, "
+        << toSeconds(g->samples.back().timing.lastByte - g->samples.front().timing.lastByte)
+        << " s";
+    const double seconds =
+        toSeconds(g->samples.back().timing.lastByte - g->samples.front().timing.lastByte);
     const double rate = static_cast<double>(g->samples.size() - 1) / seconds;
     const double expected = SamplePeriod{1355, 1}.rateHz();
     EXPECT_NEAR(rate, expected, expected * 0.01) << rate << " Hz over " << seconds << " s";
@@ -146,7 +149,8 @@ struct Emulator {
 };
 
 TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
-  const auto dir = std::filesystem::temp_directory_path() / ("glove-cli-" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("glove-cli-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto script = dir / "fist.txt";
   {
@@ -155,9 +159,9 @@ TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
          "columns thumb_rotation\nrepeat\n0 10\n0.5 200\n1 10\n";
   }
   const auto linkPath = dir / "glove-left";
-  Emulator emu({"--log-level", "warn", "emulate", "glove", "--hand", "left", "--sensors", "22", "--link",
-                "pty:" + linkPath.string(), "--motion", script.string(), "--fault", "unplug@1.2",
-                "--fault", "replug@1.6"});
+  Emulator emu({"--log-level", "warn", "emulate", "glove", "--hand", "left", "--sensors", "22",
+                "--link", "pty:" + linkPath.string(), "--motion", script.string(), "--fault",
+                "unplug@1.2", "--fault", "replug@1.6"});
   ASSERT_GT(emu.pid, 0);
   const std::string line = emu.firstLine();
   ASSERT_EQ(line, "link glove-left " + linkPath.string());
@@ -189,11 +193,13 @@ TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
   EXPECT_GE(hi, 180);
   // The scheduled unplug happened while we watched (the emulator started
   // its clock before the session's 0.3 s of initialisation).
-  ASSERT_TRUE(runner.runUntil([&] {
-    return std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
-      return e.kind == SessionEvent::Kind::GlovePlugged;
-    });
-  }, 5s));
+  ASSERT_TRUE(runner.runUntil(
+      [&] {
+        return std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
+          return e.kind == SessionEvent::Kind::GlovePlugged;
+        });
+      },
+      5s));
   EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
     return e.kind == SessionEvent::Kind::GloveUnplugged;
   }));

@@ -64,8 +64,8 @@ struct Glove {
   }
 
   [[nodiscard]] std::size_t count(Kind k) const {
-    return static_cast<std::size_t>(
-        std::count_if(events.begin(), events.end(), [k](const SessionEvent& e) { return e.kind == k; }));
+    return static_cast<std::size_t>(std::count_if(
+        events.begin(), events.end(), [k](const SessionEvent& e) { return e.kind == k; }));
   }
   [[nodiscard]] std::optional<Instant> first(Kind k, Instant after = kTimeZero) const {
     for (const SessionEvent& e : events) {
@@ -81,9 +81,10 @@ struct Glove {
   }
   /// Samples whose record was sent clean, within [from, to).
   [[nodiscard]] std::size_t cleanSamplesBetween(Instant from, Instant to) const {
-    return static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [&](const Sample& s) {
-      return s.timing.lastByte >= from && s.timing.lastByte < to && s.errors.empty();
-    }));
+    return static_cast<std::size_t>(
+        std::count_if(samples.begin(), samples.end(), [&](const Sample& s) {
+          return s.timing.lastByte >= from && s.timing.lastByte < to && s.errors.empty();
+        }));
   }
 
   RampSource source;
@@ -157,7 +158,8 @@ TEST_F(GloveSessionTest, SampleValuesAreTheSensorsInGloveOrder) {
     ASSERT_LT(s.sequence, sampledAt.size());
     const SensorFrame f = g.source.read(sampledAt[s.sequence]);
     for (std::size_t i = 0; i < n; ++i) {
-      ASSERT_EQ(s.raw[i], clampSensorValue(f.raw[static_cast<std::size_t>(order[i])])) << s.sequence;
+      ASSERT_EQ(s.raw[i], clampSensorValue(f.raw[static_cast<std::size_t>(order[i])]))
+          << s.sequence;
     }
     EXPECT_EQ(s.value(Sensor::WristYaw), s.raw[21]);
     EXPECT_EQ(s.value(Sensor::IndexDip), s.raw[6]);
@@ -212,8 +214,9 @@ TEST_F(GloveSessionTest, TenMinutesOfTwoGlovesLoseNothing) {
     const auto periods = std::llround(toSeconds(span) / toSeconds(SamplePeriod{1355, 1}.period()));
     EXPECT_EQ(g->samples.size(), static_cast<std::size_t>(periods) + 1);
     EXPECT_GT(g->samples.size(), 50'900u);  // ~599.7 s of streaming
-    const double rate = static_cast<double>(g->samples.size() - 1) /
-                        toSeconds(g->samples.back().timing.lastByte - g->samples.front().timing.lastByte);
+    const double rate =
+        static_cast<double>(g->samples.size() - 1) /
+        toSeconds(g->samples.back().timing.lastByte - g->samples.front().timing.lastByte);
     EXPECT_NEAR(rate, 115200.0 / 1355.0, 0.001);
     // The device counter moves by exactly 1355 ± 1 counts per record (§6.1).
     for (std::size_t i = 1; i < g->samples.size(); ++i) {
@@ -276,7 +279,8 @@ TEST_F(GloveSessionTest, AsciiPeriodCommand) {
 TEST_F(GloveSessionTest, SubsetMaskAndCount) {
   SessionConfig c;
   c.sensorMask = static_cast<std::uint32_t>(1u << static_cast<int>(Sensor::WristPitch)) |
-                 (1u << static_cast<int>(Sensor::WristYaw)) | (1u << static_cast<int>(Sensor::ThumbRotation));
+                 (1u << static_cast<int>(Sensor::WristYaw)) |
+                 (1u << static_cast<int>(Sensor::ThumbRotation));
   c.timestamp = false;
   c.statusByte = false;
   Glove g(sched, Hand::Right, 18, c);
@@ -462,9 +466,10 @@ TEST_F(GloveFaultTest, SessionRequestedReset) {
 
 TEST_F(GloveFaultTest, FaultScriptedBySourceUnplugsToo) {
   // A raw script's `plugged ... no` is the same as the device fault.
-  auto script = RawScript::parse("sensors 18\n0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18\n"
-                                 "plugged 0.2 no\nplugged 0.4 yes\n",
-                                 nullptr);
+  auto script = RawScript::parse(
+      "sensors 18\n0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18\n"
+      "plugged 0.2 no\nplugged 0.4 yes\n",
+      nullptr);
   ASSERT_TRUE(script);
   RawScriptSource src(*script, sched.now());
   right->device->setSource(src);
@@ -583,14 +588,16 @@ TEST_F(GloveSessionTest, ResetOnStart) {
   EXPECT_EQ(g.session->state(), SessionState::Streaming);
 }
 
-// --- every firmware variant the spec lists ---------------------------------------------------------
+// --- every firmware variant the spec lists
+// ---------------------------------------------------------
 
 struct VariantCase {
   const char* name;
   DeviceVariants variants;
 };
 
-class GloveVariantTest : public GloveSessionTest, public ::testing::WithParamInterface<VariantCase> {};
+class GloveVariantTest : public GloveSessionTest,
+                         public ::testing::WithParamInterface<VariantCase> {};
 
 TEST_P(GloveVariantTest, DriverAcceptsTheVariant) {
   DeviceConfig dc;
@@ -632,14 +639,17 @@ INSTANTIATE_TEST_SUITE_P(
     Spec, GloveVariantTest,
     ::testing::Values(
         VariantCase{"defaults", {}},
-        VariantCase{"VistaTimestampFlag", variant([](DeviceVariants& v) { v.timestampFlagBit7 = false; })},
+        VariantCase{"VistaTimestampFlag",
+                    variant([](DeviceVariants& v) { v.timestampFlagBit7 = false; })},
         VariantCase{"OtherStandIn", variant([](DeviceVariants& v) { v.timestampStandIn = 0x5A; })},
         VariantCase{"NoVersionQuery", variant([](DeviceVariants& v) { v.knowsVersion = false; })},
         VariantCase{"NoVersionQueryEchoed", variant([](DeviceVariants& v) {
                       v.knowsVersion = false;
-                      v.unknownEchoesCommand = true;  // `? V e ? 00`: ambiguous until the line is quiet
+                      v.unknownEchoesCommand =
+                          true;  // `? V e ? 00`: ambiguous until the line is quiet
                     })},
-        VariantCase{"NoSensorsWhenUnplugged", variant([](DeviceVariants& v) { v.unpluggedSendsSensors = false; })},
+        VariantCase{"NoSensorsWhenUnplugged",
+                    variant([](DeviceVariants& v) { v.unpluggedSendsSensors = false; })},
         VariantCase{"NoStopReply", variant([](DeviceVariants& v) { v.stopReply = false; })},
         VariantCase{"IgnoresReset", variant([](DeviceVariants& v) { v.answersReset = false; })}),
     [](const ::testing::TestParamInfo<VariantCase>& i) { return std::string(i.param.name); });

@@ -17,8 +17,12 @@
 namespace director::glove {
 namespace {
 
-Bytes hex(std::string_view text) { return bytes::fromHex(text).value_or(Bytes{}); }
-Bytes text(std::string_view t) { return Bytes(t.begin(), t.end()); }
+Bytes hex(std::string_view text) {
+  return bytes::fromHex(text).value_or(Bytes{});
+}
+Bytes text(std::string_view t) {
+  return Bytes(t.begin(), t.end());
+}
 
 /// Sensor values 10.. in record order of the glove's hardware mask (§8).
 SensorFrame exampleFrame(std::size_t sensors) {
@@ -26,7 +30,8 @@ SensorFrame exampleFrame(std::size_t sensors) {
   f.raw.fill(200);
   std::array<Sensor, kMaskBits> order{};
   const std::size_t n = recordOrder(*hardwareMaskFor(sensors), sensors, order);
-  for (std::size_t i = 0; i < n; ++i) f.raw[static_cast<std::size_t>(order[i])] = static_cast<std::uint8_t>(10 + i);
+  for (std::size_t i = 0; i < n; ++i)
+    f.raw[static_cast<std::size_t>(order[i])] = static_cast<std::uint8_t>(10 + i);
   return f;
 }
 
@@ -58,7 +63,9 @@ class GloveDeviceTest : public ::testing::Test {
     sched.runFor(wait);
     return received;
   }
-  Bytes exchange(std::string_view hexText, Duration wait = 20ms) { return exchange(hex(hexText), wait); }
+  Bytes exchange(std::string_view hexText, Duration wait = 20ms) {
+    return exchange(hex(hexText), wait);
+  }
 
   VirtualScheduler sched;
   std::unique_ptr<link::SimWire> wire;
@@ -125,8 +132,9 @@ TEST_F(GloveDeviceTest, Example8_5Unplugged) {
   SensorFrame moved = exampleFrame(18);
   moved.raw.fill(99);
   source.set(moved);  // an unplugged glove cannot see this
-  EXPECT_EQ(exchange("47"), hex(std::string("47 ") + k18 + " 80 65 67 00"));  // last values, then e g
-  EXPECT_EQ(exchange("3F 47"), hex("3F 47 01 00"));  // §4.5: ?G = 1
+  EXPECT_EQ(exchange("47"),
+            hex(std::string("47 ") + k18 + " 80 65 67 00"));  // last values, then e g
+  EXPECT_EQ(exchange("3F 47"), hex("3F 47 01 00"));           // §4.5: ?G = 1
   device->replug();
   EXPECT_EQ(exchange("3F 47"), hex("3F 47 03 00"));
   source.set(exampleFrame(18));
@@ -135,7 +143,8 @@ TEST_F(GloveDeviceTest, Example8_5Unplugged) {
 
 TEST_F(GloveDeviceTest, GloveUnpluggedFromPowerUpSendsOnes) {
   device->unplug();
-  EXPECT_EQ(exchange("47"), hex("47 01 01 01 01 01 01 01 01 01 01 01 01 01 01 01 01 01 01 65 67 00"));
+  EXPECT_EQ(exchange("47"),
+            hex("47 01 01 01 01 01 01 01 01 01 01 01 01 01 01 01 01 01 01 65 67 00"));
   // The source can say so too (a script's `plugged ... no`).
   device->replug();
   SensorFrame out = exampleFrame(18);
@@ -164,7 +173,8 @@ TEST_F(GloveDeviceTest, FastestPeriodHasNoErrorTail) {
   const Bytes got = exchange("53", 1000ms);
   const Bytes one = hex(std::string("53 ") + k18 + " 00");
   ASSERT_EQ(got.size() % one.size(), 0u);
-  EXPECT_NEAR(static_cast<double>(got.size() / one.size()), 1.0 / toSeconds(device->recordCycle(false)), 1.0);
+  EXPECT_NEAR(static_cast<double>(got.size() / one.size()),
+              1.0 / toSeconds(device->recordCycle(false)), 1.0);
   EXPECT_EQ(device->counters().recordsTooFast, 0u);
 }
 
@@ -175,12 +185,18 @@ struct QueryCase {
 
 TEST_F(GloveDeviceTest, Example8_6QueriesAndSets) {
   const QueryCase cases[] = {
-      {"3F 53", "3F 53 12 00"},          {"3F 47", "3F 47 03 00"},
-      {"3F 4B", "3F 4B 3F BB 7B 00"},    {"3F 4D", "3F 4D 3F BB 7B 00"},
-      {"3F 4E", "3F 4E 12 00"},          {"3F 52", "3F 52 01 00"},
-      {"3F 55", "3F 55 00 00"},          {"3F 54", "3F 54 04 80 00 01 00"},
-      {"3F 50", "3F 50 81 D8 00 00"},    {"4E 12", "4E 00"},
-      {"4D 3F BB 7B", "4D 00"},          {"46 00", "46 00"},
+      {"3F 53", "3F 53 12 00"},
+      {"3F 47", "3F 47 03 00"},
+      {"3F 4B", "3F 4B 3F BB 7B 00"},
+      {"3F 4D", "3F 4D 3F BB 7B 00"},
+      {"3F 4E", "3F 4E 12 00"},
+      {"3F 52", "3F 52 01 00"},
+      {"3F 55", "3F 55 00 00"},
+      {"3F 54", "3F 54 04 80 00 01 00"},
+      {"3F 50", "3F 50 81 D8 00 00"},
+      {"4E 12", "4E 00"},
+      {"4D 3F BB 7B", "4D 00"},
+      {"46 00", "46 00"},
       {"4C 01", "4C 00"},
   };
   for (const QueryCase& c : cases) {
@@ -208,10 +224,12 @@ TEST_F(GloveDeviceTest, EveryQueryAnswersWithItsTablePayload) {
   }
   // Power-up values of the remaining settables (§11).
   const QueryCase defaults[] = {
-      {"3F 42", "3F 42 00 00"}, {"3F 44", "3F 44 00 00"}, {"3F 46", "3F 46 01 00"},
-      {"3F 4A", "3F 4A 01 00"}, {"3F 4C", "3F 4C 00 00"}, {"3F 51", "3F 51 00 00"},
-      {"3F 57", "3F 57 00 00"}, {"3F 59", "3F 59 00 00"}, {"3F 79", "3F 79 00 00"},
-      {"3F 41", "3F 41 00 00 00 00 00 00 00"}, {"3F 56", "3F 56 01 00 00 01 00"},
+      {"3F 42", "3F 42 00 00"},          {"3F 44", "3F 44 00 00"},
+      {"3F 46", "3F 46 01 00"},          {"3F 4A", "3F 4A 01 00"},
+      {"3F 4C", "3F 4C 00 00"},          {"3F 51", "3F 51 00 00"},
+      {"3F 57", "3F 57 00 00"},          {"3F 59", "3F 59 00 00"},
+      {"3F 79", "3F 79 00 00"},          {"3F 41", "3F 41 00 00 00 00 00 00 00"},
+      {"3F 56", "3F 56 01 00 00 01 00"},
   };
   for (const QueryCase& c : defaults) EXPECT_EQ(bytes::toHex(exchange(c.host)), c.device) << c.host;
   const Bytes info = exchange("3F 69", 100ms);
@@ -225,15 +243,22 @@ TEST_F(GloveDeviceTest, EverySetIsAcknowledgedAndReadBack) {
     const char* readBack;
   };
   const SetCase cases[] = {
-      {"44 01", "3F 44", "3F 44 01 00"},       {"46 00", "3F 46", "3F 46 00 00"},
-      {"4A 00", "3F 4A", "3F 4A 00 00"},       {"4C 01", "3F 4C", "3F 4C 01 00"},
-      {"4D 07 00 00", "3F 4D", "3F 4D 07 00 00 00"}, {"4E 05", "3F 4E", "3F 4E 05 00"},
-      {"51 01", "3F 51", "3F 51 01 00"},       {"54 05 4B 00 01", "3F 54", "3F 54 05 4B 00 01 00"},
-      {"55 01", "3F 55", "3F 55 01 00"},       {"57 01", "3F 57", "3F 57 01 00"},
-      {"59 01", "3F 59", "3F 59 01 00"},       {"79 01", "3F 79", "3F 79 01 00"},
+      {"44 01", "3F 44", "3F 44 01 00"},
+      {"46 00", "3F 46", "3F 46 00 00"},
+      {"4A 00", "3F 4A", "3F 4A 00 00"},
+      {"4C 01", "3F 4C", "3F 4C 01 00"},
+      {"4D 07 00 00", "3F 4D", "3F 4D 07 00 00 00"},
+      {"4E 05", "3F 4E", "3F 4E 05 00"},
+      {"51 01", "3F 51", "3F 51 01 00"},
+      {"54 05 4B 00 01", "3F 54", "3F 54 05 4B 00 01 00"},
+      {"55 01", "3F 55", "3F 55 01 00"},
+      {"57 01", "3F 57", "3F 57 01 00"},
+      {"59 01", "3F 59", "3F 59 01 00"},
+      {"79 01", "3F 79", "3F 79 01 00"},
       {"41 02 00 10 05 20", "3F 41", "3F 41 10 00 00 00 00 20 00"},
       {"41 FF 01 02 03 04 05 06", "3F 41", "3F 41 01 02 03 04 05 06 00"},
-      {"43 4F 02 09", "3F 43", ""},            {"43 47 11 07", "3F 43", ""},
+      {"43 4F 02 09", "3F 43", ""},
+      {"43 47 11 07", "3F 43", ""},
       {"50 06 00 00", "3F 50", "3F 50 87 C0 00 00"},  // W, L on; U, J, F, D... off; read-only kept
   };
   for (const SetCase& c : cases) {
@@ -257,8 +282,8 @@ TEST_F(GloveDeviceTest, EverySetIsAcknowledgedAndReadBack) {
 
 TEST_F(GloveDeviceTest, BadNumbersAndUnknownCommands) {
   const QueryCase cases[] = {
-      {"55 02", "55 65 6E 00"},        // booleans are 0 or 1
-      {"4E 00", "4E 65 6E 00"},        // N in 1..sensors
+      {"55 02", "55 65 6E 00"},  // booleans are 0 or 1
+      {"4E 00", "4E 65 6E 00"},  // N in 1..sensors
       {"4E 13", "4E 65 6E 00"},
       {"42 08", "42 65 6E 00"},        // a baud code outside VT's 0x37 layout (§1.1)
       {"41 01 06 10", "41 65 6E 00"},  // actuator index 0..5
@@ -278,10 +303,10 @@ TEST_F(GloveDeviceTest, BadNumbersAndUnknownCommands) {
 
 TEST_F(GloveDeviceTest, MaskAndCountShapeTheRecord) {
   EXPECT_EQ(exchange("4D 07 00 00"), hex("4D 00"));  // thumb only
-  EXPECT_EQ(exchange("47"), hex("47 0A 0B 0C 00"));   // N = min(18, |M & K|) = 3
+  EXPECT_EQ(exchange("47"), hex("47 0A 0B 0C 00"));  // N = min(18, |M & K|) = 3
   EXPECT_EQ(exchange("4D 3F BB 7B"), hex("4D 00"));
   EXPECT_EQ(exchange("4E 02"), hex("4E 00"));
-  EXPECT_EQ(exchange("47"), hex("47 0A 0B 00"));     // the first N only (VISTA, §4.1)
+  EXPECT_EQ(exchange("47"), hex("47 0A 0B 00"));  // the first N only (VISTA, §4.1)
 }
 
 TEST_F(GloveDeviceTest, TwentyTwoSensorLeftGlove) {
@@ -308,8 +333,9 @@ TEST_F(GloveDeviceTest, ResetRepliesAfterTheRestartAndRestoresDefaults) {
   EXPECT_TRUE(exchange("3F 53", 40ms).empty());  // input during the restart is dropped
   const Bytes banner = exchange("", 100ms);
   EXPECT_EQ(banner, hex("12 0D 0A 00"));
-  EXPECT_EQ(arrivals.front(), link::serial8N1(115200).charactersEnd(
-                                  link::serial8N1(115200).charactersEnd(kTimeZero + 40ms, 1) + kResetDuration, 1));
+  EXPECT_EQ(arrivals.front(),
+            link::serial8N1(115200).charactersEnd(
+                link::serial8N1(115200).charactersEnd(kTimeZero + 40ms, 1) + kResetDuration, 1));
   EXPECT_EQ(exchange("3F 55"), hex("3F 55 00 00"));
   EXPECT_EQ(exchange("3F 54"), hex("3F 54 04 80 00 01 00"));
   EXPECT_EQ(device->counters().resets, 1u);
@@ -338,7 +364,8 @@ TEST_F(GloveDeviceTest, CommandsAreIgnoredWhileStreaming) {
   EXPECT_EQ(got.size() % rec.size(), 0u);  // records only
 }
 
-// --- the ASCII dialect ----------------------------------------------------------------------------
+// --- the ASCII dialect
+// ----------------------------------------------------------------------------
 
 TEST_F(GloveDeviceTest, AsciiSetEchoesThenNul) {
   EXPECT_EQ(exchange(text("u 1\r")), text(std::string("u 1\r\n") + '\0'));
@@ -363,7 +390,8 @@ TEST_F(GloveDeviceTest, AsciiErrorsFollowTheEcho) {
   EXPECT_EQ(exchange(text("t 99999 1\r")), text(std::string("t 99999 1\r\nen") + '\0'));
   EXPECT_EQ(exchange(text("u 2\r")), text(std::string("u 2\r\nen") + '\0'));
   EXPECT_EQ(exchange(text("u\r")), text(std::string("u\r\nen") + '\0'));
-  EXPECT_EQ(exchange(text("x 1\r")), text(std::string("x 1\r\ne?") + '\0'));  // PYSER: echo, then e?
+  EXPECT_EQ(exchange(text("x 1\r")),
+            text(std::string("x 1\r\ne?") + '\0'));  // PYSER: echo, then e?
   const std::string tooLong(70, '1');
   const Bytes got = exchange(text("t " + tooLong + "\r"), 50ms);
   EXPECT_NE(std::string(got.begin(), got.end()).find(std::string("en") + '\0'), std::string::npos);
@@ -382,7 +410,8 @@ TEST_F(GloveDeviceTest, AsciiRecords) {
   EXPECT_FALSE(device->streaming());
 }
 
-// --- baud change ------------------------------------------------------------------------------------
+// --- baud change
+// ------------------------------------------------------------------------------------
 
 TEST_F(GloveDeviceTest, BaudChangeAcksAtTheOldRateThenSwitches) {
   EXPECT_EQ(exchange("42 01"), hex("42 00"));  // §1.1: ack at the old rate
@@ -397,7 +426,8 @@ TEST_F(GloveDeviceTest, BaudChangeAcksAtTheOldRateThenSwitches) {
   EXPECT_EQ(exchange("3F 42", 30ms), hex("3F 42 01 00"));
 }
 
-// --- inputs and sync ------------------------------------------------------------------------------------
+// --- inputs and sync
+// ------------------------------------------------------------------------------------
 
 TEST_F(GloveDeviceTest, WristSwitchTogglesSwitchAndLight) {
   EXPECT_EQ(exchange("55 01"), hex("55 00"));
@@ -439,7 +469,8 @@ TEST_F(GloveDeviceTest, ExternalSyncTriggersRecordsAndFlagsMissedPulses) {
   EXPECT_EQ(device->counters().syncPulsesMissed, 1u);
 }
 
-// --- device faults -------------------------------------------------------------------------------------
+// --- device faults
+// -------------------------------------------------------------------------------------
 
 TEST_F(GloveDeviceTest, FaultsShapeTheNextRecord) {
   device->loseByteOfNextRecord(5);
@@ -511,7 +542,8 @@ TEST_F(GloveDeviceTest, StreamPeriodIsExactOverLongRuns) {
   EXPECT_NEAR(static_cast<double>(device->counters().records), static_cast<double>(expected), 1.0);
   const SamplePeriod p{1355, 1};
   const Instant last = device->sampledAt().back();
-  const auto k = static_cast<std::int64_t>(std::llround(toSeconds(last - start) / toSeconds(p.period())));
+  const auto k =
+      static_cast<std::int64_t>(std::llround(toSeconds(last - start) / toSeconds(p.period())));
   EXPECT_GT(k, 5000);
   EXPECT_EQ(last, nthTick(start, k, p.periodNumeratorNs(), SamplePeriod::periodDenominator()));
 }

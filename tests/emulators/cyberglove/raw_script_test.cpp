@@ -38,8 +38,8 @@ TEST(GloveRawScript, ParsesAndInterpolatesLinearly) {
   EXPECT_EQ(h.raw[static_cast<std::size_t>(Sensor::ThumbRotation)], 35);
   EXPECT_EQ(s->at(1.0).raw[static_cast<std::size_t>(Sensor::WristYaw)], 127);
   EXPECT_EQ(s->at(1.5).raw[static_cast<std::size_t>(Sensor::ThumbRotation)], 60);
-  EXPECT_EQ(s->at(-3).raw[0], 10);   // before the first row
-  EXPECT_EQ(s->at(99).raw[0], 10);   // after the last
+  EXPECT_EQ(s->at(-3).raw[0], 10);  // before the first row
+  EXPECT_EQ(s->at(99).raw[0], 10);  // after the last
   EXPECT_FALSE(s->at(0.4).switchPressed);
   EXPECT_TRUE(s->at(0.5).switchPressed);
   EXPECT_FALSE(s->at(0.8).switchPressed);
@@ -101,8 +101,8 @@ TEST(GloveRawScript, SourcePlaysFromItsStart) {
 
 TEST(GloveRawScript, ShippedScenarioScriptsParse) {
   int n = 0;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::filesystem::path(DIRECTOR_SOURCE_DIR) / "scenarios/cyberglove")) {
+  for (const auto& entry : std::filesystem::directory_iterator(
+           std::filesystem::path(DIRECTOR_SOURCE_DIR) / "scenarios/cyberglove")) {
     std::ifstream in(entry.path());
     std::stringstream text;
     text << in.rdbuf();
