@@ -13,6 +13,7 @@ void registerEmulateCommand(CLI::App& root, Action& action) {
   // One line per device; each function lives in cmd_emulate_<device>.cpp.
   registerEmulateEyeCommand(*emulate, action);
   registerEmulateFlockCommand(*emulate, action);
+  registerEmulateGloveCommand(*emulate, action);
 }
 
 }  // namespace director::app

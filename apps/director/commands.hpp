@@ -19,5 +19,6 @@ void registerFlockCommand(CLI::App& root, Action& action);    // cmd_flock.cpp
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
 void registerEmulateEyeCommand(CLI::App& emulate, Action& action);    // cmd_emulate_eye.cpp
 void registerEmulateFlockCommand(CLI::App& emulate, Action& action);  // cmd_emulate_flock.cpp
+void registerEmulateGloveCommand(CLI::App& emulate, Action& action);  // cmd_emulate_glove.cpp
 
 }  // namespace director::app
