@@ -37,6 +37,10 @@ using ByteSpan = std::span<const std::uint8_t>;
   return static_cast<std::uint64_t>(getU32LE(b, at)) |
          (static_cast<std::uint64_t>(getU32LE(b, at + 4)) << 32);
 }
+[[nodiscard]] constexpr std::uint64_t getU64BE(ByteSpan b, std::size_t at) {
+  return (static_cast<std::uint64_t>(getU32BE(b, at)) << 32) |
+         static_cast<std::uint64_t>(getU32BE(b, at + 4));
+}
 
 inline void putU16LE(Bytes& out, std::uint16_t v) {
   out.push_back(static_cast<std::uint8_t>(v));
@@ -54,6 +58,9 @@ inline void putU32BE(Bytes& out, std::uint32_t v) {
 }
 inline void putU64LE(Bytes& out, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+inline void putU64BE(Bytes& out, std::uint64_t v) {
+  for (int i = 7; i >= 0; --i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }
 
 /// "E3 11 0E" (upper case, single spaces).

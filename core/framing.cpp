@@ -31,6 +31,28 @@ void appendFrame(bytes::Bytes& out, bytes::ByteSpan payload) {
   bytes::putU32LE(out, crc32(payload));
 }
 
+bytes::Bytes encodeTextHeader(const TextHeader& header) {
+  std::string text;
+  for (const auto& [key, value] : header) text += key + ": " + value + "\n";
+  return {text.begin(), text.end()};
+}
+
+TextHeader parseTextHeader(bytes::ByteSpan data) {
+  const std::string text(data.begin(), data.end());
+  TextHeader header;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(start, end - start);
+    if (const auto colon = line.find(": "); colon != std::string::npos) {
+      header[line.substr(0, colon)] = line.substr(colon + 2);
+    }
+    start = end + 1;
+  }
+  return header;
+}
+
 FrameReader::Result FrameReader::next(bytes::ByteSpan& payload) {
   const std::size_t left = remaining();
   if (left == 0) return Result::End;

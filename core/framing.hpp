@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -26,6 +27,14 @@ inline constexpr std::uint32_t kMaxPayload = 16U * 1024U * 1024U;
 [[nodiscard]] std::uint32_t crc32(bytes::ByteSpan data, std::uint32_t crc = 0);
 
 void appendFrame(bytes::Bytes& out, bytes::ByteSpan payload);
+
+/// A self-describing file header: UTF-8 "key: value\n" lines, in key order.
+/// Captures and body-data recordings put one in their first frame.
+using TextHeader = std::map<std::string, std::string>;
+[[nodiscard]] bytes::Bytes encodeTextHeader(const TextHeader& header);
+/// Parses "key: value" lines; lines without ": " are ignored (a later
+/// writer may add free text).
+[[nodiscard]] TextHeader parseTextHeader(bytes::ByteSpan text);
 
 /// Reads frames one at a time out of a byte buffer that may end in a torn
 /// (partially written) frame.

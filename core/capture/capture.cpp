@@ -9,10 +9,7 @@ namespace director::capture {
 
 bytes::Bytes encodeHeader(const Header& header) {
   bytes::Bytes out(kMagic.begin(), kMagic.end());
-  std::string text;
-  for (const auto& [key, value] : header) text += key + ": " + value + "\n";
-  const bytes::Bytes payload(text.begin(), text.end());
-  framing::appendFrame(out, payload);
+  framing::appendFrame(out, framing::encodeTextHeader(header));
   return out;
 }
 
@@ -41,17 +38,7 @@ std::optional<Capture> decode(bytes::ByteSpan data, std::string* error) {
     return fail("capture header is missing or damaged: " + reader.problem());
   }
   Capture capture;
-  const std::string headerText(payload.begin(), payload.end());
-  std::size_t start = 0;
-  while (start < headerText.size()) {
-    std::size_t end = headerText.find('\n', start);
-    if (end == std::string::npos) end = headerText.size();
-    const std::string line = headerText.substr(start, end - start);
-    if (const auto colon = line.find(": "); colon != std::string::npos) {
-      capture.header[line.substr(0, colon)] = line.substr(colon + 2);
-    }
-    start = end + 1;
-  }
+  capture.header = framing::parseTextHeader(payload);
   for (;;) {
     const auto result = reader.next(payload);
     if (result == framing::FrameReader::Result::End) break;

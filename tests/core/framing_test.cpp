@@ -48,5 +48,22 @@ TEST(Framing, DamageInTheMiddleIsCorruptNotTorn) {
   EXPECT_NE(reader.problem().find("CRC"), std::string::npos);
 }
 
+TEST(Framing, TextHeadersRoundTripAndIgnoreFreeText) {
+  const TextHeader header{{"rig", "thesis"}, {"subject", "a: b"}, {"source", ""}};
+  const Bytes text = encodeTextHeader(header);
+  EXPECT_EQ(std::string(text.begin(), text.end()), "rig: thesis\nsource: \nsubject: a: b\n");
+  EXPECT_EQ(parseTextHeader(text), header);
+  const std::string extra = "free text line\nkey: value";
+  EXPECT_EQ(parseTextHeader(bytes::ByteSpan(reinterpret_cast<const std::uint8_t*>(extra.data()), extra.size())),
+            (TextHeader{{"key", "value"}}));
+}
+
+TEST(Bytes, SixtyFourBitBigEndianRoundTrips) {
+  Bytes out;
+  bytes::putU64BE(out, 0x0102030405060708ULL);
+  EXPECT_EQ(bytes::toHex(out), "01 02 03 04 05 06 07 08");
+  EXPECT_EQ(bytes::getU64BE(out, 0), 0x0102030405060708ULL);
+}
+
 }  // namespace
 }  // namespace director::framing
