@@ -7,3 +7,4 @@ director_add_library(core
 add_subdirectory(link)
 add_subdirectory(capture)
 add_subdirectory(body)
+add_subdirectory(bms)
