@@ -26,9 +26,12 @@ double wrapDegrees(double d) {
 
 std::string_view levelName(Level level) {
   switch (level) {
-    case Level::Raw: return "raw";
-    case Level::Velocity: return "velocity";
-    case Level::Acceleration: return "acceleration";
+    case Level::Raw:
+      return "raw";
+    case Level::Velocity:
+      return "velocity";
+    case Level::Acceleration:
+      return "acceleration";
   }
   return "raw";
 }
@@ -42,9 +45,12 @@ std::optional<Level> parseLevel(std::string_view name) {
 
 const std::vector<double>& BodySample::values(Level level) const {
   switch (level) {
-    case Level::Raw: return raw;
-    case Level::Velocity: return velocity;
-    case Level::Acceleration: return acceleration;
+    case Level::Raw:
+      return raw;
+    case Level::Velocity:
+      return velocity;
+    case Level::Acceleration:
+      return acceleration;
   }
   return raw;
 }
@@ -106,7 +112,8 @@ BodySample Differentiator::make(DataRecord record, Instant receivedAt) {
   } else if (last_) {
     const double h = toSeconds(at - last_->at);
     std::vector<bool> angle;
-    forEachField(record.mask, [&](body::Part, const body::Field& f) { angle.push_back(isAngle(f)); });
+    forEachField(record.mask,
+                 [&](body::Part, const body::Field& f) { angle.push_back(isAngle(f)); });
     s.velocity.resize(s.raw.size());
     for (std::size_t i = 0; i < s.raw.size(); ++i) {
       double d = s.raw[i] - last_->raw[i];
@@ -132,14 +139,18 @@ BodySample Differentiator::make(DataRecord record, Instant receivedAt) {
 ClientSession::ClientSession(SessionConfig config, Handlers handlers)
     : requested_(config), handlers_(std::move(handlers)) {}
 
-bytes::Bytes ClientSession::hello() const { return encode(Hello{kProtocolVersion, requested_}); }
+bytes::Bytes ClientSession::hello() const {
+  return encode(Hello{kProtocolVersion, requested_});
+}
 
 bytes::Bytes ClientSession::configure(const SessionConfig& config) {
   requested_ = config;
   return encode(Configure{config});
 }
 
-bytes::Bytes ClientSession::poll() { return encode(Poll{}); }
+bytes::Bytes ClientSession::poll() {
+  return encode(Poll{});
+}
 
 void ClientSession::onBytes(bytes::ByteSpan data, Instant receivedAt) {
   if (ended_) return;
@@ -150,8 +161,8 @@ void ClientSession::onBytes(bytes::ByteSpan data, Instant receivedAt) {
     if (step == ClientSideDecoder::Step::NeedMore) return;
     if (step == ClientSideDecoder::Step::Error) {
       const DecodeError& e = *decoder_.error();
-      end(Status(Errc::Protocol, "server sent " + std::string(errorCodeName(e.code)) + " data: " + e.reason +
-                                     " (at byte " + std::to_string(e.offset) + ")"));
+      end(Status(Errc::Protocol, "server sent " + std::string(errorCodeName(e.code)) + " data: " +
+                                     e.reason + " (at byte " + std::to_string(e.offset) + ")"));
       return;
     }
     handle(message, receivedAt);
@@ -161,15 +172,16 @@ void ClientSession::onBytes(bytes::ByteSpan data, Instant receivedAt) {
 
 void ClientSession::handle(ServerMessage& message, Instant receivedAt) {
   if (auto* error = std::get_if<ErrorMessage>(&message)) {
-    end(Status(Errc::Closed, "server closed the session (" + std::string(errorCodeName(error->code)) +
-                                 "): " + error->reason));
+    end(Status(Errc::Closed, "server closed the session (" +
+                                 std::string(errorCodeName(error->code)) + "): " + error->reason));
     return;
   }
   if (auto* welcome = std::get_if<Welcome>(&message)) {
     if (welcome_) return end(Status(Errc::Protocol, "server sent a second WELCOME"));
     if (welcome->version > kProtocolVersion) {
-      return end(Status(Errc::Protocol, "server chose protocol version " + std::to_string(welcome->version) +
-                                            "; this client speaks up to " + std::to_string(kProtocolVersion)));
+      return end(Status(Errc::Protocol,
+                        "server chose protocol version " + std::to_string(welcome->version) +
+                            "; this client speaks up to " + std::to_string(kProtocolVersion)));
     }
     welcome_ = *welcome;
     if (handlers_.welcome) handlers_.welcome(*welcome_);
@@ -186,7 +198,8 @@ void ClientSession::handle(ServerMessage& message, Instant receivedAt) {
   auto& record = std::get<DataRecord>(message);
   if (!calibration_) return end(Status(Errc::Protocol, "server sent DATA before CALIBRATION"));
   if (record.mask != calibration_->config.mask) {
-    return end(Status(Errc::Protocol, "DATA for parts " + partList(record.mask) + " after a CALIBRATION for " +
+    return end(Status(Errc::Protocol, "DATA for parts " + partList(record.mask) +
+                                          " after a CALIBRATION for " +
                                           partList(calibration_->config.mask)));
   }
   ++stats_.records;

@@ -44,7 +44,8 @@ struct BodySample {
   [[nodiscard]] const std::vector<double>& values(Level level) const;
   /// The value of `field` at `level`; nullopt if its part is not in the
   /// record or the level is not available yet.
-  [[nodiscard]] std::optional<double> value(const body::Field& field, Level level = Level::Raw) const;
+  [[nodiscard]] std::optional<double> value(const body::Field& field,
+                                            Level level = Level::Raw) const;
   [[nodiscard]] std::optional<double> angleDeg(body::Dof dof, Level level = Level::Raw) const;
   /// The sample as a body frame at `level` (NaN outside the record's mask).
   [[nodiscard]] body::BodyFrame frame(Level level = Level::Raw) const;
@@ -70,8 +71,8 @@ class Differentiator {
 };
 
 struct ClientStats {
-  std::uint64_t records = 0;         ///< DATA records received
-  std::uint64_t recordsMissed = 0;   ///< gaps in the record sequence: dropped by the server
+  std::uint64_t records = 0;        ///< DATA records received
+  std::uint64_t recordsMissed = 0;  ///< gaps in the record sequence: dropped by the server
   std::uint64_t calibrations = 0;
 };
 

@@ -101,7 +101,9 @@ class FrameHub final : public FrameSource {
   void publish(const body::BodyFrame& frame);
   void setInfo(SourceInfo info) { info_ = std::move(info); }
 
-  [[nodiscard]] const body::BodyFrame* latest() const override { return latest_ ? &*latest_ : nullptr; }
+  [[nodiscard]] const body::BodyFrame* latest() const override {
+    return latest_ ? &*latest_ : nullptr;
+  }
   [[nodiscard]] const SourceInfo& info() const override { return info_; }
   [[nodiscard]] std::uint64_t published() const { return published_; }
 

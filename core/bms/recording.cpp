@@ -41,8 +41,10 @@ RecordingDecoder::Step RecordingDecoder::next(RecordingEntry& entry) {
   bytes::ByteSpan pending = bytes::ByteSpan(buffer_).subspan(start_);
   if (!magicSeen_) {
     const std::size_t n = std::min(pending.size(), kRecordingMagic.size());
-    if (!std::equal(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n), kRecordingMagic.begin())) {
-      return stop(Step::Error, "not a Director body-data recording (missing \"DIRECTOR-BODYDATA 1\" magic)");
+    if (!std::equal(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n),
+                    kRecordingMagic.begin())) {
+      return stop(Step::Error,
+                  "not a Director body-data recording (missing \"DIRECTOR-BODYDATA 1\" magic)");
     }
     if (n < kRecordingMagic.size()) {
       if (!finished_) return Step::NeedMore;
@@ -64,13 +66,16 @@ RecordingDecoder::Step RecordingDecoder::next(RecordingEntry& entry) {
     }
     if (result == framing::FrameReader::Result::TornTail) {
       if (!finished_) return Step::NeedMore;
-      const std::string where = "torn tail at offset " + std::to_string(offset_) + ": " + reader.problem();
+      const std::string where =
+          "torn tail at offset " + std::to_string(offset_) + ": " + reader.problem();
       if (!header_) return stop(Step::Error, "recording header is incomplete (" + where + ")");
       torn_ = true;
-      return stop(Step::End, where + " (a writer was stopped mid-record; every complete record was read)");
+      return stop(Step::End,
+                  where + " (a writer was stopped mid-record; every complete record was read)");
     }
     if (result == framing::FrameReader::Result::Corrupt) {
-      return stop(Step::Error, "damaged at offset " + std::to_string(offset_) + ": " + reader.problem());
+      return stop(Step::Error,
+                  "damaged at offset " + std::to_string(offset_) + ": " + reader.problem());
     }
     const std::size_t frameSize = reader.offset();
     const std::uint64_t frameAt = offset_;
@@ -82,7 +87,8 @@ RecordingDecoder::Step RecordingDecoder::next(RecordingEntry& entry) {
       continue;
     }
     if (payload.size() < kEntryPrefix + kHeaderSize) {
-      return stop(Step::Error, "entry at offset " + std::to_string(frameAt) + " is too short to hold a message");
+      return stop(Step::Error,
+                  "entry at offset " + std::to_string(frameAt) + " is too short to hold a message");
     }
     auto decoded = decodeServerMessage(payload.subspan(kEntryPrefix));
     if (auto* error = std::get_if<DecodeError>(&decoded)) {

@@ -44,8 +44,9 @@ void ServerSession::onBytes(bytes::ByteSpan data) {
 void ServerSession::handle(const ClientMessage& message) {
   if (const auto* hello = std::get_if<Hello>(&message)) return onHello(*hello);
   if (state_ != State::Active) {
-    close(ErrorCode::Unexpected, std::holds_alternative<Configure>(message) ? "CONFIGURE before HELLO"
-                                                                           : "POLL before HELLO");
+    close(ErrorCode::Unexpected, std::holds_alternative<Configure>(message)
+                                     ? "CONFIGURE before HELLO"
+                                     : "POLL before HELLO");
     return;
   }
   if (const auto* configure = std::get_if<Configure>(&message)) return onConfigure(*configure);
@@ -133,8 +134,9 @@ void ServerSession::queueControl(bytes::Bytes message) {
   // § 8: control messages are never dropped, so their number is bounded
   // by closing a client that makes them faster than it reads them.
   if (queuedControl_ >= limits_.queueRecords + 2) {
-    close(ErrorCode::TooManyRequests, "more than " + std::to_string(limits_.queueRecords) +
-                                          " CALIBRATIONs waiting: the client sends CONFIGUREs without reading");
+    close(ErrorCode::TooManyRequests,
+          "more than " + std::to_string(limits_.queueRecords) +
+              " CALIBRATIONs waiting: the client sends CONFIGUREs without reading");
     return;
   }
   queue_.push_back({std::move(message), false});
@@ -156,7 +158,8 @@ void ServerSession::queueRecord(const body::BodyFrame& frame, Cause cause) {
   ++stats_.recordsMade;
   if (queuedData_ >= limits_.queueRecords) {
     // § 8: drop the oldest DATA record; the newest state matters most.
-    const auto oldest = std::find_if(queue_.begin(), queue_.end(), [](const Queued& q) { return q.data; });
+    const auto oldest =
+        std::find_if(queue_.begin(), queue_.end(), [](const Queued& q) { return q.data; });
     queue_.erase(oldest);
     --queuedData_;
     ++stats_.recordsDropped;

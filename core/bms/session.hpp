@@ -48,8 +48,8 @@ class ServerSession {
   /// `wake` is called whenever output is queued or the session starts
   /// closing; the transport then calls takeOutput(). It is called from
   /// inside onBytes(), close() and frame publication, never re-entrantly.
-  ServerSession(Executor& executor, FrameSource& source, SessionLimits limits, std::uint32_t sessionId,
-                std::function<void()> wake);
+  ServerSession(Executor& executor, FrameSource& source, SessionLimits limits,
+                std::uint32_t sessionId, std::function<void()> wake);
   ServerSession(const ServerSession&) = delete;
   ServerSession& operator=(const ServerSession&) = delete;
 

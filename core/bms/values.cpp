@@ -57,7 +57,8 @@ std::optional<std::size_t> indexOf(body::PartMask mask, const body::Field& field
   return found;
 }
 
-void quantizeFrame(const body::BodyFrame& frame, body::PartMask mask, std::vector<std::int16_t>& out) {
+void quantizeFrame(const body::BodyFrame& frame, body::PartMask mask,
+                   std::vector<std::int16_t>& out) {
   out.clear();
   out.reserve(body::fieldCount(mask));
   forEachField(mask, [&](body::Part, const body::Field& f) {
@@ -75,31 +76,44 @@ std::vector<double> dequantizeValues(body::PartMask mask, std::span<const std::i
   return out;
 }
 
-void applyValues(body::PartMask mask, std::span<const std::int16_t> values, body::BodyFrame& frame) {
+void applyValues(body::PartMask mask, std::span<const std::int16_t> values,
+                 body::BodyFrame& frame) {
   std::size_t i = 0;
   forEachField(mask, [&](body::Part, const body::Field& f) {
-    if (i < values.size()) body::setFieldValue(frame, f, dequantize(values[i++], body::fieldBias(f)));
+    if (i < values.size())
+      body::setFieldValue(frame, f, dequantize(values[i++], body::fieldBias(f)));
   });
 }
 
 Range Ranges::of(const body::Field& f) const {
   switch (f.kind) {
-    case body::FieldKind::Position: return positionCm[f.item][f.axis];
-    case body::FieldKind::Angle: return angleDeg[f.item];
-    case body::FieldKind::TorsoEuler: return torsoEulerDeg[f.item];
+    case body::FieldKind::Position:
+      return positionCm[f.item][f.axis];
+    case body::FieldKind::Angle:
+      return angleDeg[f.item];
+    case body::FieldKind::TorsoEuler:
+      return torsoEulerDeg[f.item];
     case body::FieldKind::Normal:
-    case body::FieldKind::Approach: return Range{-1.0, 1.0};
+    case body::FieldKind::Approach:
+      return Range{-1.0, 1.0};
   }
   return {};
 }
 
 void Ranges::set(const body::Field& f, Range range) {
   switch (f.kind) {
-    case body::FieldKind::Position: positionCm[f.item][f.axis] = range; break;
-    case body::FieldKind::Angle: angleDeg[f.item] = range; break;
-    case body::FieldKind::TorsoEuler: torsoEulerDeg[f.item] = range; break;
+    case body::FieldKind::Position:
+      positionCm[f.item][f.axis] = range;
+      break;
+    case body::FieldKind::Angle:
+      angleDeg[f.item] = range;
+      break;
+    case body::FieldKind::TorsoEuler:
+      torsoEulerDeg[f.item] = range;
+      break;
     case body::FieldKind::Normal:
-    case body::FieldKind::Approach: break;
+    case body::FieldKind::Approach:
+      break;
   }
 }
 
@@ -149,8 +163,8 @@ std::uint32_t timestampOf(Instant t, Instant midnightAt) {
 std::string formatTimeOfDay(std::uint32_t timestamp) {
   const std::uint32_t cs = timestamp % kTimestampsPerDay;
   char text[16];
-  std::snprintf(text, sizeof text, "%02u:%02u:%02u.%02u", cs / 360000U, cs / 6000U % 60U, cs / 100U % 60U,
-                cs % 100U);
+  std::snprintf(text, sizeof text, "%02u:%02u:%02u.%02u", cs / 360000U, cs / 6000U % 60U,
+                cs / 100U % 60U, cs % 100U);
   return text;
 }
 

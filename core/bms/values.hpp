@@ -51,9 +51,11 @@ void forEachField(body::PartMask mask, Fn&& fn) {
 [[nodiscard]] std::optional<std::size_t> indexOf(body::PartMask mask, const body::Field& field);
 
 /// A frame's values for `mask`, quantised, in data order.
-void quantizeFrame(const body::BodyFrame& frame, body::PartMask mask, std::vector<std::int16_t>& out);
+void quantizeFrame(const body::BodyFrame& frame, body::PartMask mask,
+                   std::vector<std::int16_t>& out);
 /// The values of a record as numbers (NaN where kNotANumber), data order.
-[[nodiscard]] std::vector<double> dequantizeValues(body::PartMask mask, std::span<const std::int16_t> values);
+[[nodiscard]] std::vector<double> dequantizeValues(body::PartMask mask,
+                                                   std::span<const std::int16_t> values);
 /// Writes a record's values into `frame` (fields outside `mask` untouched).
 void applyValues(body::PartMask mask, std::span<const std::int16_t> values, body::BodyFrame& frame);
 

@@ -13,8 +13,8 @@
 namespace director::bms {
 namespace {
 
-using bytes::ByteSpan;
 using bytes::Bytes;
+using bytes::ByteSpan;
 
 // Largest value count of any mask: all seven parts, 133 values (§ 5.1).
 const std::size_t kMaxValues = body::fieldCount(body::kMaskAll);
@@ -30,7 +30,8 @@ const std::array<MessageSpec, 7> kTable = {{
     {MessageType::Hello, "HELLO", Sender::Client, kHelloSize, kHelloSize},
     {MessageType::Configure, "CONFIGURE", Sender::Client, kConfigSize, kConfigSize},
     {MessageType::Poll, "POLL", Sender::Client, 0, 0},
-    {MessageType::Welcome, "WELCOME", Sender::Server, kWelcomeFixed, kWelcomeFixed + 2 * kMaxNameLength},
+    {MessageType::Welcome, "WELCOME", Sender::Server, kWelcomeFixed,
+     kWelcomeFixed + 2 * kMaxNameLength},
     {MessageType::Calibration, "CALIBRATION", Sender::Server, kCalibrationFixed + 4,
      kCalibrationFixed + 4 * kMaxValues},
     {MessageType::Data, "DATA", Sender::Server, kDataFixed + 2, kDataFixed + 2 * kMaxValues},
@@ -38,8 +39,12 @@ const std::array<MessageSpec, 7> kTable = {{
 }};
 
 // Big-endian signed fields (two's complement), on top of core/bytes.hpp.
-void putI16BE(Bytes& out, std::int16_t v) { bytes::putU16BE(out, static_cast<std::uint16_t>(v)); }
-std::int16_t getI16BE(ByteSpan b, std::size_t at) { return static_cast<std::int16_t>(bytes::getU16BE(b, at)); }
+void putI16BE(Bytes& out, std::int16_t v) {
+  bytes::putU16BE(out, static_cast<std::uint16_t>(v));
+}
+std::int16_t getI16BE(ByteSpan b, std::size_t at) {
+  return static_cast<std::int16_t>(bytes::getU16BE(b, at));
+}
 void putInstant(Bytes& out, Instant t) {
   bytes::putU64BE(out, static_cast<std::uint64_t>(t.time_since_epoch().count()));
 }
@@ -73,7 +78,8 @@ void putName(Bytes& out, const std::string& name) {
 
 bool zeros(ByteSpan b, std::size_t at, std::size_t n) {
   return std::all_of(b.begin() + static_cast<std::ptrdiff_t>(at),
-                     b.begin() + static_cast<std::ptrdiff_t>(at + n), [](std::uint8_t x) { return x == 0; });
+                     b.begin() + static_cast<std::ptrdiff_t>(at + n),
+                     [](std::uint8_t x) { return x == 0; });
 }
 
 std::string hex8(std::uint32_t v) {
@@ -88,7 +94,8 @@ struct Problem {
   std::string reason;
 };
 
-std::optional<Problem> parseConfig(ByteSpan p, std::size_t at, std::string_view what, SessionConfig& c) {
+std::optional<Problem> parseConfig(ByteSpan p, std::size_t at, std::string_view what,
+                                   SessionConfig& c) {
   c.mask = bytes::getU32BE(p, at);
   c.rateMilliHz = bytes::getU32BE(p, at + 4);
   const std::uint8_t mode = p[at + 8];
@@ -97,13 +104,15 @@ std::optional<Problem> parseConfig(ByteSpan p, std::size_t at, std::string_view 
                                               " is neither 0 (stream) nor 1 (polled)"};
   }
   c.mode = static_cast<Mode>(mode);
-  if (!zeros(p, at + 9, 3)) return Problem{ErrorCode::Malformed, std::string(what) + " reserved bytes are not zero"};
+  if (!zeros(p, at + 9, 3))
+    return Problem{ErrorCode::Malformed, std::string(what) + " reserved bytes are not zero"};
   return std::nullopt;
 }
 
 std::optional<Problem> checkMask(body::PartMask mask, std::string_view what) {
   if (mask == 0 || (mask & ~body::kMaskAll) != 0) {
-    return Problem{ErrorCode::Malformed, std::string(what) + " part mask " + hex8(mask) + " is not a set of parts"};
+    return Problem{ErrorCode::Malformed,
+                   std::string(what) + " part mask " + hex8(mask) + " is not a set of parts"};
   }
   return std::nullopt;
 }
@@ -119,13 +128,17 @@ std::optional<Problem> parse(MessageType type, ByteSpan p, ClientMessage& out) {
   switch (type) {
     case MessageType::Hello: {
       if (!std::equal(kClientMagic.begin(), kClientMagic.end(), p.begin())) {
-        return Problem{ErrorCode::BadMagic, "HELLO does not start with \"BMSC\" (" + bytes::toHex(p.first(4)) +
+        return Problem{ErrorCode::BadMagic, "HELLO does not start with \"BMSC\" (" +
+                                                bytes::toHex(p.first(4)) +
                                                 "): not a Body Model Server client"};
       }
       Hello m;
       m.version = p[4];
-      if (m.version == 0) return Problem{ErrorCode::UnsupportedVersion, "HELLO asks for protocol version 0; versions start at 1"};
-      if (!zeros(p, 5, 3)) return Problem{ErrorCode::Malformed, "HELLO reserved bytes are not zero"};
+      if (m.version == 0)
+        return Problem{ErrorCode::UnsupportedVersion,
+                       "HELLO asks for protocol version 0; versions start at 1"};
+      if (!zeros(p, 5, 3))
+        return Problem{ErrorCode::Malformed, "HELLO reserved bytes are not zero"};
       if (auto e = parseConfig(p, 8, "HELLO", m.config)) return e;
       out = m;
       return std::nullopt;
@@ -136,8 +149,11 @@ std::optional<Problem> parse(MessageType type, ByteSpan p, ClientMessage& out) {
       out = m;
       return std::nullopt;
     }
-    case MessageType::Poll: out = Poll{}; return std::nullopt;
-    default: break;
+    case MessageType::Poll:
+      out = Poll{};
+      return std::nullopt;
+    default:
+      break;
   }
   return Problem{ErrorCode::UnknownType, "not a client message"};
 }
@@ -146,13 +162,16 @@ std::optional<Problem> parse(MessageType type, ByteSpan p, ServerMessage& out) {
   switch (type) {
     case MessageType::Welcome: {
       if (!std::equal(kServerMagic.begin(), kServerMagic.end(), p.begin())) {
-        return Problem{ErrorCode::BadMagic, "WELCOME does not start with \"BMSS\" (" + bytes::toHex(p.first(4)) +
+        return Problem{ErrorCode::BadMagic, "WELCOME does not start with \"BMSS\" (" +
+                                                bytes::toHex(p.first(4)) +
                                                 "): not a Body Model Server"};
       }
       Welcome m;
       m.version = p[4];
-      if (m.version == 0) return Problem{ErrorCode::UnsupportedVersion, "WELCOME names protocol version 0"};
-      if (!zeros(p, 5, 3)) return Problem{ErrorCode::Malformed, "WELCOME reserved bytes are not zero"};
+      if (m.version == 0)
+        return Problem{ErrorCode::UnsupportedVersion, "WELCOME names protocol version 0"};
+      if (!zeros(p, 5, 3))
+        return Problem{ErrorCode::Malformed, "WELCOME reserved bytes are not zero"};
       m.sessionId = bytes::getU32BE(p, 8);
       m.maxRateMilliHz = bytes::getU32BE(p, 12);
       m.modelRateMilliHz = bytes::getU32BE(p, 16);
@@ -166,7 +185,8 @@ std::optional<Problem> parse(MessageType type, ByteSpan p, ServerMessage& out) {
       m.rig.assign(p.begin() + 33, p.begin() + 33 + static_cast<std::ptrdiff_t>(rigLength));
       const std::size_t subjectAt = 33 + rigLength;
       const std::size_t subjectLength = p[subjectAt];
-      if (auto e = sizeFor("WELCOME", p.size(), kWelcomeFixed + rigLength + subjectLength)) return e;
+      if (auto e = sizeFor("WELCOME", p.size(), kWelcomeFixed + rigLength + subjectLength))
+        return e;
       m.subject.assign(p.begin() + static_cast<std::ptrdiff_t>(subjectAt + 1), p.end());
       out = std::move(m);
       return std::nullopt;
@@ -180,7 +200,8 @@ std::optional<Problem> parse(MessageType type, ByteSpan p, ServerMessage& out) {
       if (auto e = sizeFor("CALIBRATION", p.size(), kCalibrationFixed + 4 * n)) return e;
       m.limits.resize(n);
       for (std::size_t i = 0; i < n; ++i) {
-        m.limits[i] = {getI16BE(p, kCalibrationFixed + 4 * i), getI16BE(p, kCalibrationFixed + 4 * i + 2)};
+        m.limits[i] = {getI16BE(p, kCalibrationFixed + 4 * i),
+                       getI16BE(p, kCalibrationFixed + 4 * i + 2)};
       }
       out = std::move(m);
       return std::nullopt;
@@ -195,11 +216,15 @@ std::optional<Problem> parse(MessageType type, ByteSpan p, ServerMessage& out) {
       m.stale = p[kStale];
       if (auto e = checkMask(m.mask, "DATA")) return e;
       if ((m.stale & ~m.mask) != 0) {
-        return Problem{ErrorCode::Malformed, "DATA stale mask " + hex8(m.stale) + " names parts outside its mask " + hex8(m.mask)};
+        return Problem{ErrorCode::Malformed, "DATA stale mask " + hex8(m.stale) +
+                                                 " names parts outside its mask " + hex8(m.mask)};
       }
-      if (p[kCause] > 1) return Problem{ErrorCode::Malformed, "DATA cause " + std::to_string(p[kCause]) + " is neither 0 nor 1"};
+      if (p[kCause] > 1)
+        return Problem{ErrorCode::Malformed,
+                       "DATA cause " + std::to_string(p[kCause]) + " is neither 0 nor 1"};
       m.cause = static_cast<Cause>(p[kCause]);
-      if (p[kCause + 1] != 0) return Problem{ErrorCode::Malformed, "DATA reserved byte is not zero"};
+      if (p[kCause + 1] != 0)
+        return Problem{ErrorCode::Malformed, "DATA reserved byte is not zero"};
       m.modelUpdatedAt = getInstant(p, kModelUpdated);
       m.sentAt = getInstant(p, kSent);
       const std::size_t n = body::fieldCount(m.mask);
@@ -216,7 +241,8 @@ std::optional<Problem> parse(MessageType type, ByteSpan p, ServerMessage& out) {
       out = std::move(m);
       return std::nullopt;
     }
-    default: break;
+    default:
+      break;
   }
   return Problem{ErrorCode::UnknownType, "not a server message"};
 }
@@ -232,42 +258,49 @@ std::optional<Problem> checkHeader(ByteSpan b, const MessageSpec*& spec, std::si
   constexpr Sender expected = senderOf<Message>();
   spec = findMessage(b[0]);
   if (spec == nullptr || spec->sender != expected) {
-    return Problem{ErrorCode::UnknownType,
-                   "message type " + hex8(b[0]) + " is not one a " +
-                       (expected == Sender::Client ? "client" : "server") + " sends"};
+    return Problem{ErrorCode::UnknownType, "message type " + hex8(b[0]) + " is not one a " +
+                                               (expected == Sender::Client ? "client" : "server") +
+                                               " sends"};
   }
-  if (b[1] != 0) return Problem{ErrorCode::Malformed, std::string(spec->name) + " header reserved byte is " + hex8(b[1])};
+  if (b[1] != 0)
+    return Problem{ErrorCode::Malformed,
+                   std::string(spec->name) + " header reserved byte is " + hex8(b[1])};
   length = bytes::getU16BE(b, 2);
   if (length < spec->minPayload || length > spec->maxPayload) {
-    std::string allowed = spec->minPayload == spec->maxPayload
-                              ? std::to_string(spec->minPayload)
-                              : std::to_string(spec->minPayload) + ".." + std::to_string(spec->maxPayload);
-    return Problem{ErrorCode::Malformed, std::string(spec->name) + " payload length " + std::to_string(length) +
-                                             " (must be " + allowed + ")"};
+    std::string allowed =
+        spec->minPayload == spec->maxPayload
+            ? std::to_string(spec->minPayload)
+            : std::to_string(spec->minPayload) + ".." + std::to_string(spec->maxPayload);
+    return Problem{ErrorCode::Malformed, std::string(spec->name) + " payload length " +
+                                             std::to_string(length) + " (must be " + allowed + ")"};
   }
   return std::nullopt;
 }
 
 template <typename Message>
 std::variant<Message, DecodeError> decodeWhole(ByteSpan b) {
-  if (b.size() < kHeaderSize) return DecodeError{ErrorCode::Malformed, "message shorter than its 4-byte header", 0};
+  if (b.size() < kHeaderSize)
+    return DecodeError{ErrorCode::Malformed, "message shorter than its 4-byte header", 0};
   const MessageSpec* spec = nullptr;
   std::size_t length = 0;
   if (auto e = checkHeader<Message>(b, spec, length)) return DecodeError{e->code, e->reason, 0};
   if (b.size() != kHeaderSize + length) {
     return DecodeError{ErrorCode::Malformed,
-                       std::string(spec->name) + " of " + std::to_string(b.size()) + " bytes, header says " +
-                           std::to_string(kHeaderSize + length),
+                       std::string(spec->name) + " of " + std::to_string(b.size()) +
+                           " bytes, header says " + std::to_string(kHeaderSize + length),
                        0};
   }
   Message m;
-  if (auto e = parse(spec->type, b.subspan(kHeaderSize), m)) return DecodeError{e->code, e->reason, 0};
+  if (auto e = parse(spec->type, b.subspan(kHeaderSize), m))
+    return DecodeError{e->code, e->reason, 0};
   return m;
 }
 
 }  // namespace
 
-std::span<const MessageSpec> messageTable() { return kTable; }
+std::span<const MessageSpec> messageTable() {
+  return kTable;
+}
 
 const MessageSpec* findMessage(std::uint8_t type) {
   for (const MessageSpec& s : kTable) {
@@ -276,7 +309,9 @@ const MessageSpec* findMessage(std::uint8_t type) {
   return nullptr;
 }
 
-std::string_view modeName(Mode mode) { return mode == Mode::Stream ? "stream" : "polled"; }
+std::string_view modeName(Mode mode) {
+  return mode == Mode::Stream ? "stream" : "polled";
+}
 
 std::optional<Mode> parseMode(std::string_view name) {
   if (name == "stream") return Mode::Stream;
@@ -286,17 +321,28 @@ std::optional<Mode> parseMode(std::string_view name) {
 
 std::string_view errorCodeName(ErrorCode code) {
   switch (code) {
-    case ErrorCode::Malformed: return "malformed";
-    case ErrorCode::UnknownType: return "unknown-type";
-    case ErrorCode::BadMagic: return "bad-magic";
-    case ErrorCode::UnsupportedVersion: return "unsupported-version";
-    case ErrorCode::OutOfRange: return "out-of-range";
-    case ErrorCode::Unexpected: return "unexpected";
-    case ErrorCode::ServerFull: return "server-full";
-    case ErrorCode::HandshakeTimeout: return "handshake-timeout";
-    case ErrorCode::ShuttingDown: return "shutting-down";
-    case ErrorCode::PartUnavailable: return "part-unavailable";
-    case ErrorCode::TooManyRequests: return "too-many-requests";
+    case ErrorCode::Malformed:
+      return "malformed";
+    case ErrorCode::UnknownType:
+      return "unknown-type";
+    case ErrorCode::BadMagic:
+      return "bad-magic";
+    case ErrorCode::UnsupportedVersion:
+      return "unsupported-version";
+    case ErrorCode::OutOfRange:
+      return "out-of-range";
+    case ErrorCode::Unexpected:
+      return "unexpected";
+    case ErrorCode::ServerFull:
+      return "server-full";
+    case ErrorCode::HandshakeTimeout:
+      return "handshake-timeout";
+    case ErrorCode::ShuttingDown:
+      return "shutting-down";
+    case ErrorCode::PartUnavailable:
+      return "part-unavailable";
+    case ErrorCode::TooManyRequests:
+      return "too-many-requests";
   }
   return "error";
 }
@@ -321,7 +367,9 @@ void encode(Bytes& out, const Configure& m) {
   endMessage(out, at);
 }
 
-void encode(Bytes& out, const Poll&) { endMessage(out, beginMessage(out, MessageType::Poll)); }
+void encode(Bytes& out, const Poll&) {
+  endMessage(out, beginMessage(out, MessageType::Poll));
+}
 
 void encode(Bytes& out, const Welcome& m) {
   const std::size_t at = beginMessage(out, MessageType::Welcome);
@@ -380,9 +428,11 @@ void encode(Bytes& out, const ServerMessage& m) {
 
 bool stampSent(std::span<std::uint8_t> message, Instant sentAt) {
   constexpr std::size_t at = kHeaderSize + data_offset::kSent;
-  if (message.size() < at + 8 || message[0] != static_cast<std::uint8_t>(MessageType::Data)) return false;
+  if (message.size() < at + 8 || message[0] != static_cast<std::uint8_t>(MessageType::Data))
+    return false;
   const auto v = static_cast<std::uint64_t>(sentAt.time_since_epoch().count());
-  for (std::size_t i = 0; i < 8; ++i) message[at + i] = static_cast<std::uint8_t>(v >> (8 * (7 - i)));
+  for (std::size_t i = 0; i < 8; ++i)
+    message[at + i] = static_cast<std::uint8_t>(v >> (8 * (7 - i)));
   return true;
 }
 
@@ -396,21 +446,24 @@ std::optional<DecodeError> validateConfig(const SessionConfig& c, std::uint32_t 
   if (c.mask == 0) return DecodeError{ErrorCode::OutOfRange, "part mask 0x00 names no part", 0};
   if ((c.mask & ~body::kMaskAll) != 0) {
     return DecodeError{ErrorCode::OutOfRange,
-                       "part mask " + hex8(c.mask) + " has bits above TOR (0x40): valid parts are LA,LH,RA,RH,EYE,HED,TOR",
+                       "part mask " + hex8(c.mask) +
+                           " has bits above TOR (0x40): valid parts are LA,LH,RA,RH,EYE,HED,TOR",
                        0};
   }
   if ((c.mask & ~available) != 0) {
     return DecodeError{ErrorCode::PartUnavailable,
-                       "parts " + partList(c.mask & ~available) + " are not available from this server (it has " +
-                           partList(available) + ")",
+                       "parts " + partList(c.mask & ~available) +
+                           " are not available from this server (it has " + partList(available) +
+                           ")",
                        0};
   }
   if (c.mode == Mode::Stream && c.rateMilliHz == 0) {
     return DecodeError{ErrorCode::OutOfRange, "stream mode needs a rate above 0 Hz", 0};
   }
   if (c.rateMilliHz > maxRateMilliHz) {
-    return DecodeError{ErrorCode::OutOfRange, "rate " + rate(c.rateMilliHz) + " is above this server's maximum of " +
-                                                  rate(maxRateMilliHz),
+    return DecodeError{ErrorCode::OutOfRange,
+                       "rate " + rate(c.rateMilliHz) + " is above this server's maximum of " +
+                           rate(maxRateMilliHz),
                        0};
   }
   return std::nullopt;
@@ -452,7 +505,8 @@ typename Decoder<M>::Step Decoder<M>::next(M& out) {
   std::size_t length = 0;
   if (auto e = checkHeader<M>(pending, spec, length)) return fail(e->code, std::move(e->reason));
   if (pending.size() < kHeaderSize + length) return needMore();
-  if (auto e = parse(spec->type, pending.subspan(kHeaderSize, length), out)) return fail(e->code, std::move(e->reason));
+  if (auto e = parse(spec->type, pending.subspan(kHeaderSize, length), out))
+    return fail(e->code, std::move(e->reason));
   start_ += kHeaderSize + length;
   consumed_ += kHeaderSize + length;
   ++messages_;

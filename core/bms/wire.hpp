@@ -28,8 +28,8 @@
 namespace director::bms {
 
 inline constexpr std::uint8_t kProtocolVersion = 1;
-inline constexpr std::size_t kHeaderSize = 4;       ///< type, reserved, u16 payload length
-inline constexpr std::size_t kConfigSize = 12;      ///< § 3.1
+inline constexpr std::size_t kHeaderSize = 4;   ///< type, reserved, u16 payload length
+inline constexpr std::size_t kConfigSize = 12;  ///< § 3.1
 inline constexpr std::size_t kMaxErrorReason = 1023;
 inline constexpr std::size_t kMaxNameLength = 255;  ///< rig and subject in WELCOME
 inline constexpr std::array<std::uint8_t, 4> kClientMagic = {'B', 'M', 'S', 'C'};
@@ -92,7 +92,9 @@ struct SessionConfig {
 
 /// Hertz to the wire's millihertz, rounded to nearest; negative or NaN → 0.
 [[nodiscard]] std::uint32_t toMilliHz(double hz);
-[[nodiscard]] constexpr double toHz(std::uint32_t milliHz) { return milliHz / 1000.0; }
+[[nodiscard]] constexpr double toHz(std::uint32_t milliHz) {
+  return milliHz / 1000.0;
+}
 
 struct Hello {
   std::uint8_t version = kProtocolVersion;
@@ -203,8 +205,8 @@ struct DecodeError {
 /// Semantic checks of a configuration block (§ 3.1) against a server's
 /// limits: the reason names the field and the value. nullopt: valid.
 [[nodiscard]] std::optional<DecodeError> validateConfig(const SessionConfig& config,
-                                                         std::uint32_t maxRateMilliHz,
-                                                         body::PartMask available);
+                                                        std::uint32_t maxRateMilliHz,
+                                                        body::PartMask available);
 
 /// Incremental decoder of one direction of the stream. `M` is
 /// ClientMessage (the server's decoder) or ServerMessage (the client's).

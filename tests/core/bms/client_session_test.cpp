@@ -11,8 +11,10 @@
 namespace director::bms {
 namespace {
 
-constexpr body::Field kEyeX{body::FieldKind::Position, static_cast<std::uint8_t>(body::Point::EyeCenter), 0};
-constexpr body::Field kAzimuth{body::FieldKind::Angle, static_cast<std::uint8_t>(body::Dof::EyeAzimuth), 0};
+constexpr body::Field kEyeX{body::FieldKind::Position,
+                            static_cast<std::uint8_t>(body::Point::EyeCenter), 0};
+constexpr body::Field kAzimuth{body::FieldKind::Angle,
+                               static_cast<std::uint8_t>(body::Dof::EyeAzimuth), 0};
 
 DataRecord eyeRecord(std::uint32_t frame, double seconds, double x, double azimuth) {
   body::BodyFrame f;
@@ -34,7 +36,8 @@ TEST(Levels, RawVelocityAndAccelerationOfAParabola) {
   std::vector<BodySample> samples;
   for (std::size_t i = 0; i < times.size(); ++i) {
     const double t = times[i];
-    samples.push_back(d.make(eyeRecord(static_cast<std::uint32_t>(i + 1), t, 500 * t * t, 0), Instant{}));
+    samples.push_back(
+        d.make(eyeRecord(static_cast<std::uint32_t>(i + 1), t, 500 * t * t, 0), Instant{}));
   }
   EXPECT_NEAR(*samples[4].value(kEyeX), 125.0, 1e-9);
   EXPECT_FALSE(samples[0].value(kEyeX, Level::Velocity));
@@ -103,9 +106,10 @@ TEST(Levels, FrameAtALevelFillsOnlyTheMaskedParts) {
 }
 
 struct Recorder {
-  ClientSession session{SessionConfig{body::kMaskEYE, 0, Mode::Polled},
-                        {[this](const Welcome&) { ++welcomes; }, [this](const Calibration&) { ++calibrations; },
-                         [this](const BodySample&) { ++samples; }, [this](const Status& s) { ended = s; }}};
+  ClientSession session{
+      SessionConfig{body::kMaskEYE, 0, Mode::Polled},
+      {[this](const Welcome&) { ++welcomes; }, [this](const Calibration&) { ++calibrations; },
+       [this](const BodySample&) { ++samples; }, [this](const Status& s) { ended = s; }}};
   int welcomes = 0, calibrations = 0, samples = 0;
   std::optional<Status> ended;
   void feed(const ServerMessage& m) { session.onBytes(encode(m), Instant{}); }

@@ -11,7 +11,9 @@
 namespace director::bms {
 namespace {
 
-constexpr Instant ms(double v) { return Instant{fromSeconds(v * 1e-3)}; }
+constexpr Instant ms(double v) {
+  return Instant{fromSeconds(v * 1e-3)};
+}
 
 /// Model updates at `modelHz` for `seconds`, each moved by up to ±jitter;
 /// returns the indices of the updates a client at `clientHz` receives.

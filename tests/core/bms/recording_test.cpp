@@ -33,7 +33,8 @@ Built buildRecording(int records) {
   }
   b.messages.emplace_back(ErrorMessage{ErrorCode::ShuttingDown, "end"});
   for (std::size_t i = 0; i < b.messages.size(); ++i) {
-    appendEntry(b.file, Instant{std::chrono::milliseconds(10 * static_cast<int>(i) + 1)}, encode(b.messages[i]));
+    appendEntry(b.file, Instant{std::chrono::milliseconds(10 * static_cast<int>(i) + 1)},
+                encode(b.messages[i]));
     b.entryEnds.push_back(b.file.size());
   }
   return b;
@@ -79,7 +80,8 @@ TEST(Recording, RoundTripsAtEveryChunkSize) {
     ASSERT_EQ(r.entries.size(), b.messages.size());
     for (std::size_t i = 0; i < r.entries.size(); ++i) {
       EXPECT_EQ(r.entries[i].message, b.messages[i]);
-      EXPECT_EQ(r.entries[i].receivedAt, Instant{std::chrono::milliseconds(10 * static_cast<int>(i) + 1)});
+      EXPECT_EQ(r.entries[i].receivedAt,
+                Instant{std::chrono::milliseconds(10 * static_cast<int>(i) + 1)});
     }
     EXPECT_EQ(r.header->at("rig"), "thesis");
   }
@@ -91,9 +93,11 @@ TEST(Recording, AWriterKilledAtAnyByteOfTheLastRecordLosesOnlyThatRecord) {
   for (std::size_t cut = lastStart; cut <= b.file.size(); ++cut) {
     const ReadBack r = readAll(bytes::ByteSpan(b.file).first(cut), 7);
     const bool whole = cut == b.file.size();
-    ASSERT_EQ(r.last, RecordingDecoder::Step::End) << "cut " << cut << ": " << r.problem.value_or("");
+    ASSERT_EQ(r.last, RecordingDecoder::Step::End)
+        << "cut " << cut << ": " << r.problem.value_or("");
     ASSERT_EQ(r.entries.size(), b.messages.size() - (whole ? 0 : 1)) << "cut " << cut;
-    for (std::size_t i = 0; i < r.entries.size(); ++i) EXPECT_EQ(r.entries[i].message, b.messages[i]);
+    for (std::size_t i = 0; i < r.entries.size(); ++i)
+      EXPECT_EQ(r.entries[i].message, b.messages[i]);
     EXPECT_EQ(r.torn, !whole && cut != lastStart) << "cut " << cut;
     if (r.torn) {
       EXPECT_NE(r.problem->find("torn tail"), std::string::npos) << *r.problem;
@@ -103,8 +107,9 @@ TEST(Recording, AWriterKilledAtAnyByteOfTheLastRecordLosesOnlyThatRecord) {
 
 TEST(Recording, EveryTruncationYieldsEveryCompleteEntry) {
   const Built b = buildRecording(3);
-  const std::size_t headerEnd = kRecordingMagic.size() + framing::kFrameOverhead +
-                                framing::encodeTextHeader({{"rig", "thesis"}, {"subject", "ab"}, {"source", "test"}}).size();
+  const std::size_t headerEnd =
+      kRecordingMagic.size() + framing::kFrameOverhead +
+      framing::encodeTextHeader({{"rig", "thesis"}, {"subject", "ab"}, {"source", "test"}}).size();
   for (std::size_t cut = 0; cut <= b.file.size(); ++cut) {
     const ReadBack r = readAll(bytes::ByteSpan(b.file).first(cut), 1);
     std::size_t complete = 0;
@@ -132,7 +137,8 @@ TEST(Recording, DamageBeforeTheEndIsAnErrorAfterTheGoodEntries) {
 
 TEST(Recording, AFileThatIsNotARecordingIsRefusedAtOnce) {
   const std::string text = "DIRECTOR-CAPTURE 1\n....";
-  const ReadBack r = readAll(bytes::ByteSpan(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), 3);
+  const ReadBack r =
+      readAll(bytes::ByteSpan(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), 3);
   EXPECT_EQ(r.last, RecordingDecoder::Step::Error);
   EXPECT_NE(r.problem->find("not a Director body-data recording"), std::string::npos);
 }

@@ -40,7 +40,8 @@ body::BodyFrame syntheticFrame(std::uint64_t sequence, Instant at) {
   const double s = static_cast<double>(sequence);
   forEachField(body::kMaskAll, [&](body::Part, const body::Field& field) {
     const double base = field.item * 3.0 + field.axis;
-    body::setFieldValue(f, field, body::fieldBias(field) > 10 ? std::sin(s * 0.01 + base) : base + s * 0.1);
+    body::setFieldValue(f, field,
+                        body::fieldBias(field) > 10 ? std::sin(s * 0.01 + base) : base + s * 0.1);
   });
   return f;
 }
@@ -114,7 +115,9 @@ TEST(Session, HandshakeGivesWelcomeThenTheCalibrationBlock) {
   EXPECT_EQ(c.limits, calibrationLimits(testInfo().ranges, kArmsAndTorso));
   EXPECT_EQ(c.limits.size(), 28U + 28U + 12U);
   // The thesis's elbow example (3.2.3): flexion 0..138.
-  const auto flex = indexOf(kArmsAndTorso, {body::FieldKind::Angle, static_cast<std::uint8_t>(body::Dof::LeftElbowFlex), 0});
+  const auto flex =
+      indexOf(kArmsAndTorso,
+              {body::FieldKind::Angle, static_cast<std::uint8_t>(body::Dof::LeftElbowFlex), 0});
   EXPECT_EQ(c.limits[*flex], (Limit{0, 1380}));
   EXPECT_FALSE(h.ended);
 }
@@ -136,15 +139,16 @@ TEST(Session, StreamDeliversTheNewestStateAtTheClientsRate) {
     EXPECT_EQ(s.record.timestamp, timestampOf(s.record.modelUpdatedAt, kMidnight));
     // The values are the published frame's, quantised.
     std::vector<std::int16_t> expected;
-    quantizeFrame(syntheticFrame(s.record.frameSequence, s.record.modelUpdatedAt), kArmsAndTorso, expected);
+    quantizeFrame(syntheticFrame(s.record.frameSequence, s.record.modelUpdatedAt), kArmsAndTorso,
+                  expected);
     EXPECT_EQ(s.record.values, expected);
   }
   EXPECT_EQ(h.client->stats().recordsMissed, 0U);
 }
 
 TEST(Session, MasksSelectExactlyTheRequestedParts) {
-  for (body::PartMask mask : {body::kMaskLA, body::kMaskLH, body::kMaskRH | body::kMaskEYE, body::kMaskHED,
-                              body::kMaskAll}) {
+  for (body::PartMask mask : {body::kMaskLA, body::kMaskLH, body::kMaskRH | body::kMaskEYE,
+                              body::kMaskHED, body::kMaskAll}) {
     Harness h;
     h.connect({mask, 100'000, Mode::Stream});
     h.startModel();
@@ -227,7 +231,8 @@ TEST(Session, ConfigureChangesMaskRateAndModeMidSession) {
   EXPECT_EQ(h.calibrations[1].limits.size(), 17U);
   h.run(500ms);
   ASSERT_EQ(h.samples.size(), 20U);
-  for (std::size_t i = 10; i < 20; ++i) EXPECT_EQ(h.samples[i].record.mask, body::kMaskEYE | body::kMaskHED);
+  for (std::size_t i = 10; i < 20; ++i)
+    EXPECT_EQ(h.samples[i].record.mask, body::kMaskEYE | body::kMaskHED);
   // To polled: the stream stops.
   h.send(h.client->configure({body::kMaskEYE, 0, Mode::Polled}));
   h.run(500ms);
@@ -259,13 +264,16 @@ std::vector<BadInput> badInputs() {
       {"bad magic", badMagic, ErrorCode::BadMagic},
       {"reserved byte", reserved, ErrorCode::Malformed},
       {"short HELLO", *bytes::fromHex("01 00 00 02 42 4D"), ErrorCode::Malformed},
-      {"rate above maximum", encode(Hello{1, {body::kMaskLA, 2'000'000, Mode::Stream}}), ErrorCode::OutOfRange},
+      {"rate above maximum", encode(Hello{1, {body::kMaskLA, 2'000'000, Mode::Stream}}),
+       ErrorCode::OutOfRange},
       {"stream at 0 Hz", encode(Hello{1, {body::kMaskLA, 0, Mode::Stream}}), ErrorCode::OutOfRange},
       {"empty mask", encode(Hello{1, {0, 50'000, Mode::Stream}}), ErrorCode::OutOfRange},
       {"mask above TOR", encode(Hello{1, {0x180, 50'000, Mode::Stream}}), ErrorCode::OutOfRange},
-      {"version 0", encode(Hello{0, {body::kMaskLA, 50'000, Mode::Stream}}), ErrorCode::UnsupportedVersion},
+      {"version 0", encode(Hello{0, {body::kMaskLA, 50'000, Mode::Stream}}),
+       ErrorCode::UnsupportedVersion},
       {"POLL before HELLO", encode(Poll{}), ErrorCode::Unexpected},
-      {"CONFIGURE before HELLO", encode(Configure{{body::kMaskLA, 50'000, Mode::Stream}}), ErrorCode::Unexpected},
+      {"CONFIGURE before HELLO", encode(Configure{{body::kMaskLA, 50'000, Mode::Stream}}),
+       ErrorCode::Unexpected},
   };
 }
 
@@ -327,8 +335,9 @@ TEST(Session, PartsTheSourceCannotSupplyAreRefused) {
 
 TEST(Session, ALaterClientVersionIsAnsweredWithOurs) {
   Harness h;
-  h.client = std::make_unique<ClientSession>(SessionConfig{body::kMaskLA, 100'000, Mode::Stream},
-                                             ClientSession::Handlers{[&](const Welcome& w) { h.welcome = w; }});
+  h.client = std::make_unique<ClientSession>(
+      SessionConfig{body::kMaskLA, 100'000, Mode::Stream},
+      ClientSession::Handlers{[&](const Welcome& w) { h.welcome = w; }});
   h.send(encode(Hello{9, {body::kMaskLA, 100'000, Mode::Stream}}));
   ASSERT_TRUE(h.welcome);
   EXPECT_EQ(h.welcome->version, 1);
@@ -397,7 +406,8 @@ TEST(Session, ShuttingDownSendsTheReasonLast) {
   h.server->close(ErrorCode::ShuttingDown, "server stopping (SIGTERM)");
   h.pump();
   ASSERT_TRUE(h.ended);
-  EXPECT_EQ(h.ended->reason(), "server closed the session (shutting-down): server stopping (SIGTERM)");
+  EXPECT_EQ(h.ended->reason(),
+            "server closed the session (shutting-down): server stopping (SIGTERM)");
   const auto before = h.samples.size();
   h.run(100ms);
   EXPECT_EQ(h.samples.size(), before);

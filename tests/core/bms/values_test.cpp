@@ -70,7 +70,8 @@ TEST(Values, FramesQuantiseInLayoutOrderAndApplyBack) {
     body::setFieldValue(frame, f, body::fieldBias(f) > 10 ? v / 1000.0 : v);
     v += 1.0;
   });
-  for (body::PartMask mask : {body::kMaskAll, body::kMaskLA, body::kMaskRH | body::kMaskEYE, body::kMaskTOR}) {
+  for (body::PartMask mask :
+       {body::kMaskAll, body::kMaskLA, body::kMaskRH | body::kMaskEYE, body::kMaskTOR}) {
     std::vector<std::int16_t> q;
     quantizeFrame(frame, mask, q);
     ASSERT_EQ(q.size(), body::fieldCount(mask));
@@ -95,7 +96,8 @@ TEST(Values, CalibrationBlockHasEveryRequestedValueInOrder) {
   ranges.angleDeg[body::index(body::Dof::LeftElbowFlex)] = {0, 138};
   ranges.angleDeg[body::index(body::Dof::LeftElbowTwist)] = {-65, 107};
   for (std::size_t d = 0; d < body::kDofCount; ++d) {
-    if (ranges.angleDeg[d].min != ranges.angleDeg[d].min) ranges.angleDeg[d] = {-90.0 - d * 0.01, 90.0 + d * 0.01};
+    if (ranges.angleDeg[d].min != ranges.angleDeg[d].min)
+      ranges.angleDeg[d] = {-90.0 - d * 0.01, 90.0 + d * 0.01};
   }
   ranges.torsoEulerDeg = {Range{-180, 180}, Range{-90, 90}, Range{-180, 180}};
   for (body::PartMask mask = 1; mask <= body::kMaskAll; ++mask) {
@@ -118,8 +120,9 @@ TEST(Values, CalibrationBlockHasEveryRequestedValueInOrder) {
     });
   }
   const auto la = calibrationLimits(ranges, body::kMaskLA);
-  const std::size_t flex =
-      *indexOf(body::kMaskLA, body::Field{body::FieldKind::Angle, static_cast<std::uint8_t>(body::Dof::LeftElbowFlex), 0});
+  const std::size_t flex = *indexOf(
+      body::kMaskLA,
+      body::Field{body::FieldKind::Angle, static_cast<std::uint8_t>(body::Dof::LeftElbowFlex), 0});
   EXPECT_EQ(la[flex], (Limit{0, 1380}));
   EXPECT_EQ(la[flex + 1], (Limit{-650, 1070}));
   EXPECT_EQ(la[0], (Limit{-915, 915}));

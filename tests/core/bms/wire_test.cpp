@@ -22,7 +22,9 @@ DecodeError serverSideError(const bytes::Bytes& data) {
   return decoder.error().value_or(DecodeError{});
 }
 
-bytes::Bytes hex(std::string_view text) { return *bytes::fromHex(text); }
+bytes::Bytes hex(std::string_view text) {
+  return *bytes::fromHex(text);
+}
 
 TEST(Wire, UnknownOrWrongDirectionTypesAreRejected) {
   EXPECT_EQ(serverSideError(hex("05 00 00 00")).code, ErrorCode::UnknownType);
@@ -39,8 +41,10 @@ TEST(Wire, LengthsAreCheckedFromTheHeaderAlone) {
   ClientMessage m;
   EXPECT_EQ(decoder.next(m), ServerSideDecoder::Step::Error);
   EXPECT_EQ(decoder.error()->code, ErrorCode::Malformed);
-  EXPECT_NE(decoder.error()->reason.find("must be 20"), std::string::npos) << decoder.error()->reason;
-  EXPECT_EQ(serverSideError(hex("03 00 00 01 00")).code, ErrorCode::Malformed);  // POLL with a payload
+  EXPECT_NE(decoder.error()->reason.find("must be 20"), std::string::npos)
+      << decoder.error()->reason;
+  EXPECT_EQ(serverSideError(hex("03 00 00 01 00")).code,
+            ErrorCode::Malformed);  // POLL with a payload
 }
 
 TEST(Wire, ReservedBytesMustBeZero) {
@@ -112,7 +116,8 @@ TEST(Wire, LongNamesAndReasonsAreCutToTheWireLimits) {
   EXPECT_EQ(back.rig.size(), kMaxNameLength);
   EXPECT_EQ(back.subject, w.subject);
   ErrorMessage e{ErrorCode::Malformed, std::string(5000, 'x')};
-  const auto eBack = std::get<ErrorMessage>(std::get<ServerMessage>(decodeServerMessage(encode(e))));
+  const auto eBack =
+      std::get<ErrorMessage>(std::get<ServerMessage>(decodeServerMessage(encode(e))));
   EXPECT_EQ(eBack.reason.size(), kMaxErrorReason);
 }
 
@@ -152,10 +157,12 @@ TEST(Wire, ValidateConfigNamesTheFieldAndValue) {
   constexpr std::uint32_t kMax = 200'000;
   EXPECT_FALSE(validateConfig({body::kMaskLA, 50'000, Mode::Stream}, kMax, body::kMaskAll));
   EXPECT_FALSE(validateConfig({body::kMaskLA, 0, Mode::Polled}, kMax, body::kMaskAll));
-  EXPECT_EQ(validateConfig({0, 50'000, Mode::Stream}, kMax, body::kMaskAll)->code, ErrorCode::OutOfRange);
+  EXPECT_EQ(validateConfig({0, 50'000, Mode::Stream}, kMax, body::kMaskAll)->code,
+            ErrorCode::OutOfRange);
   const auto high = validateConfig({0x80, 50'000, Mode::Stream}, kMax, body::kMaskAll);
   EXPECT_NE(high->reason.find("0x80"), std::string::npos) << high->reason;
-  EXPECT_EQ(validateConfig({body::kMaskLA, 0, Mode::Stream}, kMax, body::kMaskAll)->code, ErrorCode::OutOfRange);
+  EXPECT_EQ(validateConfig({body::kMaskLA, 0, Mode::Stream}, kMax, body::kMaskAll)->code,
+            ErrorCode::OutOfRange);
   const auto fast = validateConfig({body::kMaskLA, 500'000, Mode::Stream}, kMax, body::kMaskAll);
   EXPECT_EQ(fast->reason, "rate 500.000 Hz is above this server's maximum of 200.000 Hz");
   const auto missing = validateConfig({body::kMaskLA | body::kMaskRH, 50'000, Mode::Stream}, kMax,

@@ -17,7 +17,9 @@ namespace {
 using body::kMaskEYE;
 using body::kMaskTOR;
 
-constexpr Instant at(std::int64_t ns) { return Instant{Duration{ns}}; }
+constexpr Instant at(std::int64_t ns) {
+  return Instant{Duration{ns}};
+}
 constexpr Instant kMidnight = at(-36'000'000'000'000);  // the steady clock's zero was 10:00:00
 
 const std::map<std::string, bytes::Bytes>& protocolVectors() {
@@ -95,7 +97,8 @@ DataRecord dataTorVector() {
 
 const std::vector<std::pair<std::string, ClientMessage>>& clientCases() {
   static const std::vector<std::pair<std::string, ClientMessage>> cases = {
-      {"hello_stream", Hello{1, {body::kMaskLA | body::kMaskRA | body::kMaskTOR, 50'000, Mode::Stream}}},
+      {"hello_stream",
+       Hello{1, {body::kMaskLA | body::kMaskRA | body::kMaskTOR, 50'000, Mode::Stream}}},
       {"hello_polled", Hello{1, {kMaskEYE, 0, Mode::Polled}}},
       {"configure", Configure{{kMaskEYE | body::kMaskHED, 100'000, Mode::Stream}}},
       {"poll", Poll{}},
@@ -197,9 +200,11 @@ TEST(WireVectors, TheDocumentedValuesAreWhatTheVectorsHold) {
   EXPECT_EQ(formatTimeOfDay(eye.timestamp), "10:00:01.23");
   EXPECT_EQ(eye.values, (std::vector<std::int16_t>{123, -53, 1500, 25, kNotANumber}));
   const auto tor = dataTorVector();
-  EXPECT_EQ(tor.values, (std::vector<std::int16_t>{32767, -32767, 32767, 13, -8, 1800, 10000, 0, -1, 0, 7071, 7071}));
+  EXPECT_EQ(tor.values, (std::vector<std::int16_t>{32767, -32767, 32767, 13, -8, 1800, 10000, 0, -1,
+                                                   0, 7071, 7071}));
   const auto cal = calibrationVector();
-  EXPECT_EQ(cal.limits, (std::vector<Limit>{{-915, 915}, {-915, 915}, {-915, 915}, {-400, 301}, {-600, 600}}));
+  EXPECT_EQ(cal.limits,
+            (std::vector<Limit>{{-915, 915}, {-915, 915}, {-915, 915}, {-400, 301}, {-600, 600}}));
 }
 
 TEST(WireVectors, RecordingVectorIsTheHeaderThenTheProtocolsMessages) {
