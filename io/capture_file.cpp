@@ -10,24 +10,6 @@
 #include "io/termios.hpp"
 
 namespace director::io {
-namespace {
-
-/// Writes all of `data`; false (errno set) on failure.
-bool writeAll(int fd, bytes::ByteSpan data) {
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-}  // namespace
-
 std::unique_ptr<CaptureFileSink> CaptureFileSink::create(const std::filesystem::path& path,
                                                          const capture::Header& header,
                                                          Status& status) {

@@ -40,20 +40,27 @@ Status writeFileAtomic(const std::filesystem::path& path, bytes::ByteSpan data) 
   const std::filesystem::path temporary = path.string() + ".tmp";
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return errnoStatus("cannot create", temporary);
+  if (!writeAll(fd, data)) {
+    Status s = errnoStatus("cannot write", temporary);
+    ::close(fd);
+    return s;
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) return errnoStatus("cannot flush", temporary);
+  if (::rename(temporary.c_str(), path.c_str()) != 0) return errnoStatus("cannot rename to", path);
+  return Status::ok();
+}
+
+bool writeAll(int fd, bytes::ByteSpan data) {
   std::size_t done = 0;
   while (done < data.size()) {
     const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      Status s = errnoStatus("cannot write", temporary);
-      ::close(fd);
-      return s;
+      return false;
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) return errnoStatus("cannot flush", temporary);
-  if (::rename(temporary.c_str(), path.c_str()) != 0) return errnoStatus("cannot rename to", path);
-  return Status::ok();
+  return true;
 }
 
 Status writeTextFileAtomic(const std::filesystem::path& path, const std::string& text) {

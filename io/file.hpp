@@ -20,4 +20,10 @@ namespace director::io {
 Status writeFileAtomic(const std::filesystem::path& path, bytes::ByteSpan data);
 Status writeTextFileAtomic(const std::filesystem::path& path, const std::string& text);
 
+/// Writes all of `data` to `fd`, retrying short writes and EINTR: one
+/// write(2) for a frame that fits the pipe or file, so an append-only file
+/// loses at most the frame being written when its writer is killed.
+/// False on failure, with errno set.
+[[nodiscard]] bool writeAll(int fd, bytes::ByteSpan data);
+
 }  // namespace director::io
