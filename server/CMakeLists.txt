@@ -1,1 +1,7 @@
-# server/: the Body Model Server and its client library (issue 7).
+# server/: the Body Model Server and its client library (issue 7): the TCP
+# server, the Body Model Client (stream, polled, data file), recordings on
+# disk, playback of a recording as a frame source, sample formatting.
+director_add_library(server
+  SOURCES bms_server.cpp bms_client.cpp recording_file.cpp playback.cpp recorder.cpp sample_format.cpp
+  DEPENDS director::bms director::io
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json)

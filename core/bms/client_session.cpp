@@ -172,6 +172,8 @@ void ClientSession::onBytes(bytes::ByteSpan data, Instant receivedAt) {
 
 void ClientSession::handle(ServerMessage& message, Instant receivedAt) {
   if (auto* error = std::get_if<ErrorMessage>(&message)) {
+    serverError_ = *error;
+    if (handlers_.serverError) handlers_.serverError(*error);
     end(Status(Errc::Closed, "server closed the session (" +
                                  std::string(errorCodeName(error->code)) + "): " + error->reason));
     return;

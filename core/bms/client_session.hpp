@@ -89,6 +89,8 @@ class ClientSession {
     /// The session is over: the server's ERROR (code Closed, its reason) or
     /// a protocol violation (code Protocol). Called once.
     std::function<void(const Status&)> ended;
+    /// The server's ERROR message itself, just before `ended` (recorders keep it).
+    std::function<void(const ErrorMessage&)> serverError;
   };
 
   ClientSession(SessionConfig config, Handlers handlers);
@@ -101,6 +103,9 @@ class ClientSession {
 
   /// Bytes from the server that arrived at `receivedAt`.
   void onBytes(bytes::ByteSpan data, Instant receivedAt);
+  /// Ends the session for a reason outside the protocol (the connection
+  /// was lost); `ended` is called with `status` unless it already ended.
+  void abort(Status status) { end(std::move(status)); }
 
   [[nodiscard]] const std::optional<Welcome>& welcome() const { return welcome_; }
   [[nodiscard]] const std::optional<Calibration>& calibration() const { return calibration_; }
@@ -108,6 +113,8 @@ class ClientSession {
   [[nodiscard]] const SessionConfig& requested() const { return requested_; }
   [[nodiscard]] const ClientStats& stats() const { return stats_; }
   [[nodiscard]] bool ended() const { return ended_; }
+  /// The ERROR the server ended the session with, if it did.
+  [[nodiscard]] const std::optional<ErrorMessage>& serverError() const { return serverError_; }
 
  private:
   void handle(ServerMessage& message, Instant receivedAt);
@@ -120,6 +127,7 @@ class ClientSession {
   std::optional<Welcome> welcome_;
   std::optional<Calibration> calibration_;
   std::optional<BodySample> latest_;
+  std::optional<ErrorMessage> serverError_;
   std::uint32_t lastRecord_ = 0;
   ClientStats stats_;
   bool ended_ = false;

@@ -11,40 +11,16 @@
 #include "core/bms/session.hpp"
 #include "core/bms/values.hpp"
 #include "core/scheduler.hpp"
+#include "tests/core/bms/synthetic.hpp"
 
 namespace director::bms {
 namespace {
 
 using namespace std::chrono_literals;
 
-constexpr Instant kMidnight{Duration{-36'000'000'000'000}};
-
-SourceInfo testInfo() {
-  SourceInfo info;
-  info.ranges.setAllPositions({-91.44, 91.44});
-  for (auto& r : info.ranges.angleDeg) r = {-90, 90};
-  info.ranges.angleDeg[body::index(body::Dof::LeftElbowFlex)] = {0, 138};
-  info.ranges.torsoEulerDeg.fill({-180, 180});
-  info.nominalRateHz = 100;
-  info.midnightAt = kMidnight;
-  info.rig = "test-rig";
-  info.subject = "subject-1";
-  return info;
-}
-
-/// A frame whose every value is a known function of the update count.
-body::BodyFrame syntheticFrame(std::uint64_t sequence, Instant at) {
-  body::BodyFrame f;
-  f.sequence = sequence;
-  f.updatedAt = at;
-  const double s = static_cast<double>(sequence);
-  forEachField(body::kMaskAll, [&](body::Part, const body::Field& field) {
-    const double base = field.item * 3.0 + field.axis;
-    body::setFieldValue(f, field,
-                        body::fieldBias(field) > 10 ? std::sin(s * 0.01 + base) : base + s * 0.1);
-  });
-  return f;
-}
+using testing::kMidnight;
+using testing::syntheticFrame;
+using testing::testInfo;
 
 /// One server session and one client session on a virtual clock, with a
 /// 100 Hz model publishing synthetic frames into a hub.
