@@ -67,6 +67,8 @@ std::unique_ptr<PlaybackSource> PlaybackSource::open(Executor& executor,
     rateHz = rateHz > 0 ? std::min(rateHz, streamHz) : streamHz;
   }
   info.nominalRateHz = rateHz;
+  info.replayTimeline =
+      options.speed != 1.0;  // model time runs at the recording's pace, not the clock's
   if (!source->readNext()) {
     status = {Errc::InvalidArgument,
               path.string() + ": the recording holds no body data" +

@@ -32,6 +32,11 @@ std::string milliseconds(Duration d) {
   return text;
 }
 
+/// Rounded for JSON to 1/`scale`, so 2.030222 does not print as 2.0302219999999997.
+double rounded(double v, double scale) {
+  return std::round(v * scale) / scale;
+}
+
 std::string seconds(Instant t) {
   char text[40];
   std::snprintf(text, sizeof text, "%.9f", toSeconds(t));
@@ -146,7 +151,7 @@ std::string SampleFormatter::sample(const bms::BodySample& s,
                           {"frame", r.frameSequence},
                           {"timestamp", r.timestamp},
                           {"time_of_day", bms::formatTimeOfDay(r.timestamp)},
-                          {"updated_s", toSeconds(r.modelUpdatedAt)},
+                          {"updated_s", rounded(toSeconds(r.modelUpdatedAt), 1e9)},
                           {"cause", cause},
                           {"stale", stale},
                           {"level", bms::levelName(level_)}};

@@ -10,6 +10,10 @@ namespace director::app {
 void registerCaptureCommand(CLI::App& root, Action& action);  // cmd_capture.cpp
 void registerEmulateCommand(CLI::App& root, Action& action);  // cmd_emulate.cpp
 void registerPortsCommand(CLI::App& root, Action& action);    // cmd_ports.cpp
+void registerClientCommand(CLI::App& root, Action& action);   // cmd_client.cpp
+void registerRecordCommand(CLI::App& root, Action& action);   // cmd_client.cpp
+void registerPlayCommand(CLI::App& root, Action& action);     // cmd_play.cpp
+void registerConvertCommand(CLI::App& root, Action& action);  // cmd_convert.cpp
 
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
 

@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
   registerCaptureCommand(app, action);
   registerEmulateCommand(app, action);
   registerPortsCommand(app, action);
+  registerClientCommand(app, action);
+  registerRecordCommand(app, action);
+  registerPlayCommand(app, action);
+  registerConvertCommand(app, action);
 
   try {
     app.parse(argc, argv);

@@ -35,6 +35,10 @@ struct SourceInfo {
   /// The instant time-stamps count from (protocol § 6). A live server sets
   /// it from the wall clock at start; a recording from its own header.
   Instant midnightAt{};
+  /// True when frames' updatedAt is not the server's steady clock (a
+  /// recording played faster or slower than 1×): clients then know that
+  /// "received − updated" is not a latency (WELCOME flag, protocol § 4.1).
+  bool replayTimeline = false;
   std::string rig;      ///< rig name, for WELCOME and recordings
   std::string subject;  ///< whose calibration the model uses
 };

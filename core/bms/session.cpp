@@ -78,6 +78,7 @@ void ServerSession::onHello(const Hello& hello) {
   const SourceInfo& info = source_.info();
   Welcome welcome;
   welcome.version = version_;
+  welcome.flags = info.replayTimeline ? kWelcomeReplayTimeline : 0;
   welcome.sessionId = id_;
   welcome.maxRateMilliHz = limits_.maxRateMilliHz;
   welcome.modelRateMilliHz = toMilliHz(info.nominalRateHz);

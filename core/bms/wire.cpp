@@ -170,7 +170,8 @@ std::optional<Problem> parse(MessageType type, ByteSpan p, ServerMessage& out) {
       m.version = p[4];
       if (m.version == 0)
         return Problem{ErrorCode::UnsupportedVersion, "WELCOME names protocol version 0"};
-      if (!zeros(p, 5, 3))
+      m.flags = p[5];
+      if ((m.flags & ~kWelcomeFlagsKnown) != 0 || !zeros(p, 6, 2))
         return Problem{ErrorCode::Malformed, "WELCOME reserved bytes are not zero"};
       m.sessionId = bytes::getU32BE(p, 8);
       m.maxRateMilliHz = bytes::getU32BE(p, 12);
@@ -374,7 +375,7 @@ void encode(Bytes& out, const Poll&) {
 void encode(Bytes& out, const Welcome& m) {
   const std::size_t at = beginMessage(out, MessageType::Welcome);
   out.insert(out.end(), kServerMagic.begin(), kServerMagic.end());
-  out.insert(out.end(), {m.version, 0, 0, 0});
+  out.insert(out.end(), {m.version, m.flags, 0, 0});
   bytes::putU32BE(out, m.sessionId);
   bytes::putU32BE(out, m.maxRateMilliHz);
   bytes::putU32BE(out, m.modelRateMilliHz);

@@ -109,8 +109,14 @@ struct Poll {
   friend bool operator==(const Poll&, const Poll&) = default;
 };
 
+/// WELCOME flags (§ 4.1).
+inline constexpr std::uint8_t kWelcomeReplayTimeline =
+    0x01;  ///< model instants are not the steady clock
+inline constexpr std::uint8_t kWelcomeFlagsKnown = kWelcomeReplayTimeline;
+
 struct Welcome {
   std::uint8_t version = kProtocolVersion;
+  std::uint8_t flags = 0;  ///< kWelcomeReplayTimeline
   std::uint32_t sessionId = 0;
   std::uint32_t maxRateMilliHz = 0;
   std::uint32_t modelRateMilliHz = 0;  ///< 0: unknown

@@ -107,6 +107,9 @@ TEST(Playback, InfoComesFromTheHeaderAndCalibration) {
   EXPECT_EQ(bms::calibrationLimits(info.ranges, kMask),
             bms::calibrationLimits(bms::testing::testInfo().ranges, kMask));
   EXPECT_EQ(p.source->latest(), nullptr);
+  EXPECT_FALSE(info.replayTimeline);  // at 1x model time is the steady clock
+  Player fast(writeRecording("info4x.bodydata", {}), {4.0, false});
+  EXPECT_TRUE(fast.source->info().replayTimeline);
 }
 
 TEST(Playback, AtOneTimesTheOriginalRhythmOnTheSteadyClock) {

@@ -309,6 +309,15 @@ TEST(Session, PartsTheSourceCannotSupplyAreRefused) {
   EXPECT_NE(h.ended->reason().find("RH"), std::string::npos) << h.ended->reason();
 }
 
+TEST(Session, WelcomeSaysWhenModelTimeIsAReplays) {
+  SourceInfo info = testInfo();
+  info.replayTimeline = true;
+  Harness h({}, info);
+  h.connect({body::kMaskLA, 100'000, Mode::Stream});
+  ASSERT_TRUE(h.welcome);
+  EXPECT_EQ(h.welcome->flags, kWelcomeReplayTimeline);
+}
+
 TEST(Session, ALaterClientVersionIsAnsweredWithOurs) {
   Harness h;
   h.client = std::make_unique<ClientSession>(

@@ -121,6 +121,17 @@ TEST(Wire, LongNamesAndReasonsAreCutToTheWireLimits) {
   EXPECT_EQ(eBack.reason.size(), kMaxErrorReason);
 }
 
+TEST(Wire, WelcomeFlagsRoundTripAndUnknownBitsAreRejected) {
+  Welcome w;
+  w.flags = kWelcomeReplayTimeline;
+  auto data = encode(w);
+  EXPECT_EQ(data[4 + 5], 0x01);
+  EXPECT_EQ(std::get<Welcome>(std::get<ServerMessage>(decodeServerMessage(data))).flags,
+            kWelcomeReplayTimeline);
+  data[4 + 5] = 0x02;
+  EXPECT_TRUE(std::holds_alternative<DecodeError>(decodeServerMessage(data)));
+}
+
 TEST(Wire, StampSentRewritesOnlyTheSentInstant) {
   DataRecord d;
   d.mask = body::kMaskEYE;
