@@ -2,9 +2,13 @@
 // Samples as CSV with named columns, JSON lines and text.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <ctime>
+
 #include <nlohmann/json.hpp>
 
 #include "core/bms/values.hpp"
+#include "server/bms_server.hpp"
 #include "server/sample_format.hpp"
 
 namespace director::server {
@@ -83,6 +87,28 @@ TEST(SampleFormat, TextNamesEveryValueAndTheLatency) {
   SampleFormatter velocity(SampleFormat::Text, bms::Level::Velocity, false);
   EXPECT_NE(velocity.sample(eyeSample(1, 1), std::nullopt).find("(no velocity yet)"),
             std::string::npos);
+}
+
+TEST(LocalMidnight, IsTheLastMidnightOfTheLocalClock) {
+  // In UTC, midnight is a whole number of days of wall-clock time.
+  const char* old = std::getenv("TZ");
+  const std::string saved = old ? old : "";
+  ::setenv("TZ", "UTC", 1);
+  ::tzset();
+  const Instant now{std::chrono::seconds(1000)};
+  const auto wall = std::chrono::system_clock::now();
+  const Instant midnight = localMidnight(now);
+  const Duration sinceMidnight = now - midnight;
+  EXPECT_GE(sinceMidnight, Duration{});
+  EXPECT_LT(sinceMidnight, std::chrono::hours(24));
+  const auto wallSinceMidnight = wall.time_since_epoch() % std::chrono::hours(24);
+  EXPECT_LT(std::chrono::abs(sinceMidnight - std::chrono::duration_cast<Duration>(wallSinceMidnight)), std::chrono::seconds(1));
+  if (old) {
+    ::setenv("TZ", saved.c_str(), 1);
+  } else {
+    ::unsetenv("TZ");
+  }
+  ::tzset();
 }
 
 }  // namespace
