@@ -60,6 +60,8 @@ class PlaybackSource final : public bms::FrameSource {
   [[nodiscard]] const bms::Calibration& calibration() const { return calibration_; }
   [[nodiscard]] std::uint64_t published() const { return published_; }
   [[nodiscard]] bool finished() const { return finished_; }
+  /// The recording stopped at damage (not a torn tail).
+  [[nodiscard]] bool damaged() const { return reader_->damaged(); }
 
  private:
   PlaybackSource(Executor& executor, std::unique_ptr<RecordingReader> reader,

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <nlohmann/json.hpp>
 
@@ -32,9 +33,13 @@ std::string milliseconds(Duration d) {
   return text;
 }
 
-/// Rounded for JSON to 1/`scale`, so 2.030222 does not print as 2.0302219999999997.
-double rounded(double v, double scale) {
-  return std::round(v * scale) / scale;
+/// `v` to `digits` significant digits, for JSON: derivatives of 0.1-unit
+/// integers print as 10 rather than 10.000000000000853 (the same precision
+/// as the text and CSV forms).
+double tidy(double v, int digits = 6) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.*g", digits, v);
+  return std::strtod(text, nullptr);
 }
 
 std::string seconds(Instant t) {
@@ -138,7 +143,7 @@ std::string SampleFormatter::sample(const bms::BodySample& s,
       std::size_t i = 0;
       bms::forEachField(r.mask, [&](body::Part part, const body::Field& f) {
         const bool have = i < values.size() && !std::isnan(values[i]);
-        v[body::fieldName(part, f)] = have ? nlohmann::json(values[i]) : nlohmann::json();
+        v[body::fieldName(part, f)] = have ? nlohmann::json(tidy(values[i])) : nlohmann::json();
         ++i;
       });
       nlohmann::json stale = nlohmann::json::array();
@@ -151,12 +156,13 @@ std::string SampleFormatter::sample(const bms::BodySample& s,
                           {"frame", r.frameSequence},
                           {"timestamp", r.timestamp},
                           {"time_of_day", bms::formatTimeOfDay(r.timestamp)},
-                          {"updated_s", rounded(toSeconds(r.modelUpdatedAt), 1e9)},
+                          {"updated_s", std::strtod(seconds(r.modelUpdatedAt).c_str(), nullptr)},
                           {"cause", cause},
                           {"stale", stale},
                           {"level", bms::levelName(level_)}};
       if (latency_)
-        j["latency_ms"] = latency ? nlohmann::json(toSeconds(*latency) * 1e3) : nlohmann::json();
+        j["latency_ms"] =
+            latency ? nlohmann::json(tidy(toSeconds(*latency) * 1e3)) : nlohmann::json();
       j["values"] = values.empty() ? nlohmann::json() : v;
       return j.dump();
     }

@@ -127,8 +127,12 @@ int runPlay(const PlayCommand& o) {
                playback->published(), stats.accepted - stats.refusedFull,
                stats.recordsMade - stats.recordsDropped, stats.recordsDropped);
   if (problem) {
+    // A torn tail (a recorder that was stopped) is normal; damage is not.
+    if (playback->damaged()) {
+      spdlog::error("{}: {}", o.file, *problem);
+      return kExitCheckFailed;
+    }
     spdlog::warn("{}: {}", o.file, *problem);
-    return kExitCheckFailed;
   }
   return kExitOk;
 }
