@@ -21,19 +21,6 @@ std::optional<std::int64_t> headerInt(const framing::TextHeader& header, const s
   return v;
 }
 
-body::BodyFrame emptyFrame() {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  body::BodyFrame f;
-  f.angleDeg.fill(kNaN);
-  for (auto& p : f.positionCm) p.setConstant(kNaN);
-  for (auto& a : f.axes) {
-    a.normal.setConstant(kNaN);
-    a.approach.setConstant(kNaN);
-  }
-  f.torsoEulerDeg.setConstant(kNaN);
-  return f;
-}
-
 }  // namespace
 
 std::unique_ptr<PlaybackSource> PlaybackSource::open(Executor& executor,
@@ -139,7 +126,7 @@ void PlaybackSource::resume() {
 void PlaybackSource::publishPending() {
   if (!pending_) return;
   const bms::DataRecord& r = *pending_;
-  body::BodyFrame frame = emptyFrame();
+  body::BodyFrame frame = bms::nanFrame();
   bms::applyValues(r.mask, r.values, frame);
   std::uint64_t sequence = sequenceOffset_ + r.frameSequence;
   if (published_ > 0 && sequence <= lastSequence_) {  // sequences only rise (FrameSource contract)

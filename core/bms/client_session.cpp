@@ -67,18 +67,10 @@ std::optional<double> BodySample::angleDeg(body::Dof dof, Level level) const {
 }
 
 body::BodyFrame BodySample::frame(Level level) const {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  body::BodyFrame f;
+  body::BodyFrame f = nanFrame();
   f.sequence = record.frameSequence;
   f.updatedAt = record.modelUpdatedAt;
   f.stale = record.stale;
-  f.angleDeg.fill(kNaN);
-  for (auto& p : f.positionCm) p.setConstant(kNaN);
-  for (auto& a : f.axes) {
-    a.normal.setConstant(kNaN);
-    a.approach.setConstant(kNaN);
-  }
-  f.torsoEulerDeg.setConstant(kNaN);
   const auto& v = values(level);
   std::size_t i = 0;
   forEachField(record.mask, [&](body::Part, const body::Field& field) {

@@ -57,6 +57,19 @@ std::optional<std::size_t> indexOf(body::PartMask mask, const body::Field& field
   return found;
 }
 
+body::BodyFrame nanFrame() {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  body::BodyFrame f;
+  f.angleDeg.fill(kNaN);
+  for (auto& p : f.positionCm) p.setConstant(kNaN);
+  for (auto& a : f.axes) {
+    a.normal.setConstant(kNaN);
+    a.approach.setConstant(kNaN);
+  }
+  f.torsoEulerDeg.setConstant(kNaN);
+  return f;
+}
+
 void quantizeFrame(const body::BodyFrame& frame, body::PartMask mask,
                    std::vector<std::int16_t>& out) {
   out.clear();

@@ -50,6 +50,10 @@ void forEachField(body::PartMask mask, Fn&& fn) {
 /// nullopt if the field's part is not in the mask.
 [[nodiscard]] std::optional<std::size_t> indexOf(body::PartMask mask, const body::Field& field);
 
+/// A frame with every value NaN ("no value"): what a record fills in for
+/// its own parts only.
+[[nodiscard]] body::BodyFrame nanFrame();
+
 /// A frame's values for `mask`, quantised, in data order.
 void quantizeFrame(const body::BodyFrame& frame, body::PartMask mask,
                    std::vector<std::int16_t>& out);
