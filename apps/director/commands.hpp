@@ -15,6 +15,10 @@ void registerBodyCommand(CLI::App& root, Action& action);     // cmd_body.cpp
 void registerBeeCommand(CLI::App& root, Action& action);      // cmd_bee.cpp
 void registerDirectCommand(CLI::App& root, Action& action);   // cmd_direct.cpp
 void registerFlockCommand(CLI::App& root, Action& action);    // cmd_flock.cpp
+void registerClientCommand(CLI::App& root, Action& action);   // cmd_client.cpp
+void registerRecordCommand(CLI::App& root, Action& action);   // cmd_client.cpp
+void registerPlayCommand(CLI::App& root, Action& action);     // cmd_play.cpp
+void registerConvertCommand(CLI::App& root, Action& action);  // cmd_convert.cpp
 
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
 void registerEmulateEyeCommand(CLI::App& emulate, Action& action);    // cmd_emulate_eye.cpp

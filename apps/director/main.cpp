@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   registerBeeCommand(app, action);
   registerDirectCommand(app, action);
   registerFlockCommand(app, action);
+  registerClientCommand(app, action);
+  registerRecordCommand(app, action);
+  registerPlayCommand(app, action);
+  registerConvertCommand(app, action);
 
   try {
     app.parse(argc, argv);
