@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/host_link.hpp"
 #include "drivers/flock_of_birds/session.hpp"
 #include "io/link_spec.hpp"
 #include "io/signals.hpp"
@@ -32,10 +33,8 @@ struct ReadOptions {
   std::uint32_t baud = 115200;
   double rateHz = 100.0;
   int reportRate = 1;
-  double durationSeconds = 0.0;
   double watchdogSeconds = 0.25;
-  int every = 1;
-  bool quiet = false;
+  ReadOutputOptions output;
 };
 
 std::string sampleLine(const fob::Sample& s) {
@@ -93,18 +92,9 @@ int runRead(const ReadOptions& o) {
   std::vector<std::unique_ptr<link::HostEnd>> ends;
   std::vector<link::HostEnd*> ports;
   for (const std::string& text : o.links) {
-    std::string error;
-    const auto spec = io::LinkSpec::parse(text, &error);
-    if (!spec) {
-      spdlog::error("--link {}: {}", text, error);
-      return kExitUsage;
-    }
-    Status status;
-    auto end = io::openHostLink(runner, *spec, config.line, status);
-    if (!end) {
-      spdlog::error("{}: {}", text, status.reason());
-      return kExitCheckFailed;
-    }
+    int rc = kExitOk;
+    auto end = openHostLinkOrExplain(runner, text, config.line, rc);
+    if (!end) return rc;
     ports.push_back(end.get());
     ends.push_back(std::move(end));
   }
@@ -114,7 +104,7 @@ int runRead(const ReadOptions& o) {
   bool ranOnce = false;
   session.onSample([&](const Sample& s) {
     ++samples;
-    if (!o.quiet && s.sequence % static_cast<std::uint64_t>(o.every) == 0)
+    if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
   session.onEvent([&](const SessionEvent& e) {
@@ -133,7 +123,8 @@ int runRead(const ReadOptions& o) {
     return kExitCheckFailed;
   }
   Timer end(runner);
-  if (o.durationSeconds > 0) end.armAfter(fromSeconds(o.durationSeconds), [&] { runner.stop(); });
+  if (o.output.durationSeconds > 0)
+    end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
   io::runUntilSignal(runner);
   session.stop();
   runner.runUntil([] { return false; }, 50ms);  // let STREAM STOP and SLEEP go out
@@ -193,16 +184,11 @@ void registerFlockCommand(CLI::App& root, Action& action) {
   read->add_option("--report-rate", o->reportRate, "Records every N measurement cycles (1..127)")
       ->check(CLI::Range(1, 127))
       ->capture_default_str();
-  read->add_option("--duration", o->durationSeconds,
-                   "Stop after this many seconds (0: at SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
   read->add_option("--watchdog", o->watchdogSeconds,
                    "Reset the flock after this long without a record (s)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  read->add_option("--every", o->every, "Print every Nth sample of each bird")
-      ->check(CLI::PositiveNumber);
-  read->add_flag("--quiet", o->quiet, "Print no samples, only events and the summary");
+  addReadOutputOptions(*read, o->output);
   onChosen(read, action, [o] { return runRead(*o); });
 }
 

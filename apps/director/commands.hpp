@@ -15,6 +15,8 @@ void registerBodyCommand(CLI::App& root, Action& action);     // cmd_body.cpp
 void registerBeeCommand(CLI::App& root, Action& action);      // cmd_bee.cpp
 void registerDirectCommand(CLI::App& root, Action& action);   // cmd_direct.cpp
 void registerFlockCommand(CLI::App& root, Action& action);    // cmd_flock.cpp
+void registerGloveCommand(CLI::App& root, Action& action);    // cmd_glove.cpp
+void registerEyeCommand(CLI::App& root, Action& action);      // cmd_eye.cpp
 void registerClientCommand(CLI::App& root, Action& action);   // cmd_client.cpp
 void registerRecordCommand(CLI::App& root, Action& action);   // cmd_client.cpp
 void registerPlayCommand(CLI::App& root, Action& action);     // cmd_play.cpp

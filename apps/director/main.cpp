@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   registerBeeCommand(app, action);
   registerDirectCommand(app, action);
   registerFlockCommand(app, action);
+  registerGloveCommand(app, action);
+  registerEyeCommand(app, action);
   registerClientCommand(app, action);
   registerRecordCommand(app, action);
   registerPlayCommand(app, action);

@@ -9,3 +9,14 @@ set_tests_properties(DirectorDirect.ThesisInteraction PROPERTIES
 add_test(NAME DirectorDirect.BadGestureIsUsageError
   COMMAND director direct --transcript ${PROJECT_SOURCE_DIR}/scenarios/bee/thesis-1.3.transcript --gesture knee@1+2)
 set_tests_properties(DirectorDirect.BadGestureIsUsageError PROPERTIES LABELS scenario WILL_FAIL TRUE)
+
+# `director glove read` / `director eye read` against their emulators over a
+# pty, as a user brings a device up by hand (README "Plugging in a real device").
+add_test(NAME DirectorReadCli.GloveReadsTheEmulatedGlove
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_read_cli_test.sh $<TARGET_FILE:director> glove
+          "^[0-9.]+ glove right #[0-9]+ raw( [0-9]+){18} device_s" --hand right --duration 1.5)
+add_test(NAME DirectorReadCli.EyeReadsTheEmulatedTracker
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_read_cli_test.sh $<TARGET_FILE:director> eye
+          "^[0-9.]+ eye #[0-9]+ (pupil_px|LOSS-OF-TRACK)" --duration 1.5)
+set_tests_properties(DirectorReadCli.GloveReadsTheEmulatedGlove DirectorReadCli.EyeReadsTheEmulatedTracker
+  PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 30)

@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MIT
+// `director glove read`: run the CyberGlove driver session (docs/cyberglove.md)
+// against a real glove (serial port, USB-serial adapter) or an emulator
+// (pty, TCP) and print its identification, samples, events and a summary.
+// For bringing up one glove by hand; `director serve` runs both.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <spdlog/spdlog.h>
+
+#include "apps/director/commands.hpp"
+#include "apps/director/host_link.hpp"
+#include "drivers/cyberglove/session.hpp"
+#include "io/link_spec.hpp"
+#include "io/signals.hpp"
+
+namespace director::app {
+namespace {
+
+struct GloveReadOptions {
+  std::string link;
+  std::string hand;  ///< empty: accept either
+  std::string mode = "stream";
+  std::uint32_t baud = 115200;
+  double rateHz = 85.0;
+  bool noTimestamp = false;
+  bool noStatus = false;
+  bool noFilter = false;
+  bool reset = false;
+  ReadOutputOptions output;
+};
+
+std::string sampleLine(const glove::Sample& s) {
+  std::string line = fmt::format("{:.6f} glove {} #{}", toSeconds(s.timing.lastByte),
+                                 glove::handName(s.hand), s.sequence);
+  line += " raw";
+  for (std::uint8_t v : s.values()) line += fmt::format(" {}", v);
+  if (s.deviceTime) line += fmt::format(" device_s {:.6f}", toSeconds(kTimeZero + *s.deviceTime));
+  if (s.status) {
+    line += fmt::format(" plugged {} switch {} light {}", int(s.status->plugged),
+                        int(s.status->switchOn), int(s.status->lightOn));
+  }
+  if (!s.plugged()) line += " UNPLUGGED";
+  if (s.errors.has(glove::ErrorCode::SamplingTooFast)) line += " SAMPLING-TOO-FAST";
+  return line;
+}
+
+int runGloveRead(const GloveReadOptions& o) {
+  glove::SessionConfig config;
+  config.name = o.hand.empty() ? "glove" : "glove-" + o.hand;
+  if (!o.hand.empty()) config.expectedHand = glove::parseHand(o.hand);
+  config.line = link::serial8N1(o.baud);
+  config.mode = o.mode == "poll" ? glove::SessionMode::Poll : glove::SessionMode::Stream;
+  config.rateHz = o.rateHz;
+  config.timestamp = !o.noTimestamp;
+  config.statusByte = !o.noStatus;
+  config.filter = !o.noFilter;
+  config.resetOnStart = o.reset;
+
+  io::RealtimeRunner runner;
+  int rc = kExitOk;
+  auto host = openHostLinkOrExplain(runner, o.link, config.line, rc);
+  if (!host) return rc;
+
+  glove::GloveSession session(runner, *host, config);
+  std::uint64_t samples = 0;
+  bool ranOnce = false;
+  session.onSample([&](const glove::Sample& s) {
+    ++samples;
+    if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
+      std::cout << sampleLine(s) << "\n";
+  });
+  session.onEvent([&](const glove::SessionEvent& e) {
+    using Kind = glove::SessionEvent::Kind;
+    ranOnce |= e.state == glove::SessionState::Streaming || e.state == glove::SessionState::Polling;
+    if (e.kind == Kind::StateChanged) {
+      spdlog::debug("{}: state {}", config.name, glove::sessionStateName(e.state));
+      return;
+    }
+    const bool bad = e.kind == Kind::GloveUnplugged || e.kind == Kind::SamplingTooFast ||
+                     e.kind == Kind::SyncTooFast || e.kind == Kind::ReplyTimeout ||
+                     e.kind == Kind::CommandRejected || e.kind == Kind::WatchdogExpired ||
+                     e.kind == Kind::HandMismatch || e.kind == Kind::AttemptFailed ||
+                     e.kind == Kind::LinkHungUp || e.kind == Kind::DeviceReset ||
+                     e.kind == Kind::RateAboveAchievable;
+    const std::string text = fmt::format("{}: {}{}{}", config.name, glove::sessionEventName(e.kind),
+                                         e.detail.empty() ? "" : ": ", e.detail);
+    if (bad) {
+      spdlog::warn("{}", text);
+    } else {
+      spdlog::info("{}", text);
+    }
+  });
+  session.start();
+  Timer end(runner);
+  if (o.output.durationSeconds > 0)
+    end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
+  io::runUntilSignal(runner);
+  session.stop();
+  // Let Ctrl-C go out and `03 00` come back (§10 step 8) before closing.
+  runner.runUntil([&] { return session.state() != glove::SessionState::Stopping; }, 300ms);
+  std::cout.flush();
+
+  const glove::SessionCounters& c = session.counters();
+  const auto& d = session.decoderCounters();
+  spdlog::info(
+      "{}: {} samples ({} with error flags); decoder: {} bytes, {} discarded, {} resyncs; {} "
+      "initialisation attempts ({} failed), {} re-initialisations, {} watchdog expiries, {} reply "
+      "timeouts",
+      config.name, samples, c.samplesWithErrors, d.bytesIn, d.bytesDiscarded, d.resyncs, c.attempts,
+      c.attemptsFailed, c.reinitialisations, c.watchdogExpiries, c.replyTimeouts);
+  return ranOnce ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace
+
+void registerGloveCommand(CLI::App& root, Action& action) {
+  CLI::App* gloveApp = root.add_subcommand("glove", "CyberGlove driver");
+  gloveApp->require_subcommand(1);
+  auto o = std::make_shared<GloveReadOptions>();
+  CLI::App* read = gloveApp->add_subcommand(
+      "read",
+      "Open, identify and configure one glove (real or emulated), then print one line per "
+      "sample until SIGINT/SIGTERM or --duration: time (s), hand, sequence, raw sensor bytes in "
+      "glove order, device time, status");
+  read->add_option("--link", o->link,
+                   std::string("The glove's port: ") + std::string(io::kLinkSpecHelp))
+      ->required();
+  read->add_option("--hand", o->hand, "Refuse a glove of the other hand (ports swapped)")
+      ->check(CLI::IsMember({"left", "right"}));
+  read->add_option("--mode", o->mode, "stream (S), or poll (G on a host timer)")
+      ->check(CLI::IsMember({"stream", "poll"}))
+      ->capture_default_str();
+  read->add_option("--baud", o->baud, "The CGIU's baud")->capture_default_str();
+  read->add_option("--rate", o->rateHz, "Records per second (stream: the T period)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  read->add_flag("--no-timestamp", o->noTimestamp, "Records without the 5-byte timestamp (D 0)");
+  read->add_flag("--no-status", o->noStatus, "Records without the status byte (U 0)");
+  read->add_flag("--no-filter", o->noFilter, "Turn the CGIU's digital filter off (F 0)");
+  read->add_flag("--reset", o->reset, "Reset the CGIU (Ctrl-R) before identifying it");
+  addReadOutputOptions(*read, o->output);
+  onChosen(read, action, [o] { return runGloveRead(*o); });
+}
+
+}  // namespace director::app
