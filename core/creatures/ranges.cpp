@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "core/body/ranges.hpp"
 #include "core/segment/attention.hpp"
 
 namespace director::creatures {
@@ -14,32 +15,13 @@ double JointRange::normalise(double deg) const {
 }
 
 JointRanges::JointRanges() {
-  using body::Dof;
-  const auto both = [this](Dof left, JointRange r) {
-    dof_[body::index(left)] = r;
-    dof_[body::index(left) + body::kSideStride] = r;
-  };
-  both(Dof::LeftShoulderElevation, {0.0, 180.0});    // AAOS flexion 0–180
-  both(Dof::LeftShoulderAbduction, {-40.0, 135.0});  // horizontal adduction 40 / abduction 135
-  both(Dof::LeftShoulderTwist, {-70.0, 90.0});       // internal 70 / external 90
-  both(Dof::LeftElbowFlex, {0.0, 138.0});            // thesis 3.2.3
-  both(Dof::LeftElbowTwist, {-65.0, 107.0});         // thesis 3.2.3
-  both(Dof::LeftWristPitch, {-80.0, 70.0});          // flexion 80 / extension 70
-  both(Dof::LeftWristYaw, {-20.0, 30.0});            // radial 20 / ulnar 30
-  // Appendix B: finger joints 0–90, abductions 0–30 (palm arch and thumb
-  // counted with the finger joints).
-  for (std::size_t i = body::index(Dof::LeftPalmArch); i <= body::index(Dof::LeftPinkiePip); ++i) {
-    both(static_cast<Dof>(i), {0.0, 90.0});
+  // The ranges the Body Model Server serves in its calibration block
+  // (core/body/ranges.hpp, sources cited there): one table, so a bee
+  // driven in-process and one driven by a BMS client normalise alike.
+  for (std::size_t i = 0; i < body::kDofCount; ++i) {
+    const body::Range r = body::dofRange(static_cast<body::Dof>(i));
+    dof_[i] = JointRange{r.min, r.max};
   }
-  for (std::size_t i = body::index(Dof::LeftThumbForeAbduction);
-       i <= body::index(Dof::LeftRingPinkieAbduction); ++i) {
-    both(static_cast<Dof>(i), {0.0, 30.0});
-  }
-  dof_[body::index(Dof::NeckElevation)] = {-50.0, 60.0};  // flexion 50 / extension 60
-  dof_[body::index(Dof::NeckAbduction)] = {-45.0, 45.0};  // lateral bend
-  dof_[body::index(Dof::NeckTwist)] = {-80.0, 80.0};      // rotation
-  dof_[body::index(Dof::EyeElevation)] = {-35.0, 35.0};
-  dof_[body::index(Dof::EyeAzimuth)] = {-45.0, 45.0};
 }
 
 std::optional<JointRange> JointRanges::channel(std::string_view name) const {

@@ -3,16 +3,11 @@
 /// @brief Joint ranges of the 49 DOFs: what "normalised by the joint's
 ///        range" (4.2.2) and the puppet map divide by.
 ///
-/// Thesis 3.2.3: "The angular ranges for the model are fixed; they were
-/// obtained from human factors research for an average male (Figure 3.8)
-/// ... the elbow joint calibration is min: 0 and max: 138 for flexion,
-/// and min: −65, max: 107 for twist"; Appendix B: "For all finger joints
-/// the range is 0-90 degrees except for the abduction values which range
-/// from 0-30". The remaining ranges (Figure 3.8's table is not in the
-/// text) are the average adult active ranges of the AAOS ("Joint Motion:
-/// Method of Measuring and Recording", 1965), mapped onto Appendix B's
-/// signs. A client that receives the BMS calibration block passes those
-/// ranges instead (JointRanges::set).
+/// The defaults are the body model's (core/body/ranges.hpp: the thesis's
+/// elbow values of 3.2.3, Appendix B's finger ranges, AAOS adult ranges
+/// for the rest, cited there), which the Body Model Server also sends in
+/// its calibration block. A client that receives a calibration block
+/// passes its ranges instead (JointRanges::set).
 #pragma once
 
 #include <array>

@@ -100,7 +100,7 @@ TEST(BodyControl, PuppetMapLetsTheLeftHandDriveTheWholeFigure) {
   const auto s = g.state();
   EXPECT_DOUBLE_EQ(s.angle("left.upperarm", "elevation"), 180.0);
   EXPECT_DOUBLE_EQ(s.angle("right.forearm", "flex"), 69.0);
-  EXPECT_DOUBLE_EQ(s.angle("head", "elevation"), -50.0);  // thumb straight: bottom of neck range
+  EXPECT_DOUBLE_EQ(s.angle("head", "elevation"), -45.0);  // thumb straight: bottom of neck range
   EXPECT_DOUBLE_EQ(s.angle("trunk", "pitch"), 20.0);
   EXPECT_TRUE(s.rootCm.isApprox(home + Eigen::Vector3d(30, 0, 0)));
 }

@@ -224,9 +224,9 @@ TEST(NextSteps, HoldTheHeadLikeThisHoldsTheStaticPosture) {
     8.5 9.0 hold the tail like this
   )");
   rig.run(10.0);
-  // Neck elevation 30 of −50..60 → 0.727; twist −20 of −80..80 → 0.375,
-  // and left is the bee's positive yaw → 0.625.
-  EXPECT_EQ(rig.sent(), (std::vector<std::string>{"hold 5 head 0.727 0.625", "hold 5 wings 0.5"}));
+  // Neck elevation 30 of −45..45 → 0.833; twist −20 of −60..60 → 0.333,
+  // and left is the bee's positive yaw → 0.667 (ranges: core/body/ranges.hpp).
+  EXPECT_EQ(rig.sent(), (std::vector<std::string>{"hold 5 head 0.833 0.667", "hold 5 wings 0.5"}));
   EXPECT_NEAR(rig.bee.pose().headPitchDeg, 0.0, 1e-9);  // 5 s later the head hold has ended
   EXPECT_NEAR(rig.bee.pose().wingDeg[0], 0.0, 1e-9);    // wings level (0.5 of ±60)
   EXPECT_EQ(rig.controller.decisions().back().kind, DecisionKind::Ignored);
