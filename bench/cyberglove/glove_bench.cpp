@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "bench/support/handler_keeping_host_end.hpp"
 #include "core/link/sim_wire.hpp"
 #include "core/random.hpp"
 #include "core/scheduler.hpp"
@@ -93,37 +94,6 @@ void BM_EncodeRecord(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeRecord);
 
-/// A HostEnd that forwards to another and keeps the session's receive
-/// handler, so the benchmark can hand the session records directly.
-class CapturingHostEnd final : public link::HostEnd {
- public:
-  explicit CapturingHostEnd(link::HostEnd& inner) : inner_(inner) {}
-  std::string name() const override { return inner_.name(); }
-  link::Capabilities capabilities() const override { return inner_.capabilities(); }
-  void write(std::span<const std::uint8_t> b) override { inner_.write(b); }
-  Instant transmitIdleAt() const override { return inner_.transmitIdleAt(); }
-  void onReceive(link::ReceiveHandler h) override {
-    handler = h;
-    inner_.onReceive(std::move(h));
-  }
-  void onHangup(link::HangupHandler h) override { inner_.onHangup(std::move(h)); }
-  void setReceiving(bool r) override { inner_.setReceiving(r); }
-  void close() override { inner_.close(); }
-  bool isOpen() const override { return inner_.isOpen(); }
-  link::EndCounters counters() const override { return inner_.counters(); }
-  Status setLineSettings(const link::LineSettings& s) override { return inner_.setLineSettings(s); }
-  link::LineSettings lineSettings() const override { return inner_.lineSettings(); }
-  Status setRts(bool a) override { return inner_.setRts(a); }
-  Status setDtr(bool a) override { return inner_.setDtr(a); }
-  link::ModemControl modemControl() const override { return inner_.modemControl(); }
-  std::optional<link::ModemStatus> modemStatus() const override { return inner_.modemStatus(); }
-  Status flushInput() override { return inner_.flushInput(); }
-  link::ReceiveHandler handler;
-
- private:
-  link::HostEnd& inner_;
-};
-
 /// One session step: a whole 30-byte record (22 sensors, D, U) handed to
 /// the session in one read, through decode, sample building, the device
 /// clock map and the watchdog re-arm, to the sample handler.
@@ -136,7 +106,7 @@ void BM_SessionStep(benchmark::State& state) {
   DeviceConfig dc;
   dc.sensors = 22;
   GloveDevice device(sched, wire.device(), source, dc);
-  CapturingHostEnd host(wire.host());
+  bench::HandlerKeepingHostEnd host(wire.host());
   GloveSession session(sched, host, {});
   std::uint64_t samples = 0;
   session.onSample([&](const Sample&) { ++samples; });

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench/support/handler_keeping_host_end.hpp"
 #include "core/link/sim_wire.hpp"
 #include "core/scheduler.hpp"
 #include "drivers/flock_of_birds/session.hpp"
@@ -21,19 +22,22 @@ RecordValues samplePose(int i) {
   v.positionIn = {10.0 + 0.01 * i, -5.0 + 0.02 * i, 3.5};
   v.angles = {90.0 - i % 50, 5.0, -45.0 + i % 30};
   v.matrix = birdMatrixFromAngles(v.angles);
-  v.quaternion = birdQuaternion(rotationFromAngles(v.angles), QuaternionConvention::MatrixQuaternion);
+  v.quaternion =
+      birdQuaternion(rotationFromAngles(v.angles), QuaternionConvention::MatrixQuaternion);
   return v;
 }
 
 /// `sets` group-mode record sets of `birds` birds in `format`.
-bytes::Bytes groupStream(Format format, int birds, int sets, std::vector<ExpectedRecord>& expected) {
+bytes::Bytes groupStream(Format format, int birds, int sets,
+                         std::vector<ExpectedRecord>& expected) {
   const RecordShape shape{format, false, false, true};
   expected.clear();
   for (int b = 1; b <= birds; ++b) expected.push_back({shape, static_cast<std::uint8_t>(b)});
   bytes::Bytes out;
   for (int s = 0; s < sets; ++s) {
     for (int b = 1; b <= birds; ++b) {
-      encodeRecord(shape, quantise(shape.layout(), samplePose(s + b), 36), {0, 0, static_cast<std::uint8_t>(b)}, out);
+      encodeRecord(shape, quantise(shape.layout(), samplePose(s + b), 36),
+                   {0, 0, static_cast<std::uint8_t>(b)}, out);
     }
   }
   return out;
@@ -84,38 +88,6 @@ void BM_DecoderByteAtATime(benchmark::State& state) {
 }
 BENCHMARK(BM_DecoderByteAtATime);
 
-/// Forwards everything to a real host end but keeps the session's receive
-/// handler, so the benchmark can hand it bytes directly.
-class ForwardingHostEnd final : public link::HostEnd {
- public:
-  explicit ForwardingHostEnd(link::HostEnd& inner) : inner_(inner) {}
-  std::string name() const override { return inner_.name(); }
-  link::Capabilities capabilities() const override { return inner_.capabilities(); }
-  void write(std::span<const std::uint8_t> b) override { inner_.write(b); }
-  Instant transmitIdleAt() const override { return inner_.transmitIdleAt(); }
-  void onReceive(link::ReceiveHandler h) override {
-    handler = std::move(h);
-    inner_.onReceive([this](std::span<const std::uint8_t> b, Instant at) { handler(b, at); });
-  }
-  void onHangup(link::HangupHandler h) override { inner_.onHangup(std::move(h)); }
-  void setReceiving(bool r) override { inner_.setReceiving(r); }
-  void close() override { inner_.close(); }
-  bool isOpen() const override { return inner_.isOpen(); }
-  link::EndCounters counters() const override { return inner_.counters(); }
-  Status setLineSettings(const link::LineSettings& s) override { return inner_.setLineSettings(s); }
-  link::LineSettings lineSettings() const override { return inner_.lineSettings(); }
-  Status setRts(bool a) override { return inner_.setRts(a); }
-  Status setDtr(bool a) override { return inner_.setDtr(a); }
-  link::ModemControl modemControl() const override { return inner_.modemControl(); }
-  std::optional<link::ModemStatus> modemStatus() const override { return inner_.modemStatus(); }
-  Status flushInput() override { return inner_.flushInput(); }
-
-  link::ReceiveHandler handler;
-
- private:
-  link::HostEnd& inner_;
-};
-
 /// A 4-bird flock on one port, initialised for real over SimWire.
 struct RunningFlock {
   RunningFlock()
@@ -145,7 +117,7 @@ struct RunningFlock {
   link::SimWire wire;
   emu::PlaceholderSwaySource source;
   emu::FlockDevice device;
-  ForwardingHostEnd forward;
+  bench::HandlerKeepingHostEnd forward;
   std::unique_ptr<Session> session;
   double lastX = 0;
   Instant lastFirstByte{};
