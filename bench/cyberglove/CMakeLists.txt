@@ -4,4 +4,3 @@
 add_executable(bench_glove glove_bench.cpp)
 target_link_libraries(bench_glove PRIVATE director::glove_emulator benchmark::benchmark)
 director_apply_warnings(bench_glove)
-set_target_properties(bench_glove PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

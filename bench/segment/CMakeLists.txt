@@ -4,4 +4,3 @@ add_executable(bench_segment segment_bench.cpp)
 target_link_libraries(bench_segment PRIVATE director::controller director::creatures director::segment
                       benchmark::benchmark)
 director_apply_warnings(bench_segment)
-set_target_properties(bench_segment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
