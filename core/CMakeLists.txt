@@ -2,7 +2,8 @@
 # ARCHITECTURE.md); the before-stop hook greps for violations.
 
 director_add_library(core
-  SOURCES time.cpp status.cpp executor.cpp scheduler.cpp task_queue.cpp random.cpp bytes.cpp framing.cpp)
+  SOURCES time.cpp status.cpp executor.cpp scheduler.cpp task_queue.cpp random.cpp bytes.cpp framing.cpp
+          text.cpp)
 
 add_subdirectory(link)
 add_subdirectory(capture)

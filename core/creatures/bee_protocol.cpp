@@ -9,9 +9,13 @@
 
 #include "core/body/skeleton.hpp"
 #include "core/segment/attention.hpp"
+#include "core/text.hpp"
 
 namespace director::creatures {
 namespace {
+
+using text::parseNumber;
+using text::words;
 
 struct ParamSpec {
   std::string_view name;
@@ -56,26 +60,6 @@ const std::vector<VerbSpec>& specs() {
 
 const VerbSpec& spec(BeeVerb verb) {
   return specs()[static_cast<std::size_t>(verb)];
-}
-
-std::vector<std::string_view> tokens(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
-
-std::optional<double> number(std::string_view text) {
-  double v = 0.0;
-  const auto* end = text.data() + text.size();
-  const auto r = std::from_chars(text.data(), end, v);
-  if (r.ec != std::errc{} || r.ptr != end || !std::isfinite(v)) return std::nullopt;
-  return v;
 }
 
 Status bad(std::string reason) {
@@ -128,14 +112,14 @@ std::string formatNumber(double value) {
   }
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, value);
-    if (number(buf) == value) break;
+    if (parseNumber(buf) == value) break;
   }
   return buf;
 }
 
 ParsedBeeCommand parseBeeCommand(std::string_view line) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-  const auto tok = tokens(line);
+  const auto tok = words(line);
   if (tok.empty() || tok[0].front() == '#') return {};
   const std::string verbText = lower(tok[0]);
   const VerbSpec* vs = nullptr;
@@ -168,14 +152,14 @@ ParsedBeeCommand parseBeeCommand(std::string_view line) {
                   "' (a DOF name such as left.wrist.pitch, or left.finger.flex)"),
               {}};
     }
-    const auto rate = number(tok[2]);
+    const auto rate = parseNumber(tok[2]);
     if (!rate || *rate <= 0.0 || *rate > 10000.0) {
       return {bad("data: rate '" + std::string(tok[2]) + "' must be a number of Hz in (0, 10000]"),
               {}};
     }
     cmd.rateHz = *rate;
     for (std::size_t i = 3; i < tok.size(); ++i) {
-      const auto v = number(tok[i]);
+      const auto v = parseNumber(tok[i]);
       if (!v)
         return {bad("data: sample " + std::to_string(i - 2) + " '" + std::string(tok[i]) +
                     "' is not a number"),
@@ -204,7 +188,7 @@ ParsedBeeCommand parseBeeCommand(std::string_view line) {
 
   const auto unitValue = [&](std::string_view text,
                              std::string_view what) -> std::optional<double> {
-    const auto v = number(text);
+    const auto v = parseNumber(text);
     if (!v || *v < 0.0 || *v > 1.0) return std::nullopt;
     (void)what;
     return v;

@@ -4,24 +4,15 @@
 #include <charconv>
 #include <cmath>
 
+#include "core/text.hpp"
+
 namespace director::control {
 namespace {
 
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t b = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > b) out.push_back(line.substr(b, i - b));
-  }
-  return out;
-}
-
-bool seconds(std::string_view s, double& out) {
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
-  return r.ec == std::errc{} && r.ptr == s.data() + s.size() && std::isfinite(out);
+bool seconds(std::string_view word, double& out) {
+  const auto v = text::parseNumber(word);
+  if (v) out = *v;
+  return v.has_value();
 }
 
 }  // namespace
@@ -44,7 +35,7 @@ std::vector<Utterance> parseTranscript(std::string_view text, Status& status, In
     const std::string_view line = text.substr(0, nl);
     text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
     ++lineNo;
-    const auto tok = split(line);
+    const auto tok = text::words(line);
     if (tok.empty() || tok[0].front() == '#') continue;
     const auto fail = [&](const std::string& why) {
       status = {Errc::InvalidArgument, "transcript line " + std::to_string(lineNo) + ": " + why};

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <utility>
 
+#include "core/text.hpp"
+
 namespace director::glove {
 namespace {
 
@@ -25,13 +27,10 @@ constexpr std::array kKinds{
     KindName{DeviceFault::Kind::Reset, "reset", false},
 };
 
-std::optional<double> seconds(std::string_view t) {
-  double v = 0;
-  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (r.ec != std::errc{} || r.ptr != t.data() + t.size() || !std::isfinite(v) || v < 0) {
-    return std::nullopt;
-  }
-  return v;
+/// Non-negative seconds, a bare number (the plan's unit).
+std::optional<double> seconds(std::string_view word) {
+  const auto v = text::parseNumber(word);
+  return v && *v >= 0 ? v : std::nullopt;
 }
 
 std::string formatSeconds(Duration d) {

@@ -5,34 +5,15 @@
 #include <charconv>
 #include <cmath>
 
+#include "core/text.hpp"
+
 namespace director::glove {
 namespace {
 
-std::vector<std::string_view> tokens(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-  while (i < line.size()) {
-    while (i < line.size() && space(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !space(line[i])) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
+using text::parseNumber;
 
-std::optional<double> number(std::string_view t) {
-  double v = 0;
-  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (r.ec != std::errc{} || r.ptr != t.data() + t.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-std::optional<int> integer(std::string_view t) {
-  int v = 0;
-  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (r.ec != std::errc{} || r.ptr != t.data() + t.size()) return std::nullopt;
-  return v;
+std::optional<int> integer(std::string_view word) {
+  return text::parseInteger<int>(word);
 }
 
 bool isNumberStart(std::string_view t) {
@@ -58,7 +39,7 @@ std::optional<RawScript> RawScript::parse(std::string_view text, std::string* er
     if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) {
       line = line.substr(0, hash);
     }
-    const auto t = tokens(line);
+    const auto t = text::words(line);
     if (t.empty()) continue;
 
     if (t[0] == "sensors") {
@@ -93,7 +74,7 @@ std::optional<RawScript> RawScript::parse(std::string_view text, std::string* er
       s.repeat_ = true;
     } else if (t[0] == "switch" || t[0] == "plugged") {
       const bool isSwitch = t[0] == "switch";
-      const auto when = t.size() == 3 ? number(t[1]) : std::nullopt;
+      const auto when = t.size() == 3 ? parseNumber(t[1]) : std::nullopt;
       if (!when || *when < 0) {
         return fail(isSwitch ? "expected 'switch SECONDS down|up'"
                              : "expected 'plugged SECONDS yes|no'");
@@ -112,7 +93,7 @@ std::optional<RawScript> RawScript::parse(std::string_view text, std::string* er
     } else if (isNumberStart(t[0])) {
       if (s.columns_.empty())
         return fail("declare 'sensors 18|22' or 'columns ...' before the first row");
-      const auto when = number(t[0]);
+      const auto when = parseNumber(t[0]);
       if (!when || *when < 0) return fail("a row starts with its time in seconds (>= 0)");
       if (!s.rows_.empty() && *when <= s.rows_.back().seconds) {
         return fail("row times must increase");

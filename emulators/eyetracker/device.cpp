@@ -6,13 +6,16 @@
 #include <cstdio>
 #include <limits>
 
-#include "emulators/eyetracker/text_parse.hpp"
+#include "core/text.hpp"
 
 namespace director::eye {
 namespace {
 
-using detail::parseCount;
-using detail::parseDuration;
+using text::parseDuration;
+
+std::optional<std::uint32_t> parseCount(std::string_view word) {
+  return text::parseInteger<std::uint32_t>(word);
+}
 
 std::int16_t clampInt16(double value) {
   if (std::isnan(value)) return 0;

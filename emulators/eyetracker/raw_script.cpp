@@ -3,34 +3,14 @@
 
 #include <cmath>
 
-#include "emulators/eyetracker/text_parse.hpp"
+#include "core/text.hpp"
 
 namespace director::eye {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) {
-    s.remove_prefix(1);
-  }
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
-
-std::vector<std::string_view> words(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
-
-using detail::parseNumber;
+using text::parseNumber;
+using text::trim;
+using text::words;
 
 EyeReading lerp(const EyeReading& a, const EyeReading& b, double f) {
   auto mix = [f](double x, double y) { return x + (y - x) * f; };

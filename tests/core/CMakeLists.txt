@@ -1,5 +1,5 @@
 director_add_test(core
-  SOURCES scheduler_test.cpp time_test.cpp random_test.cpp bytes_test.cpp framing_test.cpp
+  SOURCES scheduler_test.cpp time_test.cpp random_test.cpp bytes_test.cpp framing_test.cpp text_test.cpp
   DEPENDS director::core)
 director_add_test(link
   SOURCES uart_test.cpp sim_wire_test.cpp faults_test.cpp line_settings_test.cpp
