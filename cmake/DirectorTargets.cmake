@@ -10,6 +10,16 @@
 include_guard(GLOBAL)
 
 option(DIRECTOR_WERROR "Treat compiler warnings as errors" ON)
+option(DIRECTOR_PCH "Precompile the headers every test program parses (gtest, gmock, std)" ON)
+
+# Build speed (docs/performance.md, "Build time"). mold links the ~35
+# programs several times faster than GNU ld; GCC 12 takes -fuse-ld=mold.
+# Where mold is missing the default linker is used, with the same result.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=mold DIRECTOR_HAVE_MOLD)
+if(DIRECTOR_HAVE_MOLD)
+  add_link_options(-fuse-ld=mold)
+endif()
 
 function(director_apply_warnings target)
   target_compile_options(${target} PRIVATE
@@ -37,6 +47,22 @@ function(director_add_library name)
   add_library(director::${name} ALIAS ${target})
 endfunction()
 
+# One precompiled header for every test program (REUSE_FROM): gtest, gmock
+# and the standard headers the tests share. It is built with the tests'
+# warnings; -Winvalid-pch (an error under DIRECTOR_WERROR) makes a test whose
+# flags stop matching fail loudly instead of silently parsing everything again.
+if(DIRECTOR_PCH)
+  file(WRITE ${PROJECT_BINARY_DIR}/director_test_pch.cpp "// the precompiled header's own translation unit\n")
+  add_library(director_test_pch OBJECT ${PROJECT_BINARY_DIR}/director_test_pch.cpp)
+  target_link_libraries(director_test_pch PRIVATE GTest::gtest GTest::gmock)
+  target_compile_features(director_test_pch PRIVATE cxx_std_20)
+  director_apply_warnings(director_test_pch)
+  target_precompile_headers(director_test_pch PRIVATE
+    <algorithm> <array> <chrono> <cstdint> <functional> <map> <memory>
+    <optional> <span> <string> <string_view> <utility> <vector>
+    <gmock/gmock.h> <gtest/gtest.h>)
+endif()
+
 # Labels in use: unit (rings 1-2, virtual time), realtime (ring 3, real
 # ptys and the wall clock), scenario (ring 4). Real-time tests run one at a
 # time (RESOURCE_LOCK) so they do not disturb each other's timing.
@@ -46,6 +72,10 @@ function(director_add_test name)
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
   director_apply_warnings(${target})
+  if(DIRECTOR_PCH)
+    target_precompile_headers(${target} REUSE_FROM director_test_pch)
+    target_compile_options(${target} PRIVATE -Winvalid-pch)
+  endif()
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
