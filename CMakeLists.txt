@@ -33,5 +33,10 @@ add_subdirectory(emulators)
 add_subdirectory(io)
 add_subdirectory(server)
 add_subdirectory(apps/director)
-add_subdirectory(bench)
+# Benchmarks report speed (docs/performance.md); the sanitizer preset leaves
+# them out, since instrumented figures mean nothing.
+option(DIRECTOR_BENCH "Build the benchmarks of bench/" ON)
+if(DIRECTOR_BENCH)
+  add_subdirectory(bench)
+endif()
 add_subdirectory(tests)

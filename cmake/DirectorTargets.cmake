@@ -11,6 +11,8 @@ include_guard(GLOBAL)
 
 option(DIRECTOR_WERROR "Treat compiler warnings as errors" ON)
 option(DIRECTOR_PCH "Precompile the headers every test program parses (gtest, gmock, std)" ON)
+option(DIRECTOR_UNITY_TESTS
+  "Compile each test program's sources as one translation unit (headers parsed once)" ON)
 
 # Build speed (docs/performance.md, "Build time"). mold links the ~35
 # programs several times faster than GNU ld; GCC 12 takes -fuse-ld=mold.
@@ -67,7 +69,7 @@ endif()
 # ptys and the wall clock), scenario (ring 4). Real-time tests run one at a
 # time (RESOURCE_LOCK) so they do not disturb each other's timing.
 function(director_add_test name)
-  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL;NO_UNITY" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
   set(target test_${name})
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
@@ -77,6 +79,12 @@ function(director_add_test name)
     target_compile_options(${target} PRIVATE -Winvalid-pch)
   endif()
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  # A test program's files share most of their headers (gtest, the module
+  # under test, Eigen or Asio): one translation unit parses them once.
+  # NO_UNITY for a program whose files define the same file-local names.
+  if(DIRECTOR_UNITY_TESTS AND NOT ARG_NO_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
