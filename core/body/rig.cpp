@@ -131,6 +131,10 @@ Rig defaultRig() {
 Status parseRig(std::string_view source, Rig* out) {
   YAML::Node root;
   if (Status s = yaml::load(source, &root); !s) return s;
+  return parseRig(root, out);
+}
+
+Status parseRig(const YAML::Node& root, Rig* out) {
   yaml::Reader r;
   Rig rig = defaultRig();
   if (!r.onlyKeys(root, "",

@@ -32,6 +32,10 @@
 #include "core/body/skeleton.hpp"
 #include "core/status.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace director::body {
 
 enum class Site : std::uint8_t {
@@ -112,6 +116,9 @@ struct Rig {
 /// Parses rig YAML (docs/body-model.md § Rig files). Errors name the line
 /// and field. Missing sections keep the default rig's values.
 [[nodiscard]] Status parseRig(std::string_view text, Rig* out);
+/// The same from an already loaded YAML map (a section of a larger file,
+/// e.g. a device rig file's `body:`); errors keep that file's line numbers.
+[[nodiscard]] Status parseRig(const YAML::Node& root, Rig* out);
 /// Writes rig YAML that parseRig reads back to the same rig.
 [[nodiscard]] std::string formatRig(const Rig& rig);
 
