@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// @brief The Body Model Server's device layer (thesis 3.2.2): every driver
+///        session of a rig running concurrently on its own link, their
+///        samples adapted to the body model's inputs, the update cycle on a
+///        periodic timer, and each frame published to a bms::FrameHub.
+///
+/// Sans-I/O: it runs on the Executor it is handed and talks to
+/// link::HostEnds, so the same layer runs in virtual time over SimWires
+/// (rig/sim_rig.hpp) and in real time over serial ports and ptys
+/// (rig/live/live_rig.hpp).
+///
+/// Update cycle (docs/rig.md § The device layer): at `modelUpdateHz` the
+/// body model takes the filtered samples that arrived since the previous
+/// update, solves the joint angles and transforms, and the frame is
+/// published. Staleness is the device layer's: a part is stale when one of
+/// the devices it depends on has delivered nothing for `staleAfter` (three
+/// of that device's record periods plus one update period), so a 60 Hz eye
+/// under a 100 Hz model is not stale between two of its fields, and a
+/// silent or resetting device is. Device faults never throw and never stop
+/// the layer: the driver's watchdog resets the device, the layer reports
+/// what happened as DeviceEvents.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/bms/frame_source.hpp"
+#include "core/body/body_model.hpp"
+#include "core/body/calibration.hpp"
+#include "core/executor.hpp"
+#include "core/link/link.hpp"
+#include "core/timing.hpp"
+#include "rig/rig_file.hpp"
+
+namespace director::rig {
+
+/// The host ends of a rig's links. `flock` has one end per FlockSpec link
+/// (in the spec's order); absent devices stay empty / nullptr.
+struct HostLinks {
+  std::vector<link::HostEnd*> flock;
+  std::array<link::HostEnd*, body::kSideCount> glove{};  ///< by body::Side
+  link::HostEnd* eye = nullptr;
+};
+
+/// One id per driver session: the whole flock is one device (its birds are
+/// told apart by `unit`, the FBB address, in samples and events).
+enum class DeviceId : std::uint8_t { Flock, LeftGlove, RightGlove, Eye };
+inline constexpr std::size_t kDeviceCount = 4;
+[[nodiscard]] std::string_view deviceName(DeviceId id);  ///< "flock", "glove-left", ...
+[[nodiscard]] constexpr DeviceId gloveDevice(body::Side side) {
+  return side == body::Side::Left ? DeviceId::LeftGlove : DeviceId::RightGlove;
+}
+
+struct DeviceStatus {
+  DeviceId id = DeviceId::Flock;
+  std::string name;   ///< deviceName(id)
+  std::string state;  ///< the driver session's state ("Running", "streaming", "started", ...)
+  double rateHz = 0;  ///< records per second (per bird for the flock) over the last status window
+  std::uint64_t records = 0;         ///< samples delivered (all birds for the flock)
+  std::uint64_t resyncs = 0;         ///< the decoder lost and found the framing again
+  std::uint64_t discardedBytes = 0;  ///< bytes dropped while resynchronising or draining
+  std::uint64_t resets = 0;          ///< watchdog / re-initialisations after start-up
+  std::uint64_t lost = 0;            ///< records the driver estimates it missed
+  bool stale = true;                 ///< nothing delivered within staleAfter
+};
+
+/// Every driver sample as it is decoded, before filtering.
+struct SampleEvent {
+  DeviceId device = DeviceId::Flock;
+  int unit = 0;                ///< FBB address for the flock; 0 otherwise
+  std::uint64_t sequence = 0;  ///< per device (per bird for the flock), from 0
+  SampleTiming timing;
+};
+
+struct DeviceEvent {
+  enum class Kind : std::uint8_t {
+    State,    ///< the session's state changed
+    Reset,    ///< the driver reset / re-initialised the device (watchdog, device restart)
+    Watchdog, ///< no record in time
+    Error,    ///< the device reported an error or a step failed
+    Warning,  ///< something odd that does not stop the device
+    Stale,    ///< the device's parts went stale (nothing delivered within staleAfter)
+    Fresh,    ///< data again after Stale (or the first data)
+    Info,     ///< identification, measured rate, lock acquired, track regained, ...
+  };
+  DeviceId device = DeviceId::Flock;
+  Kind kind = Kind::State;
+  Instant at{};
+  std::string text;  ///< readable: "watchdog: no record from bird 3 for 250 ms"
+};
+[[nodiscard]] std::string_view deviceEventKindName(DeviceEvent::Kind kind);
+
+class DeviceLayer {
+ public:
+  using SampleHandler = std::function<void(const SampleEvent&)>;
+  using EventHandler = std::function<void(const DeviceEvent&)>;
+  using FrameHandler = std::function<void(const body::BodyFrame&)>;
+
+  /// The links must outlive the layer; a device of the rig whose link is
+  /// nullptr is left out (reported by start()).
+  DeviceLayer(Executor& executor, const RigFile& rig, body::SubjectCalibration calibration,
+              HostLinks links);
+  ~DeviceLayer();
+  DeviceLayer(const DeviceLayer&) = delete;
+  DeviceLayer& operator=(const DeviceLayer&) = delete;
+
+  /// Opens every session (reset, initialisation, streaming) and starts the
+  /// update cycle. An error only for a configuration the links cannot
+  /// carry; device trouble is reported as events and retried by the drivers.
+  Status start();
+  /// Stops streaming on every device and the update cycle.
+  void stop();
+  [[nodiscard]] bool running() const;
+
+  /// The body frames, one per update cycle (a bms::FrameSource; the hub
+  /// is exposed so a live server can set its SourceInfo's midnight).
+  [[nodiscard]] bms::FrameHub& frames();
+  [[nodiscard]] const body::BodyModel& model() const;
+  [[nodiscard]] body::BodyModel& model();
+  [[nodiscard]] std::vector<DeviceStatus> status() const;
+  [[nodiscard]] DeviceStatus status(DeviceId id) const;
+  /// The devices this rig has, in DeviceId order.
+  [[nodiscard]] std::vector<DeviceId> devices() const;
+  /// The instant a device's parts go stale after its last sample.
+  [[nodiscard]] Duration staleAfter(DeviceId id) const;
+
+  void onSample(SampleHandler handler);
+  void onDeviceEvent(EventHandler handler);
+  /// Called after each frame is published (also available via frames()).
+  void onFrame(FrameHandler handler);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace director::rig

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// @brief A rig in real time: `director serve`'s engine.
+///
+/// For each device of the RigFile: link `emulator` → an io pty DeviceLink
+/// with the EmulatedRig's device on it, and the driver opens the pty's
+/// slave with io::openHostLink like any serial port; any other link string
+/// (io::LinkSpec: `/dev/ttyUSB0`, `serial:PATH`, `tcp:HOST:PORT`) → the
+/// driver opens it directly. Owns the DeviceLayer and a
+/// server::BodyModelServer serving the layer's frames.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/motion/scripted_subject.hpp"
+#include "io/device_link.hpp"
+#include "io/runner.hpp"
+#include "rig/device_layer.hpp"
+#include "rig/emulated_rig.hpp"
+#include "server/bms_server.hpp"
+
+namespace director::rig {
+
+struct LiveRigOptions {
+  /// Where the BMS listens; port 0 picks a free one (see LiveRig::endpoint()).
+  server::ServerConfig server;
+  bool serve = true;       ///< false: no BMS server (device layer only)
+  std::uint64_t seed = 1;  ///< the emulators' noise
+};
+
+/// One device link as opened: for printing `link <device> <path>`.
+struct LiveLink {
+  std::string device;  ///< "flock", "flock-2" (port per bird), "glove-left", ...
+  std::string spec;    ///< as in the rig file
+  std::string path;    ///< what the driver opened (the pty slave for an emulator)
+  bool emulated = false;
+};
+
+class LiveRig {
+ public:
+  /// `subject` drives the emulated devices (unused when none is emulated)
+  /// and must outlive the rig.
+  LiveRig(io::RealtimeRunner& runner, RigFile rig, const motion::ScriptedSubject& subject,
+          body::SubjectCalibration calibration, LiveRigOptions options = {});
+  ~LiveRig();
+  LiveRig(const LiveRig&) = delete;
+  LiveRig& operator=(const LiveRig&) = delete;
+
+  /// Opens the links, powers the emulators, starts the device layer and
+  /// the server. On failure nothing keeps running and the reason names the
+  /// device and link.
+  Status start();
+  /// Stops the server (closing client connections) and the device layer.
+  void stop();
+
+  [[nodiscard]] const std::vector<LiveLink>& links() const { return links_; }
+  [[nodiscard]] std::string endpoint() const;  ///< "127.0.0.1:7700" once started
+  [[nodiscard]] DeviceLayer& layer() { return *layer_; }
+  [[nodiscard]] EmulatedRig* emulators() { return emulated_.get(); }
+  [[nodiscard]] server::BodyModelServer* server() { return server_.get(); }
+  [[nodiscard]] const RigFile& rigFile() const { return rig_; }
+
+ private:
+  Status openLinks();
+
+  io::RealtimeRunner& runner_;
+  RigFile rig_;
+  const motion::ScriptedSubject& subject_;
+  body::SubjectCalibration calibration_;
+  LiveRigOptions options_;
+  std::vector<std::unique_ptr<io::DeviceLink>> deviceLinks_;
+  std::vector<std::unique_ptr<link::HostEnd>> hostLinks_;
+  std::vector<LiveLink> links_;
+  std::unique_ptr<EmulatedRig> emulated_;
+  std::unique_ptr<DeviceLayer> layer_;
+  std::unique_ptr<server::BodyModelServer> server_;
+};
+
+}  // namespace director::rig

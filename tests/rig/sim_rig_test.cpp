@@ -1,0 +1,333 @@
+// SPDX-License-Identifier: MIT
+// The whole thesis rig in virtual time: emulators → SimWires → drivers →
+// device layer → body model → frames. Rates, loss, the scripted posture
+// reaching the frame, and what a silent or garbling device does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "core/body/layout.hpp"
+#include "core/motion/script.hpp"
+#include "core/scheduler.hpp"
+#include "rig/sim_rig.hpp"
+
+namespace director::rig {
+namespace {
+
+using namespace std::chrono_literals;
+using body::Dof;
+using body::Part;
+
+motion::MotionScript script(const std::string& text) {
+  motion::MotionScript m;
+  const Status s = motion::MotionScript::parse(text, &m);
+  EXPECT_TRUE(s.isOk()) << s.toString();
+  return m;
+}
+
+// A pose away from the arm singularities (docs/body-model.md § Singularities).
+const char* kHeldPose = R"(name: held
+rest:
+  left.shoulder.elevation: 40
+  left.shoulder.abduction: 30
+  left.shoulder.twist: 10
+  left.elbow.flex: 60
+  right.shoulder.elevation: 55
+  right.shoulder.abduction: 80
+  right.elbow.flex: 45
+  right.elbow.twist: 20
+  left.fore.mcp: 30
+  right.thumb.mcp: 20
+  neck.elevation: 10
+  neck.twist: -15
+  eye.azimuth: 8
+  eye.elevation: -4
+  torso.yaw: 12
+)";
+
+// Slow motion of both arms and the head (the frame's filters average over
+// one update period, so the reference model is fed at the same instants).
+const char* kMoving = R"(name: moving
+rest:
+  left.shoulder.elevation: 45
+  right.shoulder.elevation: 50
+  left.elbow.flex: 50
+  right.elbow.flex: 40
+periodic:
+  - {channel: left.shoulder.elevation, frequency_hz: 0.3, amplitude: 15}
+  - {channel: right.shoulder.abduction, frequency_hz: 0.25, amplitude: 20}
+  - {channel: neck.twist, frequency_hz: 0.2, amplitude: 10}
+  - {channel: eye.azimuth, frequency_hz: 0.2, amplitude: 6}
+)";
+
+double wrapDeg(double d) { return std::remainder(d, 360.0); }
+
+struct Harness {
+  explicit Harness(const std::string& scriptText, RigFile r = thesisRig(), bool noise = false)
+      : rigFile(std::move(r)),
+        subject(motion::ScriptedSubject::nominal(rigFile.body, script(scriptText))),
+        sim(sched, rigFile, subject, subject.model().subject(), 7) {
+    subject.setNoise(noise);
+    sim.layer().onDeviceEvent([this](const DeviceEvent& e) {
+      events.push_back(e);
+      log += formatInstant(e.at) + " " + std::string(deviceName(e.device)) + " " +
+             std::string(deviceEventKindName(e.kind)) + ": " + e.text + "\n";
+    });
+    EXPECT_TRUE(sim.start().isOk());
+  }
+  std::size_t count(DeviceId d, DeviceEvent::Kind k, Instant after = kTimeZero) const {
+    std::size_t n = 0;
+    for (const auto& e : events) n += e.device == d && e.kind == k && e.at >= after ? 1 : 0;
+    return n;
+  }
+
+  VirtualScheduler sched;
+  RigFile rigFile;
+  motion::ScriptedSubject subject;
+  SimRig sim;
+  std::vector<DeviceEvent> events;
+  std::string log;
+};
+
+TEST(SimRig, ThesisRigRatesAndNoLoss) {
+  Harness h(kHeldPose);
+  ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
+  h.sched.runFor(500ms);  // past the start-up transient
+  DeviceLayer& layer = h.sim.layer();
+  EmulatedRig& emu = h.sim.emulators();
+
+  std::array<std::uint64_t, kDeviceCount> before{};
+  for (const DeviceStatus& s : layer.status()) before[static_cast<std::size_t>(s.id)] = s.records;
+  const std::uint64_t sentFlock = emu.flockRecordsSent();
+  const std::uint64_t sentLeft = emu.gloveRecordsSent(body::Side::Left);
+  const std::uint64_t sentRight = emu.gloveRecordsSent(body::Side::Right);
+  const std::uint64_t sentEye = emu.eyeRecordsSent();
+  std::uint64_t frames = 0;
+  body::PartMask staleSeen = 0;
+  layer.onFrame([&](const body::BodyFrame& f) {
+    ++frames;
+    staleSeen |= f.stale;
+  });
+  h.sched.runFor(10s);
+
+  auto delivered = [&](DeviceId id) {
+    return layer.status(id).records - before[static_cast<std::size_t>(id)];
+  };
+  // Per-device delivered rate within 1 % of the rig's rates.
+  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Flock)) / 4.0 / 10.0, 100.0, 1.0);
+  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::LeftGlove)) / 10.0, 85.0, 0.85);
+  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::RightGlove)) / 10.0, 85.0, 0.85);
+  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Eye)) / 10.0, 60.0, 0.6);
+  // Zero loss: what the emulators sent in the window was delivered (give or
+  // take the record on the line at either end of the window).
+  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Flock)),
+              static_cast<double>(emu.flockRecordsSent() - sentFlock), 4.0);
+  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::LeftGlove)),
+              static_cast<double>(emu.gloveRecordsSent(body::Side::Left) - sentLeft), 1.0);
+  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::RightGlove)),
+              static_cast<double>(emu.gloveRecordsSent(body::Side::Right) - sentRight), 1.0);
+  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Eye)),
+              static_cast<double>(emu.eyeRecordsSent() - sentEye), 1.0);
+  for (const DeviceStatus& s : layer.status()) {
+    EXPECT_EQ(s.lost, 0u) << s.name;
+    EXPECT_EQ(s.resyncs, 0u) << s.name;
+    EXPECT_EQ(s.resets, 0u) << s.name;
+    EXPECT_FALSE(s.stale) << s.name;
+  }
+  // One frame per update cycle, never stale.
+  EXPECT_NEAR(static_cast<double>(frames), 1000.0, 1.0);
+  EXPECT_EQ(staleSeen, 0u);
+  EXPECT_EQ(layer.status(DeviceId::Flock).state, "running");
+}
+
+// The frame the body model makes from exact (unquantised) device readings
+// at the instants the drivers measured them, filtered the same way.
+struct Reference {
+  Reference(Harness& h)
+      : harness(h), model(h.rigFile.body, h.subject.model().subject(), h.rigFile.filters) {
+    h.sim.layer().onSample([this](const SampleEvent& e) {
+      const Instant t = e.timing.measured.value_or(e.timing.firstByte);
+      const motion::ScriptedSubject& s = harness.subject;
+      switch (e.device) {
+        case DeviceId::Flock:
+          if (auto b = s.bird(e.unit, t)) model.addBird(e.unit, *b);
+          break;
+        case DeviceId::LeftGlove:
+          if (auto g = s.glove(body::Side::Left, t)) model.addGlove(body::Side::Left, *g);
+          break;
+        case DeviceId::RightGlove:
+          if (auto g = s.glove(body::Side::Right, t)) model.addGlove(body::Side::Right, *g);
+          break;
+        case DeviceId::Eye:
+          if (auto ey = s.eye(t)) model.addEye(*ey);
+          break;
+      }
+    });
+  }
+  Harness& harness;
+  body::BodyModel model;
+};
+
+struct Worst {
+  double arm = 0, neck = 0, eye = 0, torso = 0, hand = 0, position = 0;
+};
+
+Worst compareFrames(Harness& h, Duration span) {
+  Reference ref(h);
+  Worst w;
+  int compared = 0;
+  h.sim.layer().onFrame([&](const body::BodyFrame& got) {
+    const body::BodyFrame& want = ref.model.update(got.updatedAt);
+    if (got.stale != 0 || want.stale != 0) return;
+    ++compared;
+    for (std::size_t d = 0; d < body::kDofCount; ++d) {
+      const double e = std::abs(wrapDeg(got.angleDeg[d] - want.angleDeg[d]));
+      const Part part = body::partOf(static_cast<Dof>(d));
+      double* slot = &w.arm;
+      if (part == Part::LeftHand || part == Part::RightHand) slot = &w.hand;
+      if (part == Part::Head) slot = &w.neck;
+      if (part == Part::Eye) slot = &w.eye;
+      *slot = std::max(*slot, e);
+    }
+    for (int k = 0; k < 3; ++k)
+      w.torso = std::max(w.torso, std::abs(wrapDeg(got.torsoEulerDeg[k] - want.torsoEulerDeg[k])));
+    for (std::size_t k = 0; k < body::kPointCount; ++k)
+      w.position = std::max(w.position, (got.positionCm[k] - want.positionCm[k]).norm());
+  });
+  h.sched.runFor(span);
+  EXPECT_GT(compared, 100);
+  return w;
+}
+
+TEST(SimRig, HeldPostureReachesTheFrame) {
+  Harness h(kHeldPose);
+  ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
+  h.sched.runFor(200ms);
+  const Worst w = compareFrames(h, 2s);
+  // docs/body-model.md § Accuracy, POSITION/ANGLES maxima: the Flock's 14-bit
+  // words and the ISCAN's 0.1 px are all that separates the two.
+  EXPECT_LT(w.arm, 0.33);
+  EXPECT_LT(w.neck, 0.053);
+  EXPECT_LT(w.eye, 0.048);
+  EXPECT_LT(w.torso, 0.022);
+  EXPECT_LT(w.position, 0.074);
+  EXPECT_LT(w.hand, 1e-9);  // glove bytes are exact
+  // And the frame shows the scripted pose itself (within the model's round trip).
+  const body::BodyFrame* f = h.sim.layer().frames().latest();
+  ASSERT_NE(f, nullptr);
+  EXPECT_NEAR(f->angle(Dof::LeftShoulderElevation), 40.0, 0.4);
+  EXPECT_NEAR(f->angle(Dof::RightElbowFlex), 45.0, 0.4);
+  EXPECT_NEAR(f->angle(Dof::NeckTwist), -15.0, 0.1);
+  EXPECT_NEAR(f->angle(Dof::EyeAzimuth), 8.0, 0.1);
+}
+
+TEST(SimRig, MovingPostureReachesTheFrame) {
+  Harness h(kMoving);
+  ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
+  const Worst w = compareFrames(h, 3s);
+  // The round trip's maxima plus the driver's estimate of each sample's
+  // measurement instant (a ms or so at these speeds: < 0.05°).
+  EXPECT_LT(w.arm, 0.33 + 0.1);
+  EXPECT_LT(w.neck, 0.053 + 0.05);
+  EXPECT_LT(w.eye, 0.048 + 0.05);
+  EXPECT_LT(w.torso, 0.022 + 0.02);
+  EXPECT_LT(w.position, 0.074 + 0.05);
+}
+
+TEST(SimRig, SilentGloveGoesStaleIsResetAndResumes) {
+  Harness h(kHeldPose);
+  ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
+  DeviceLayer& layer = h.sim.layer();
+  std::map<std::pair<int, int>, std::uint64_t> lastSeq;  // (device, unit) → sequence
+  std::uint64_t otherGaps = 0;
+  layer.onSample([&](const SampleEvent& e) {
+    if (e.device == DeviceId::LeftGlove) return;
+    const auto key = std::make_pair(static_cast<int>(e.device), e.unit);
+    auto it = lastSeq.find(key);
+    if (it != lastSeq.end() && e.sequence != it->second + 1) ++otherGaps;
+    lastSeq[key] = e.sequence;
+  });
+  body::PartMask staleDuring = 0;
+  body::PartMask staleOther = 0;
+  layer.onFrame([&](const body::BodyFrame& f) {
+    staleDuring |= f.stale;
+    staleOther |= f.stale & ~(body::kMaskLA | body::kMaskLH);
+  });
+  const Instant faultAt = h.sched.now() + 100ms;
+  link::Fault stall;
+  stall.kind = link::FaultKind::Stall;
+  stall.direction = link::Direction::DeviceToHost;
+  stall.atInstant = faultAt;
+  stall.stall = 2s;
+  stall.label = "left glove silent for 2 s";
+  h.sim.gloveWire(body::Side::Left)->addFault(stall);
+  const std::uint64_t recordsBefore = layer.status(DeviceId::LeftGlove).records;
+  h.sched.runFor(1s);
+  EXPECT_TRUE(layer.status(DeviceId::LeftGlove).stale);
+  const body::BodyFrame* mid = layer.frames().latest();
+  ASSERT_NE(mid, nullptr);
+  EXPECT_EQ(mid->stale & (body::kMaskLA | body::kMaskLH), body::kMaskLA | body::kMaskLH);
+  EXPECT_EQ(mid->stale & ~(body::kMaskLA | body::kMaskLH), 0u);
+  h.sched.runFor(6s);
+  EXPECT_GE(h.count(DeviceId::LeftGlove, DeviceEvent::Kind::Stale), 1u) << h.log;
+  EXPECT_GE(h.count(DeviceId::LeftGlove, DeviceEvent::Kind::Watchdog), 1u) << h.log;
+  EXPECT_GE(h.count(DeviceId::LeftGlove, DeviceEvent::Kind::Fresh, faultAt), 1u) << h.log;
+  EXPECT_GE(layer.status(DeviceId::LeftGlove).resets, 1u);
+  EXPECT_FALSE(layer.status(DeviceId::LeftGlove).stale);
+  EXPECT_GT(layer.status(DeviceId::LeftGlove).records, recordsBefore + 100);
+  EXPECT_EQ(layer.frames().latest()->stale, 0u);
+  EXPECT_EQ(staleDuring & (body::kMaskLA | body::kMaskLH), body::kMaskLA | body::kMaskLH);
+  // The other devices never missed a record.
+  EXPECT_EQ(otherGaps, 0u);
+  EXPECT_EQ(staleOther, 0u);
+  for (const DeviceStatus& s : layer.status()) {
+    if (s.id == DeviceId::LeftGlove) continue;
+    EXPECT_EQ(s.lost, 0u) << s.name;
+    EXPECT_EQ(s.resets, 0u) << s.name;
+  }
+}
+
+TEST(SimRig, SilentFlockIsResetByItsWatchdog) {
+  Harness h(kHeldPose);
+  ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
+  DeviceLayer& layer = h.sim.layer();
+  link::Fault stall;
+  stall.kind = link::FaultKind::Stall;
+  stall.atInstant = h.sched.now() + 50ms;
+  stall.stall = 1s;
+  h.sim.flockWire()->addFault(stall);
+  h.sched.runFor(600ms);
+  EXPECT_EQ(layer.frames().latest()->stale, body::kMaskAll & ~0u) << h.log;
+  h.sched.runFor(15s);
+  EXPECT_GE(layer.status(DeviceId::Flock).resets, 1u) << h.log;
+  EXPECT_FALSE(layer.status(DeviceId::Flock).stale) << h.log;
+  EXPECT_EQ(layer.frames().latest()->stale, 0u) << h.log;
+  EXPECT_EQ(layer.status(DeviceId::Eye).lost, 0u);
+}
+
+TEST(SimRig, GarbageBurstIsResynchronised) {
+  Harness h(kHeldPose);
+  ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
+  DeviceLayer& layer = h.sim.layer();
+  for (DeviceId id : {DeviceId::Flock, DeviceId::RightGlove, DeviceId::Eye}) {
+    link::Fault garbage;
+    garbage.kind = link::FaultKind::InsertGarbage;
+    garbage.atInstant = h.sched.now() + 100ms;
+    garbage.count = 23;
+    h.sim.wire(id)->addFault(garbage);
+  }
+  h.sched.runFor(3s);
+  EXPECT_GE(layer.status(DeviceId::Eye).resyncs + layer.status(DeviceId::Eye).discardedBytes, 1u);
+  EXPECT_GE(layer.status(DeviceId::Flock).resyncs + layer.status(DeviceId::Flock).discardedBytes,
+            1u);
+  EXPECT_GE(layer.status(DeviceId::RightGlove).discardedBytes, 1u);
+  for (const DeviceStatus& s : layer.status()) {
+    EXPECT_FALSE(s.stale) << s.name;
+    EXPECT_GT(s.rateHz, 50.0) << s.name;
+  }
+  EXPECT_EQ(layer.frames().latest()->stale, 0u);
+}
+
+}  // namespace
+}  // namespace director::rig
