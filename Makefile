@@ -21,10 +21,10 @@ test: build
 	@ctest --preset default
 
 bench: build
-	@build/bin/director bench 2>/dev/null || { \
-	  echo "make bench: 'director bench' (issue 9) is not built yet. When it is, this"; \
-	  echo "target runs scenarios/default.yaml on the built-in emulators and writes"; \
-	  echo "build/reports/default/."; exit 1; }
+	@build/bin/director bench scenarios/default.yaml --realtime --report build/reports/default; \
+	  status=$$?; \
+	  echo "make bench: report in build/reports/default/ (index.html, report.json, junit.xml)"; \
+	  exit $$status
 
 sanitize:
 	@ci/setup
