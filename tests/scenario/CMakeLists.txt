@@ -26,3 +26,8 @@ add_test(NAME ScenarioRealtime.full-rig
   COMMAND director bench --realtime -q --report ${CMAKE_CURRENT_BINARY_DIR}/reports/realtime-full-rig
           ${_scenarios}/realtime-full-rig.yaml)
 set_tests_properties(ScenarioRealtime.full-rig PROPERTIES LABELS "scenario;realtime" TIMEOUT 60)
+# --against-rig with `director emulate` processes standing in for real devices.
+add_test(NAME ScenarioRealtime.AgainstRig
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/against_rig_test.sh $<TARGET_FILE:director>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/against-rig.yaml ${CMAKE_CURRENT_BINARY_DIR}/against-rig)
+set_tests_properties(ScenarioRealtime.AgainstRig PROPERTIES LABELS "scenario;realtime" TIMEOUT 60)
