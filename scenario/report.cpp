@@ -212,6 +212,7 @@ std::string goldenText(const RunResult& r) {
 std::string progressLine(const RunResult& r, double elapsed) {
   std::string line = fmt("elapsed %5.1f", elapsed) + fmt("/%.1f s", r.durationSeconds);
   for (const auto& d : r.devices) line += "  " + d.name + fmt(" %.1f Hz", d.deliveredHz);
+  if (r.checks.empty()) return line + "  assertions " + std::to_string(r.plannedChecks);
   std::size_t passed = 0;
   for (const auto& c : r.checks) passed += c.pass ? 1 : 0;
   line += "  checks " + std::to_string(passed) + "/" + std::to_string(r.checks.size());

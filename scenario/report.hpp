@@ -22,7 +22,8 @@ namespace director::scenario {
 [[nodiscard]] std::string indexHtml(const RunResult& result);
 [[nodiscard]] std::string goldenText(const RunResult& result);
 
-/// "elapsed 12.0/40.0 s  flock 100.0 Hz  left-glove 85.1 Hz ...  checks 0/21"
+/// "elapsed  12.0/40.0 s  flock 100.0 Hz  glove-left 85.1 Hz ...  assertions 11" while
+/// running (the assertions still to judge), "... checks 20/21" once judged.
 [[nodiscard]] std::string progressLine(const RunResult& partial, double elapsedSeconds);
 
 /// XML text escaping (&, <, >, ", ').

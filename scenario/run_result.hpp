@@ -155,6 +155,7 @@ struct RunResult {
   std::uint64_t bodyFrames = 0;
   std::uint64_t clientFrames = 0;
   std::vector<CheckResult> checks;
+  std::size_t plannedChecks = 0;  ///< assertions in the scenario (before judging)
   WallFigures wall;
   std::vector<std::string> notes;  ///< what the run could not do, in words
 

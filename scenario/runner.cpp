@@ -647,6 +647,7 @@ void header(const LoadedScenario& l, const RunOptions& o, RunResult& r) {
   r.rig = l.rig.name;
   r.seed = o.seed.value_or(l.scenario.seed);
   r.durationSeconds = l.scenario.durationSeconds;
+  r.plannedChecks = l.scenario.checks.size();
   r.wall.startedAt = utcNow();
 }
 

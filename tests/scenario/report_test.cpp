@@ -122,6 +122,10 @@ TEST(Report, GoldenTextPinsCommandsSegmentsAndVerdicts) {
 
 TEST(Report, ProgressLine) {
   EXPECT_EQ(progressLine(sample(), 2.0), "elapsed   2.0/4.0 s  left-glove 84.9 Hz  checks 1/3");
+  RunResult running = sample();
+  running.checks.clear();
+  running.plannedChecks = 7;
+  EXPECT_EQ(progressLine(running, 2.0), "elapsed   2.0/4.0 s  left-glove 84.9 Hz  assertions 7");
 }
 
 }  // namespace
