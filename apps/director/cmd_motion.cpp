@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/motion_file.hpp"
 #include "core/body/text.hpp"
 #include "core/motion/gestures.hpp"
 #include "core/motion/script.hpp"
@@ -17,30 +18,6 @@ namespace director::app {
 namespace {
 
 namespace text = body::text;
-
-// A built-in's name, or a file's path. `what` names it for messages.
-bool loadScript(const std::string& nameOrPath, motion::MotionScript* out, std::string* what) {
-  std::string source;
-  if (const auto builtin = motion::builtinScriptText(nameOrPath)) {
-    source = *builtin;
-    *what = "built-in " + nameOrPath;
-  } else {
-    Status status;
-    source = io::readTextFile(nameOrPath, status);
-    if (!status) {
-      spdlog::error("{}: {} (and no built-in motion has that name: {})", nameOrPath,
-                    status.reason(), motion::builtinScriptList());
-      return false;
-    }
-    *what = nameOrPath;
-  }
-  const Status s = motion::MotionScript::parse(source, out);
-  if (!s) {
-    spdlog::error("{}: {}", *what, s.reason());
-    return false;
-  }
-  return true;
-}
 
 std::string describeDuration(const motion::MotionScript& m) {
   const auto d = m.duration();
@@ -73,7 +50,7 @@ int runCheck(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) {
     motion::MotionScript m;
     std::string what;
-    if (!loadScript(path, &m, &what)) {
+    if (!loadMotionScript(path, &m, &what)) {
       status = kExitUsage;
       continue;
     }
@@ -94,7 +71,7 @@ struct SampleOptions {
 int runSample(const SampleOptions& o) {
   motion::MotionScript m;
   std::string what;
-  if (!loadScript(o.script, &m, &what)) return kExitUsage;
+  if (!loadMotionScript(o.script, &m, &what)) return kExitUsage;
   std::vector<std::size_t> columns;
   std::string_view list = o.channels;
   while (!list.empty()) {

@@ -19,6 +19,7 @@ void registerClientCommand(CLI::App& root, Action& action);   // cmd_client.cpp
 void registerRecordCommand(CLI::App& root, Action& action);   // cmd_client.cpp
 void registerPlayCommand(CLI::App& root, Action& action);     // cmd_play.cpp
 void registerConvertCommand(CLI::App& root, Action& action);  // cmd_convert.cpp
+void registerServeCommand(CLI::App& root, Action& action);    // cmd_serve.cpp
 
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
 void registerEmulateEyeCommand(CLI::App& emulate, Action& action);    // cmd_emulate_eye.cpp

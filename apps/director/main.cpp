@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   registerRecordCommand(app, action);
   registerPlayCommand(app, action);
   registerConvertCommand(app, action);
+  registerServeCommand(app, action);
 
   try {
     app.parse(argc, argv);

@@ -14,7 +14,7 @@ LiveRig::LiveRig(io::RealtimeRunner& runner, RigFile rig, const motion::Scripted
       options_(std::move(options)) {}
 
 LiveRig::~LiveRig() {
-  stop();
+  if (layer_) layer_->stop();
   server_.reset();
   layer_.reset();
   emulated_.reset();
@@ -115,9 +115,14 @@ Status LiveRig::start() {
   return Status::ok();
 }
 
-void LiveRig::stop() {
-  if (server_) server_->shutdown("server shutting down");
+void LiveRig::stop(std::string reason, std::function<void()> done) {
   if (layer_) layer_->stop();
+  if (server_ && !stopped_) {
+    stopped_ = true;
+    server_->shutdown(std::move(reason), std::move(done));
+  } else if (done) {
+    done();
+  }
 }
 
 std::string LiveRig::endpoint() const { return server_ ? server_->endpoint() : std::string(); }

@@ -10,6 +10,7 @@
 /// server::BodyModelServer serving the layer's frames.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,8 +54,10 @@ class LiveRig {
   /// the server. On failure nothing keeps running and the reason names the
   /// device and link.
   Status start();
-  /// Stops the server (closing client connections) and the device layer.
-  void stop();
+  /// Stops the device layer and shuts the server down (telling every
+  /// client why); `done` runs once the connections are closed (at once
+  /// without a server).
+  void stop(std::string reason = "server stopping", std::function<void()> done = {});
 
   [[nodiscard]] const std::vector<LiveLink>& links() const { return links_; }
   [[nodiscard]] std::string endpoint() const;  ///< "127.0.0.1:7700" once started
@@ -77,6 +80,7 @@ class LiveRig {
   std::unique_ptr<EmulatedRig> emulated_;
   std::unique_ptr<DeviceLayer> layer_;
   std::unique_ptr<server::BodyModelServer> server_;
+  bool stopped_ = false;
 };
 
 }  // namespace director::rig

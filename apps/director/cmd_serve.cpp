@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: MIT
+// `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT]
+//  [--motion NAME|FILE] [--calibration FILE]`: the Body Model Server on a
+// rig (docs/rig.md). Prints `listening HOST:PORT` and `link <device> <spec>
+// <path>` per link, then a status line per device every second; logs device
+// events; stops cleanly on SIGINT/SIGTERM.
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <boost/asio/signal_set.hpp>
+#include <spdlog/spdlog.h>
+
+#include "apps/director/commands.hpp"
+#include "apps/director/motion_file.hpp"
+#include "core/body/calibration.hpp"
+#include "io/file.hpp"
+#include "rig/live/live_rig.hpp"
+#include "server/bms_client.hpp"
+
+namespace director::app {
+namespace {
+
+struct ServeOptions {
+  std::string rig;
+  bool emulate = false;
+  std::string listen = "127.0.0.1:" + std::to_string(server::kDefaultPort);
+  std::string motion = "idle";
+  std::string calibration;
+  double statusSeconds = 1.0;
+  std::size_t maxClients = 32;
+  std::uint64_t seed = 1;
+};
+
+std::string statusLine(const rig::DeviceStatus& s) {
+  return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
+                     "lost {}",
+                     s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
+                     s.records, s.resyncs, s.discardedBytes, s.resets, s.lost);
+}
+
+int runServe(const ServeOptions& o) {
+  Status status;
+  const std::string text = io::readTextFile(o.rig, status);
+  if (!status) {
+    spdlog::error("--rig: {}", status.reason());
+    return kExitUsage;
+  }
+  rig::RigFile rigFile;
+  if (Status s = rig::parseRigFile(text, o.rig, &rigFile); !s) {
+    spdlog::error("{}", s.reason());
+    return kExitUsage;
+  }
+  if (o.emulate) rigFile.forceEmulators();
+  std::string error;
+  const auto endpoint = server::parseEndpoint(o.listen, &error);
+  if (!endpoint) {
+    spdlog::error("--listen: {}", error);
+    return kExitUsage;
+  }
+
+  motion::MotionScript script;
+  std::string motionName;
+  if (!loadMotionScript(o.motion, &script, &motionName)) return kExitUsage;
+  const motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
+
+  // The calibration the body model uses: --calibration, else the rig
+  // file's, else (emulated devices) the emulated subject's own, else the
+  // rig's nominal subject.
+  bool anyEmulated = false;
+  for (const auto& [device, link] : rigFile.links()) anyEmulated = anyEmulated || rig::isEmulator(link);
+  std::string calibrationPath = o.calibration;
+  if (calibrationPath.empty() && rigFile.calibrationFile) {
+    const std::filesystem::path p(*rigFile.calibrationFile);
+    calibrationPath =
+        p.is_absolute() ? p.string() : (std::filesystem::path(o.rig).parent_path() / p).string();
+  }
+  body::SubjectCalibration calibration =
+      anyEmulated ? subject.model().subject() : body::SubjectCalibration::nominal(rigFile.body);
+  std::string calibrationName = anyEmulated ? "the emulated subject's" : "nominal";
+  if (!calibrationPath.empty()) {
+    const std::string c = io::readTextFile(calibrationPath, status);
+    if (!status) {
+      spdlog::error("calibration: {}", status.reason());
+      return kExitUsage;
+    }
+    body::SubjectCalibration parsed;
+    if (Status s = body::parseCalibration(c, body::SubjectCalibration::nominal(rigFile.body), &parsed);
+        !s) {
+      spdlog::error("{}: {}", calibrationPath, s.reason());
+      return kExitUsage;
+    }
+    calibration = parsed;
+    calibrationName = calibrationPath;
+  }
+
+  io::RealtimeRunner runner;
+  rig::LiveRigOptions options;
+  options.server.address = endpoint->first;
+  options.server.port = endpoint->second;
+  options.server.maxClients = o.maxClients;
+  options.seed = o.seed;
+  rig::LiveRig live(runner, rigFile, subject, calibration, options);
+  if (Status s = live.start(); !s) {
+    spdlog::error("{}", s.reason());
+    return kExitCheckFailed;
+  }
+  std::cout << "listening " << live.endpoint() << "\n";
+  for (const rig::LiveLink& l : live.links()) {
+    std::cout << "link " << l.device << " " << l.spec << " " << l.path << "\n";
+  }
+  std::cout.flush();
+  spdlog::info("rig '{}': model at {} Hz; calibration: {}; emulated motion: {}", rigFile.name,
+               rigFile.modelUpdateHz, calibrationName, anyEmulated ? motionName : "none");
+  live.layer().onDeviceEvent([](const rig::DeviceEvent& e) {
+    const std::string line = fmt::format("{} {}: {}", rig::deviceName(e.device),
+                                         rig::deviceEventKindName(e.kind), e.text);
+    switch (e.kind) {
+      case rig::DeviceEvent::Kind::Error:
+      case rig::DeviceEvent::Kind::Watchdog:
+      case rig::DeviceEvent::Kind::Stale:
+        spdlog::warn("{}", line);
+        break;
+      case rig::DeviceEvent::Kind::Warning:
+      case rig::DeviceEvent::Kind::Reset:
+      case rig::DeviceEvent::Kind::Fresh:
+        spdlog::info("{}", line);
+        break;
+      default:
+        spdlog::debug("{}", line);
+        break;
+    }
+  });
+  if (live.server()) {
+    live.server()->setEventHandler([](const server::ServerEvent& e) {
+      const char* what = e.kind == server::ServerEvent::Kind::Connected    ? "connected"
+                         : e.kind == server::ServerEvent::Kind::Configured ? "configured"
+                                                                           : "closed";
+      spdlog::info("client {} {} {}{}", e.session, e.peer, what,
+                   e.detail.empty() ? "" : ": " + e.detail);
+    });
+  }
+  PeriodicTimer statusTimer(runner);
+  if (o.statusSeconds > 0) {
+    statusTimer.startHz(runner.now() + fromSeconds(o.statusSeconds), 1.0 / o.statusSeconds,
+                        [&](std::int64_t, Instant) {
+                          for (const rig::DeviceStatus& s : live.layer().status())
+                            std::cout << statusLine(s) << "\n";
+                          std::cout.flush();
+                        });
+  }
+  bool stopping = false;
+  boost::asio::signal_set signals(runner.context(), SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code& e, int number) {
+    if (e || stopping) return;
+    stopping = true;
+    const char* name = number == SIGINT ? "SIGINT" : "SIGTERM";
+    spdlog::info("{}: stopping", name);
+    statusTimer.stop();
+    live.stop(std::string("server stopping (") + name + ")", [&] { runner.stop(); });
+  });
+  runner.run();
+  for (const rig::DeviceStatus& s : live.layer().status()) spdlog::info("{}", statusLine(s));
+  if (live.server()) {
+    const auto stats = live.server()->stats();
+    spdlog::info("served {} clients; {} records sent, {} dropped for slow readers",
+                 stats.accepted - stats.refusedFull, stats.recordsMade - stats.recordsDropped,
+                 stats.recordsDropped);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerServeCommand(CLI::App& root, Action& action) {
+  auto o = std::make_shared<ServeOptions>();
+  CLI::App* sub = root.add_subcommand(
+      "serve",
+      "The Body Model Server on a rig: drivers, device layer and body model, served to BMS "
+      "clients (docs/rig.md). Prints `listening HOST:PORT` and one `link` line per device.");
+  sub->add_option("--rig", o->rig, "Rig file (e.g. scenarios/rig-thesis.yaml)")->required();
+  sub->add_flag("--emulate", o->emulate,
+                "Run every device on a built-in emulator (on a pty), whatever the rig file says");
+  sub->add_option("--listen", o->listen, "Address and port to serve on (loopback by default)")
+      ->capture_default_str();
+  sub->add_option("--motion", o->motion,
+                  "What the emulated subject does: a built-in motion (`director motion list`) "
+                  "or a motion-script file")
+      ->capture_default_str();
+  sub->add_option("--calibration", o->calibration,
+                  "Subject calibration file (overrides the rig file's `calibration:`)");
+  sub->add_option("--status", o->statusSeconds,
+                  "Print each device's status every this many seconds (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--max-clients", o->maxClients, "Refuse clients beyond this many")
+      ->capture_default_str();
+  sub->add_option("--seed", o->seed, "Seed of the emulators' noise")->capture_default_str();
+  onChosen(sub, action, [o] { return runServe(*o); });
+}
+
+}  // namespace director::app

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+#include "apps/director/motion_file.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "core/motion/gestures.hpp"
+#include "io/file.hpp"
+
+namespace director::app {
+
+bool loadMotionScript(const std::string& nameOrPath, motion::MotionScript* out, std::string* what) {
+  std::string source;
+  if (const auto builtin = motion::builtinScriptText(nameOrPath)) {
+    source = *builtin;
+    *what = "built-in " + nameOrPath;
+  } else {
+    Status status;
+    source = io::readTextFile(nameOrPath, status);
+    if (!status) {
+      spdlog::error("{}: {} (and no built-in motion has that name: {})", nameOrPath,
+                    status.reason(), motion::builtinScriptList());
+      return false;
+    }
+    *what = nameOrPath;
+  }
+  const Status s = motion::MotionScript::parse(source, out);
+  if (!s) {
+    spdlog::error("{}: {}", *what, s.reason());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace director::app
