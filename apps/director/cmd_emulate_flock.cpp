@@ -10,9 +10,12 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/motion_file.hpp"
+#include "core/motion/scripted_subject.hpp"
 #include "emulators/flock_of_birds/flock_device.hpp"
 #include "io/link_spec.hpp"
 #include "io/signals.hpp"
+#include "rig/subject_sources.hpp"
 
 namespace director::app {
 namespace {
@@ -29,7 +32,25 @@ struct FlockOptions {
   std::string quaternion = "matrix";
   std::vector<std::string> faults;
   double statusSeconds = 0.0;
+  std::string motion = "idle";
 };
+
+/// The body rig the emulated subject wears: the default rig's sites (neck
+/// base, left cuff, right cuff, head band, Figure 3.3) bound to the sensor
+/// birds in address order; further birds are unbound and lie still.
+body::Rig subjectRig(const fob::emu::FlockConfig& config) {
+  body::Rig rig = body::defaultRig();
+  std::vector<body::BirdBinding> bound;
+  std::size_t next = 0;
+  for (const auto& u : config.units) {
+    if (u.kind != fob::emu::UnitKind::Bird || !u.sensor || next >= rig.birds.size()) continue;
+    body::BirdBinding b = rig.birds[next++];
+    b.unit = u.address;
+    bound.push_back(b);
+  }
+  rig.birds = bound;
+  return rig;
+}
 
 /// The link of the unit on the `index`th port: pty:PATH and tcp:HOST:PORT
 /// are numbered per port when there is more than one (PATH1, PATH2, ...;
@@ -113,11 +134,15 @@ int runEmulateFlock(const FlockOptions& o) {
   config.powerUpRateCount = measurementCountFor(o.rateHz, config.crystalMHz);
   config.quaternion = *parseQuaternionConvention(o.quaternion);
 
+  motion::MotionScript script;
+  std::string motionName;
+  if (!loadMotionScript(o.motion, &script, &motionName)) return kExitUsage;
+  const motion::ScriptedSubject subject =
+      motion::ScriptedSubject::nominal(subjectRig(config), script);
+
   io::RealtimeRunner runner;
   std::vector<std::unique_ptr<io::DeviceLink>> links;  // outlive the device (declared first)
-  // PLACEHOLDER motion until the body model's idle-with-breathing source is
-  // wired in (emulators/flock_of_birds/sensor_source.hpp).
-  emu::PlaceholderSwaySource motion;
+  rig::SubjectBirdSource motion(subject);  // the forward model of the scripted subject
   emu::FlockDevice device(runner, config, motion);
 
   std::vector<int> portUnits;
@@ -145,11 +170,11 @@ int runEmulateFlock(const FlockOptions& o) {
     links.push_back(std::move(link));
   }
   std::cout.flush();
-  spdlog::info("Flock of Birds: {} at {} 8N1, {} Hz, {} addressing; motion: placeholder sway",
+  spdlog::info("Flock of Birds: {} at {} 8N1, {} Hz, {} addressing; motion: {}",
                o.standalone ? std::string("standalone bird")
                             : std::to_string(o.birds) + " birds" + (o.ert ? " + ERC" : "") +
                                   (perBird ? ", one port per unit" : ", one port on the master"),
-               o.baud, o.rateHz, o.addressing);
+               o.baud, o.rateHz, o.addressing, motionName);
   for (const auto& f : faults) {
     device.scheduleFault(f.fault, f.after);
     spdlog::info("device fault at {:.3f} s: {}", toSeconds(f.after), f.fault.describe());
@@ -210,6 +235,12 @@ void registerEmulateFlockCommand(CLI::App& emulate, Action& action) {
       "--fault", o->faults,
       "Device fault KIND@SECONDS[:key=value,...]; kinds drop-phase, garbage, truncate, flip, "
       "error, silence, reset; keys bird, count, index, mask, code, for. Repeatable.");
+  flock
+      ->add_option("--motion", o->motion,
+                    "What the subject does: a built-in motion (`director motion list`) or a "
+                    "motion-script file; birds in address order sit on the neck base, left "
+                    "cuff, right cuff and head band (Figure 3.3)")
+      ->capture_default_str();
   flock
       ->add_option("--status", o->statusSeconds, "Log the flock's counters every this many seconds")
       ->check(CLI::NonNegativeNumber);

@@ -12,6 +12,7 @@
 #include "core/scheduler.hpp"
 #include "drivers/flock_of_birds/session.hpp"
 #include "emulators/flock_of_birds/flock_device.hpp"
+#include "rig/subject_sources.hpp"
 
 namespace director::fob {
 namespace {
@@ -143,7 +144,10 @@ struct RunningFlock {
   }
   VirtualScheduler sched;
   link::SimWire wire;
-  emu::PlaceholderSwaySource source;
+  // The forward model of the idle motion on the thesis rig's four birds.
+  motion::ScriptedSubject subject =
+      motion::ScriptedSubject::nominal(body::defaultRig(), motion::idleMotion());
+  rig::SubjectBirdSource source{subject};
   emu::FlockDevice device;
   ForwardingHostEnd forward;
   std::unique_ptr<Session> session;

@@ -55,15 +55,4 @@ class StaticSource final : public SensorSource {
   std::map<int, BirdReading> readings_;
 };
 
-/// PLACEHOLDER for the body model's idle-with-breathing motion (issue 6):
-/// each bird sits at a plausible pose of the thesis rig (Figure 3.3: two
-/// glove cuffs, base of the neck, head) and sways slowly (0.2-0.3 Hz,
-/// about 1 in and 3 degrees). It exists so `director emulate flock` has
-/// something alive to send until the forward model is wired in; replace
-/// it by passing the body model's source to FlockDevice.
-class PlaceholderSwaySource final : public SensorSource {
- public:
-  BirdReading read(int fbbAddress, Instant t) override;
-};
-
 }  // namespace director::fob::emu

@@ -4,7 +4,7 @@ director_add_test(fob_driver
 # Ring 3: session and device model across a real pty in real time.
 director_add_test(fob_realtime
   SOURCES realtime_test.cpp cli_test.cpp
-  DEPENDS director::fob_driver director::fob_emulator director::io
+  DEPENDS director::fob_driver director::fob_emulator director::io director::rig
   LABELS realtime)
 # The CLI test runs the director program as a user would.
 add_dependencies(test_fob_realtime director)

@@ -11,6 +11,7 @@
 #include "io/pty.hpp"
 #include "io/runner.hpp"
 #include "io/serial_port.hpp"
+#include "rig/subject_sources.hpp"
 
 namespace director::fob {
 namespace {
@@ -28,7 +29,9 @@ TEST(FobRealtime, FourBirdsInGroupModeOverAPtyForTenSeconds) {
   auto pty = io::PtyDeviceLink::open(runner, line, "", {}, status);
   ASSERT_TRUE(status) << status.toString();
 
-  emu::PlaceholderSwaySource motion;
+  // The forward model of the idle motion on the thesis rig's four birds.
+  const auto subject = motion::ScriptedSubject::nominal(body::defaultRig(), motion::idleMotion());
+  rig::SubjectBirdSource motion(subject);
   emu::FlockDevice device(runner, emu::FlockConfig::flock(4, false, 115200), motion);
   ASSERT_TRUE(device.attach(pty->device()).isOk());
 
