@@ -55,7 +55,12 @@ int runServe(const ServeOptions& o) {
   }
   if (o.emulate) rigFile.forceEmulators();
   std::string error;
-  const auto endpoint = server::parseEndpoint(o.listen, &error);
+  // HOST:0 picks a free port (printed on the `listening` line).
+  const bool anyPort = o.listen.size() > 2 && o.listen.ends_with(":0");
+  auto endpoint = server::parseEndpoint(anyPort ? o.listen.substr(0, o.listen.size() - 1) + "1"
+                                                : o.listen,
+                                        &error);
+  if (endpoint && anyPort) endpoint->second = 0;
   if (!endpoint) {
     spdlog::error("--listen: {}", error);
     return kExitUsage;
@@ -183,7 +188,7 @@ void registerServeCommand(CLI::App& root, Action& action) {
   sub->add_option("--rig", o->rig, "Rig file (e.g. scenarios/rig-thesis.yaml)")->required();
   sub->add_flag("--emulate", o->emulate,
                 "Run every device on a built-in emulator (on a pty), whatever the rig file says");
-  sub->add_option("--listen", o->listen, "Address and port to serve on (loopback by default)")
+  sub->add_option("--listen", o->listen, "Address and port to serve on (loopback by default; port 0: any free port)")
       ->capture_default_str();
   sub->add_option("--motion", o->motion,
                   "What the emulated subject does: a built-in motion (`director motion list`) "

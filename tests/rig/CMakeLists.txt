@@ -2,3 +2,12 @@ director_add_test(rig
   SOURCES rig_file_test.cpp sim_rig_test.cpp
   DEPENDS director::rig)
 target_compile_definitions(test_rig PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Ring 4: `director serve --emulate` as a user runs it, read by `director client`.
+director_add_test(rig_realtime
+  SOURCES serve_cli_test.cpp
+  DEPENDS director::rig nlohmann_json::nlohmann_json
+  LABELS realtime)
+add_dependencies(test_rig_realtime director)
+target_compile_definitions(test_rig_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>"
+                           DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
