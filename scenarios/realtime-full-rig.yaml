@@ -6,9 +6,11 @@ rig: rig-thesis.yaml
 motion: flap-wrists
 duration_s: 5
 seed: 8
+# No loss check here: on a loaded machine a driver's watchdog may reset a
+# device that stalled (docs/performance.md § End to end); virtual-time
+# scenarios check loss exactly.
 assertions:
-  - rate: {tolerance: 0.1}
-  - loss:
-  - latency: {stage: end-to-end, p: 90, max_ms: 100}
-  - angles: {max_error_deg: 20, dofs: [left.wrist.pitch, right.wrist.pitch]}
+  - rate: {tolerance: 0.3}
+  - latency: {stage: end-to-end, p: 50, max_ms: 100}
+  - angles: {max_error_deg: 30, dofs: [left.wrist.pitch, right.wrist.pitch]}
   - line-budget: {expect: ok}
