@@ -32,6 +32,8 @@ add_subdirectory(drivers)
 add_subdirectory(emulators)
 add_subdirectory(io)
 add_subdirectory(server)
+add_subdirectory(rig)
+add_subdirectory(scenario)
 add_subdirectory(apps/director)
 # Benchmarks report speed (docs/performance.md); the sanitizer preset leaves
 # them out, since instrumented figures mean nothing.

@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
   registerRecordCommand(app, action);
   registerPlayCommand(app, action);
   registerConvertCommand(app, action);
+  registerServeCommand(app, action);
+  registerBenchCommand(app, action);
 
   try {
     app.parse(argc, argv);
