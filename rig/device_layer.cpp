@@ -194,6 +194,7 @@ struct DeviceLayer::Impl {
       // §5.1: the rig's full scale; an ERC is always 144 in.
       c.positionScale72 = !f.erc && rig.body.transmitter.fullScaleInch == 72.0;
       c.line = flockLine(f);
+      if (rig.watchdog) c.watchdogTimeout = *rig.watchdog;
       bool allLinks = true;
       for (link::HostEnd* h : links.flock) allLinks = allLinks && h != nullptr;
       if (allLinks) {
@@ -211,6 +212,7 @@ struct DeviceLayer::Impl {
       c.line = gloveLine(g);
       c.mode = glove::SessionMode::Stream;
       c.rateHz = g.rateHz;
+      if (rig.watchdog) c.watchdog = *rig.watchdog;
       gloves[i] = std::make_unique<glove::GloveSession>(ex, *links.glove[i], c);
       const body::Side side = g.side;
       gloves[i]->onSample([this, side](const glove::Sample& s) { gloveSample(side, s); });
@@ -220,6 +222,7 @@ struct DeviceLayer::Impl {
       eye::EyeSessionConfig c;
       c.protocol = rig.eye->protocol;
       c.line = eyeLine(*rig.eye);
+      if (rig.watchdog) c.watchdogTimeout = *rig.watchdog;
       eyeSession = std::make_unique<eye::EyeSession>(ex, *links.eye, c);
       eyeSession->onSample([this](const eye::EyeSample& s) { eyeSample(s); });
       eyeSession->onEvent([this](const eye::EyeEvent& e) { eyeEvent(e); });
@@ -415,7 +418,9 @@ struct DeviceLayer::Impl {
   }
 
   [[nodiscard]] Duration staleAfter(DeviceId id) const {
-    return 3 * periodOf(id) + fromSeconds(1.0 / rig.modelUpdateHz);
+    if (rig.staleAfter) return *rig.staleAfter;
+    return std::max<Duration>(3 * periodOf(id) + fromSeconds(1.0 / rig.modelUpdateHz),
+                              std::chrono::milliseconds(100));
   }
 
   [[nodiscard]] static DeviceId deviceOf(Source s) {

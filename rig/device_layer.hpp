@@ -15,7 +15,8 @@
 /// update, solves the joint angles and transforms, and the frame is
 /// published. Staleness is the device layer's: a part is stale when one of
 /// the devices it depends on has delivered nothing for `staleAfter` (three
-/// of that device's record periods plus one update period), so a 60 Hz eye
+/// of that device's record periods plus one update period, at least 100 ms,
+/// or the rig file's `stale_after_ms`), so a 60 Hz eye
 /// under a 100 Hz model is not stale between two of its fields, and a
 /// silent or resetting device is. Device faults never throw and never stop
 /// the layer: the driver's watchdog resets the device, the layer reports

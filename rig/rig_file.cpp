@@ -266,7 +266,7 @@ Status parseRigFile(std::string_view yamlText, std::string_view fileName, RigFil
   };
   if (!r.onlyKeys(root, "",
                   {"name", "body", "flock", "gloves", "eye", "calibration", "model_update_hz",
-                   "filters"}))
+                   "filters", "stale_after_ms", "watchdog_ms"}))
     return fail();
   r.optString(root, "name", "", &rig.name);
   if (const auto b = yaml::Reader::get(root, "body")) {
@@ -314,6 +314,12 @@ Status parseRigFile(std::string_view yamlText, std::string_view fileName, RigFil
   }
   r.optNumberIn(root, "model_update_hz", "", 1.0, 1000.0, &rig.modelUpdateHz);
   if (const auto fl = yaml::Reader::get(root, "filters")) readFilters(r, *fl, &rig.filters);
+  for (auto [key, target] : {std::pair{"stale_after_ms", &rig.staleAfter},
+                          std::pair{"watchdog_ms", &rig.watchdog}}) {
+    double ms = 0;
+    if (yaml::Reader::get(root, key) && r.optNumberIn(root, key, "", 10.0, 60000.0, &ms))
+      *target = fromSeconds(ms / 1000.0);
+  }
   if (!r.ok()) return fail();
 
   // Cross-checks between the body rig and the devices.

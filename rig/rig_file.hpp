@@ -82,6 +82,14 @@ struct RigFile {
   /// the rig file: relative paths are relative to the rig file's folder.
   std::optional<std::string> calibrationFile;
   double modelUpdateHz = 100.0;  ///< the body model's update cycle (thesis 3.2.2 f)
+  /// A device's parts go stale when it has delivered nothing for this
+  /// long; nullopt: three of its record periods plus one update period,
+  /// at least 100 ms (a loaded machine stalls a process for tens of ms).
+  std::optional<Duration> staleAfter;
+  /// Every driver's watchdog (no record for this long: reset the device);
+  /// nullopt: each driver's default (Flock 250 ms, glove max(250 ms, 8
+  /// periods), eye 500 ms).
+  std::optional<Duration> watchdog;
   body::BodyModelConfig filters;  ///< the device layer's filters (thesis 3.2.1)
 
   [[nodiscard]] const GloveSpec* glove(body::Side side) const;

@@ -2,7 +2,7 @@
 /// @file
 /// @brief A whole rig in virtual time: the emulators (EmulatedRig) and the
 ///        drivers (DeviceLayer) joined by one link::SimWire per RS-232 link.
-///        What `director bench --virtual` and the rig tests run.
+///        What the rig tests and the scenario bench (issue 9) run.
 ///
 /// Every device of the rig is emulated here whatever its link string says
 /// (a SimWire stands in for the cable). The wires are exposed for line

@@ -28,4 +28,6 @@ eye:
   protocol: iscan
   rate_hz: 60
 model_update_hz: 100           # the body model's update cycle (thesis 3.2.2 f)
+# stale_after_ms: 100          # parts stale after this long without data (default: 3 periods + 1 update, >= 100 ms)
+# watchdog_ms: 500             # every driver's watchdog (default: each driver's own)
 filters: {birds: average, gloves: average, eye: average}

@@ -11,6 +11,9 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/motion_file.hpp"
+#include "core/motion/scripted_subject.hpp"
+#include "rig/subject_sources.hpp"
 #include "core/bytes.hpp"
 #include "emulators/eyetracker/device.hpp"
 #include "emulators/eyetracker/raw_script.hpp"
@@ -27,7 +30,9 @@ struct EmulateEyeOptions {
   double rateHz = 60.0;
   std::uint32_t baud = 0;  ///< 0: the protocol's default
   std::string link = "pty";
-  std::string motion;  ///< a raw eye script file; empty: the built-in nine-point tour
+  std::string rawMotion;  ///< a raw eye script file
+  std::string motion;     ///< a body motion (built-in name or file)
+  ///< neither: the built-in nine-point tour
   std::string channels = "pupil_h,pupil_v,cr_h,cr_v";
   std::vector<std::string> faults;
   double aslCountsPerPixel = 10.0;
@@ -69,14 +74,26 @@ int runEmulateEye(const EmulateEyeOptions& o) {
                  " Hz: choose a faster --baud");
   }
 
+  if (!o.rawMotion.empty() && !o.motion.empty())
+    return usage("give --motion (a body motion) or --raw-motion (a raw eye script), not both");
   std::string scriptText(eye::defaultRawEyeScript());
-  if (!o.motion.empty()) {
-    scriptText = io::readTextFile(o.motion, status);
-    if (!status) return usage("--motion: " + status.reason());
+  if (!o.rawMotion.empty()) {
+    scriptText = io::readTextFile(o.rawMotion, status);
+    if (!status) return usage("--raw-motion: " + status.reason());
   }
   auto script = eye::RawEyeScript::parse(scriptText, &status);
   if (!script)
-    return usage((o.motion.empty() ? "built-in script" : o.motion) + ": " + status.reason());
+    return usage((o.rawMotion.empty() ? "built-in script" : o.rawMotion) + ": " +
+                 status.reason());
+  // A body motion: the eye angles of a scripted subject through the
+  // inverse of the nominal nine-point calibration (forward model).
+  std::optional<motion::ScriptedSubject> subject;
+  std::string motionName;
+  if (!o.motion.empty()) {
+    motion::MotionScript bodyMotion;
+    if (!loadMotionScript(o.motion, &bodyMotion, &motionName)) return kExitUsage;
+    subject.emplace(motion::ScriptedSubject::nominal(body::defaultRig(), bodyMotion));
+  }
 
   std::string specError;
   const auto spec = io::LinkSpec::parse(o.link, &specError);
@@ -97,7 +114,14 @@ int runEmulateEye(const EmulateEyeOptions& o) {
     faults.push_back(*fault);
   }
 
-  eye::ScriptedEyeSource source(std::move(*script), origin);
+  eye::ScriptedEyeSource rawSource(std::move(*script), origin);
+  std::optional<rig::SubjectEyeSource> bodySource;
+  if (subject) {
+    subject->setStart(origin);
+    bodySource.emplace(*subject);
+  }
+  eye::EyeSensorSource& source =
+      bodySource ? static_cast<eye::EyeSensorSource&>(*bodySource) : rawSource;
   eye::EyeDevice tracker(runner, device->device(), source, config);
   tracker.onOutputChanged([](bool on, std::optional<std::uint8_t> hostByte, Instant) {
     const std::string cause =
@@ -116,7 +140,9 @@ int runEmulateEye(const EmulateEyeOptions& o) {
       *protocol == eye::EyeProtocol::Iscan
           ? ", channels " + config.layout.toString() + ", waiting for a start byte (0x84 or 0x80)"
           : ", streaming",
-      o.motion.empty() ? ", built-in nine-point tour" : ", motion " + o.motion);
+      subject                ? ", motion " + motionName
+      : o.rawMotion.empty() ? ", built-in nine-point tour"
+                            : ", raw motion " + o.rawMotion);
   const int rc = io::runUntilSignal(runner);
   const eye::EyeDeviceCounters& c = tracker.counters();
   spdlog::info(
@@ -146,9 +172,12 @@ void registerEmulateEyeCommand(CLI::App& emulate, Action& action) {
   eye->add_option("--link", o->link,
                   std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
       ->capture_default_str();
-  eye->add_option("--motion", o->motion,
+  eye->add_option("--raw-motion", o->rawMotion,
                   "Raw eye script (docs/eyetracker.md, 'Raw motion scripts'); default: a "
                   "built-in ten-second nine-point tour with one blink");
+  eye->add_option("--motion", o->motion,
+                  "Body motion: a built-in (`director motion list`) or a motion-script file; "
+                  "the eye angles through the nominal nine-point calibration");
   eye->add_option("--channels", o->channels,
                   "ISCAN channels in DQW order: pupil_h, pupil_v, cr_h, cr_v, pupil_diameter, "
                   "pcr_h, pcr_v, serin0")

@@ -10,6 +10,9 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/motion_file.hpp"
+#include "core/motion/scripted_subject.hpp"
+#include "rig/subject_sources.hpp"
 #include "emulators/cyberglove/device.hpp"
 #include "emulators/cyberglove/fault_plan.hpp"
 #include "emulators/cyberglove/raw_script.hpp"
@@ -26,6 +29,7 @@ struct GloveOptions {
   int sensors = 18;
   std::uint32_t baud = 115200;
   std::string link = "pty";
+  std::string rawMotion;
   std::string motion;
   std::vector<std::string> faults;
   int restValue = 128;
@@ -48,19 +52,34 @@ int runEmulateGlove(const GloveOptions& o) {
     }
     faults.push_back(*f);
   }
+  if (!o.rawMotion.empty() && !o.motion.empty()) {
+    spdlog::error("give --motion (a body motion) or --raw-motion (raw sensor values), not both");
+    return kExitUsage;
+  }
   std::optional<glove::RawScript> script;
-  if (!o.motion.empty()) {
+  if (!o.rawMotion.empty()) {
     Status status;
-    const std::string text = io::readTextFile(o.motion, status);
+    const std::string text = io::readTextFile(o.rawMotion, status);
     if (!status) {
-      spdlog::error("--motion: {}", status.reason());
+      spdlog::error("--raw-motion: {}", status.reason());
       return kExitUsage;
     }
     script = glove::RawScript::parse(text, &error);
     if (!script) {
-      spdlog::error("{}: {}", o.motion, error);
+      spdlog::error("{}: {}", o.rawMotion, error);
       return kExitUsage;
     }
+  }
+  // A body motion: the forward model of a scripted subject wearing this
+  // glove (the default rig's, with this glove's sensor count).
+  std::optional<motion::ScriptedSubject> subject;
+  std::string motionName;
+  if (!o.motion.empty()) {
+    motion::MotionScript bodyMotion;
+    if (!loadMotionScript(o.motion, &bodyMotion, &motionName)) return kExitUsage;
+    body::Rig rig = body::defaultRig();
+    for (auto& g : rig.gloves) g.sensors = o.sensors;
+    subject.emplace(motion::ScriptedSubject::nominal(rig, bodyMotion));
   }
 
   io::RealtimeRunner runner;
@@ -76,6 +95,10 @@ int runEmulateGlove(const GloveOptions& o) {
   std::unique_ptr<glove::SensorSource> source;
   if (script) {
     source = std::make_unique<glove::RawScriptSource>(*script, start);
+  } else if (subject) {
+    subject->setStart(start);
+    source = std::make_unique<rig::SubjectGloveSource>(
+        *subject, hand == glove::Hand::Left ? body::Side::Left : body::Side::Right);
   } else {
     source = std::make_unique<glove::ConstantSource>(
         glove::ConstantSource::uniform(static_cast<std::uint8_t>(o.restValue)));
@@ -92,7 +115,9 @@ int runEmulateGlove(const GloveOptions& o) {
   spdlog::info(
       "emulating a {}-sensor {}-hand CyberGlove at {} on {} ({})", o.sensors, glove::handName(hand),
       line.toString(), deviceLink->path(),
-      script ? "motion " + o.motion : "hand at rest, every sensor " + std::to_string(o.restValue));
+      script    ? "raw motion " + o.rawMotion
+      : subject ? "motion " + motionName
+                : "hand at rest, every sensor " + std::to_string(o.restValue));
   for (const auto& f : faults) spdlog::info("device fault scheduled: {}", f.describe());
 
   const int rc = io::runUntilSignal(runner);
@@ -129,12 +154,17 @@ void registerEmulateGloveCommand(CLI::App& emulate, Action& action) {
       ->add_option("--link", o->link,
                    std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
       ->capture_default_str();
+  glove->add_option("--motion", o->motion,
+                    "Body motion: a built-in (`director motion list`) or a motion-script file, "
+                    "through the body model's forward model");
   glove
-      ->add_option("--motion", o->motion,
+      ->add_option("--raw-motion", o->rawMotion,
                    "Raw-value script: timed raw sensor values, linearly interpolated, with "
                    "switch and plug events (format in docs/cyberglove.md)")
       ->check(CLI::ExistingFile);
-  glove->add_option("--rest", o->restValue, "Without --motion: the raw value of every sensor")
+  glove
+      ->add_option("--rest", o->restValue,
+                   "Without --motion or --raw-motion: the raw value of every sensor")
       ->check(CLI::Range(1, 254))
       ->capture_default_str();
   glove->add_option("--fault", o->faults,

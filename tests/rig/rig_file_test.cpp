@@ -117,6 +117,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"body:\n  gloves: []\n", "bad.yaml:2: body.gloves: not here"},
         BadCase{"flock: {erc: true}\n", "bad.yaml:1: flock.erc: an extended-range transmitter"},
         BadCase{"flock: {birds: 2}\n", "body.birds: unit 3 is not a bird of the flock"},
+        BadCase{"model_update_hz: 100\nwatchdog_ms: 5\n", "bad.yaml:2: watchdog_ms"},
         BadCase{"flock: [1, 2\n", "bad.yaml:"}));
 
 }  // namespace

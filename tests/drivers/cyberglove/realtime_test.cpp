@@ -160,7 +160,7 @@ TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
   }
   const auto linkPath = dir / "glove-left";
   Emulator emu({"--log-level", "warn", "emulate", "glove", "--hand", "left", "--sensors", "22",
-                "--link", "pty:" + linkPath.string(), "--motion", script.string(), "--fault",
+                "--link", "pty:" + linkPath.string(), "--raw-motion", script.string(), "--fault",
                 "unplug@1.2", "--fault", "replug@1.6"});
   ASSERT_GT(emu.pid, 0);
   const std::string line = emu.firstLine();

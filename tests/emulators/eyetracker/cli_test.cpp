@@ -145,7 +145,8 @@ TEST(EyeCli, BadUsageExitsTwoWithAReason) {
       Director({"emulate", "eye", "--protocol", "asl", "--rate", "240", "--baud", "9600"}).wait(),
       2);
   EXPECT_EQ(Director({"emulate", "eye", "--channels", "pupil_h,nose"}).wait(), 2);
-  EXPECT_EQ(Director({"emulate", "eye", "--motion", "/nonexistent/eye.txt"}).wait(), 2);
+  EXPECT_EQ(Director({"emulate", "eye", "--raw-motion", "/nonexistent/eye.txt"}).wait(), 2);
+  EXPECT_EQ(Director({"emulate", "eye", "--motion", "no-such-motion"}).wait(), 2);
   EXPECT_EQ(Director({"emulate", "eye", "--fault", "sneeze"}).wait(), 2);
   EXPECT_EQ(Director({"emulate", "eye", "--link", "carrier-pigeon"}).wait(), 2);
 }
