@@ -4,4 +4,5 @@ director_add_test(server
   LABELS realtime)
 director_add_test(server_files
   SOURCES recording_file_test.cpp playback_test.cpp sample_format_test.cpp
-  DEPENDS director::server)
+  DEPENDS director::server
+  NO_UNITY)  # its files define the same file-local helpers
