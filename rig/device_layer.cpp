@@ -182,8 +182,8 @@ struct DeviceLayer::Impl {
       const FlockSpec& f = *rig.flock;
       fob::SessionConfig c;
       const bool perUnit = links.flock.size() > 1;
-      c.configuration = perUnit ? fob::Configuration::FlockPortPerBird
-                                : fob::Configuration::FlockOnePort;
+      c.configuration =
+          perUnit ? fob::Configuration::FlockPortPerBird : fob::Configuration::FlockOnePort;
       c.birds = f.birds;
       c.erc = f.erc;
       c.format = f.format;
@@ -242,10 +242,12 @@ struct DeviceLayer::Impl {
       b.position = body::Vec3(p[0], p[1], p[2]);
       b.unit = body::LengthUnit::Inch;
       for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) b.R_X_S(r, c) = (*rotation)[static_cast<std::size_t>(r * 3 + c)];
+        for (int c = 0; c < 3; ++c)
+          b.R_X_S(r, c) = (*rotation)[static_cast<std::size_t>(r * 3 + c)];
       }
       b.measuredAt = s.timing.measured.value_or(s.timing.firstByte);
       model.addBird(s.address, b);
+      if (inputHandler) inputHandler(BodyInput{DeviceId::Flock, s.address, b});
       sampleSeen(DeviceId::Flock, s.address, s.sequence, s.timing, source);
     } else {
       sampleSeen(DeviceId::Flock, s.address, s.sequence, s.timing, kNoSource);
@@ -261,6 +263,7 @@ struct DeviceLayer::Impl {
       for (std::size_t k = 0; k < s.count && k < g.raw.size(); ++k) g.raw[k] = s.raw[k];
       g.measuredAt = s.timing.measured.value_or(s.timing.firstByte);
       model.addGlove(side, g);
+      if (inputHandler) inputHandler(BodyInput{gloveDevice(side), 0, g});
     }
     // An unplugged glove's records carry no angles: its parts go stale.
     sampleSeen(gloveDevice(side), 0, s.sequence, s.timing,
@@ -286,6 +289,7 @@ struct DeviceLayer::Impl {
       e.tracking = false;
     }
     model.addEye(e);
+    if (inputHandler) inputHandler(BodyInput{DeviceId::Eye, 0, e});
     // A blink is data (the eye is shut), not silence: the part stays fresh.
     sampleSeen(DeviceId::Eye, 0, s.index, s.timing, kEyeSource);
   }
@@ -405,8 +409,8 @@ struct DeviceLayer::Impl {
         break;
       case DeviceId::LeftGlove:
       case DeviceId::RightGlove: {
-        const GloveSpec* g = rig.glove(id == DeviceId::LeftGlove ? body::Side::Left
-                                                                 : body::Side::Right);
+        const GloveSpec* g =
+            rig.glove(id == DeviceId::LeftGlove ? body::Side::Left : body::Side::Right);
         hz = g ? g->rateHz : 0;
         break;
       }
@@ -493,9 +497,10 @@ struct DeviceLayer::Impl {
         stale_[d] = isStale;
         if (isStale) {
           emit(id, DeviceEvent::Kind::Stale, now,
-               "no data for " + std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                   staleAfter(id))
-                                                   .count()) +
+               "no data for " +
+                   std::to_string(
+                       std::chrono::duration_cast<std::chrono::milliseconds>(staleAfter(id))
+                           .count()) +
                    " ms: its parts are marked stale");
         } else {
           emit(id, DeviceEvent::Kind::Fresh, now, "data flowing: its parts are fresh");
@@ -540,8 +545,8 @@ struct DeviceLayer::Impl {
       }
       case DeviceId::Eye: {
         if (!eyeSession) break;
-        st.state = eyeSession->started() ? (eyeSession->locked() ? "streaming" : "hunting")
-                                         : "stopped";
+        st.state =
+            eyeSession->started() ? (eyeSession->locked() ? "streaming" : "hunting") : "stopped";
         const eye::EyeSessionCounters c = eyeSession->counters();
         st.resyncs = c.decoder.resyncs;
         st.discardedBytes = c.decoder.bytesDiscarded;
@@ -572,6 +577,7 @@ struct DeviceLayer::Impl {
   SampleHandler sampleHandler;
   EventHandler eventHandler;
   FrameHandler frameHandler;
+  InputHandler inputHandler;
 };
 
 DeviceLayer::DeviceLayer(Executor& executor, const RigFile& rig,
@@ -587,7 +593,8 @@ Status DeviceLayer::start() {
   if (m.rig.flock && !m.flock)
     result = {Errc::InvalidArgument, "flock: no host link for every port"};
   if (m.flock) {
-    if (Status s = m.flock->start(); !s && result) result = Status(s.code(), "flock: " + s.reason());
+    if (Status s = m.flock->start(); !s && result)
+      result = Status(s.code(), "flock: " + s.reason());
   }
   for (const GloveSpec& g : m.rig.gloves) {
     auto& session = m.gloves[static_cast<std::size_t>(g.side)];
@@ -599,7 +606,8 @@ Status DeviceLayer::start() {
   }
   if (m.rig.eye) {
     if (m.eyeSession) {
-      if (Status s = m.eyeSession->start(); !s && result) result = Status(s.code(), "eye: " + s.reason());
+      if (Status s = m.eyeSession->start(); !s && result)
+        result = Status(s.code(), "eye: " + s.reason());
     } else if (result) {
       result = {Errc::InvalidArgument, "eye: no host link"};
     }
@@ -625,17 +633,27 @@ void DeviceLayer::stop() {
   if (m.eyeSession) (void)m.eyeSession->stop();
 }
 
-bool DeviceLayer::running() const { return impl_->running; }
-bms::FrameHub& DeviceLayer::frames() { return impl_->hub; }
-const body::BodyModel& DeviceLayer::model() const { return impl_->model; }
-body::BodyModel& DeviceLayer::model() { return impl_->model; }
+bool DeviceLayer::running() const {
+  return impl_->running;
+}
+bms::FrameHub& DeviceLayer::frames() {
+  return impl_->hub;
+}
+const body::BodyModel& DeviceLayer::model() const {
+  return impl_->model;
+}
+body::BodyModel& DeviceLayer::model() {
+  return impl_->model;
+}
 
 std::vector<DeviceStatus> DeviceLayer::status() const {
   std::vector<DeviceStatus> out;
   for (DeviceId id : devices()) out.push_back(impl_->statusOf(id));
   return out;
 }
-DeviceStatus DeviceLayer::status(DeviceId id) const { return impl_->statusOf(id); }
+DeviceStatus DeviceLayer::status(DeviceId id) const {
+  return impl_->statusOf(id);
+}
 
 std::vector<DeviceId> DeviceLayer::devices() const {
   std::vector<DeviceId> out;
@@ -645,9 +663,21 @@ std::vector<DeviceId> DeviceLayer::devices() const {
   return out;
 }
 
-Duration DeviceLayer::staleAfter(DeviceId id) const { return impl_->staleAfter(id); }
-void DeviceLayer::onSample(SampleHandler handler) { impl_->sampleHandler = std::move(handler); }
-void DeviceLayer::onDeviceEvent(EventHandler handler) { impl_->eventHandler = std::move(handler); }
-void DeviceLayer::onFrame(FrameHandler handler) { impl_->frameHandler = std::move(handler); }
+Duration DeviceLayer::staleAfter(DeviceId id) const {
+  return impl_->staleAfter(id);
+}
+void DeviceLayer::onSample(SampleHandler handler) {
+  impl_->sampleHandler = std::move(handler);
+}
+void DeviceLayer::onDeviceEvent(EventHandler handler) {
+  impl_->eventHandler = std::move(handler);
+}
+void DeviceLayer::onFrame(FrameHandler handler) {
+  impl_->frameHandler = std::move(handler);
+}
+
+void DeviceLayer::onBodyInput(InputHandler handler) {
+  impl_->inputHandler = std::move(handler);
+}
 
 }  // namespace director::rig

@@ -29,6 +29,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/bms/frame_source.hpp"
@@ -79,16 +80,26 @@ struct SampleEvent {
   SampleTiming timing;
 };
 
+/// A driver sample adapted to the body model's input type (core/body/
+/// inputs.hpp), before filtering: what the body model is fed, and what the
+/// calibrators (core/body/calibration_procedures.hpp) measure. A glove
+/// record that says the glove is unplugged carries no input.
+struct BodyInput {
+  DeviceId device = DeviceId::Flock;
+  int unit = 0;  ///< the bird's FBB address for the flock; 0 otherwise
+  std::variant<body::BirdSample, body::GloveSample, body::EyeSample> sample;
+};
+
 struct DeviceEvent {
   enum class Kind : std::uint8_t {
-    State,    ///< the session's state changed
-    Reset,    ///< the driver reset / re-initialised the device (watchdog, device restart)
-    Watchdog, ///< no record in time
-    Error,    ///< the device reported an error or a step failed
-    Warning,  ///< something odd that does not stop the device
-    Stale,    ///< the device's parts went stale (nothing delivered within staleAfter)
-    Fresh,    ///< data again after Stale (or the first data)
-    Info,     ///< identification, measured rate, lock acquired, track regained, ...
+    State,     ///< the session's state changed
+    Reset,     ///< the driver reset / re-initialised the device (watchdog, device restart)
+    Watchdog,  ///< no record in time
+    Error,     ///< the device reported an error or a step failed
+    Warning,   ///< something odd that does not stop the device
+    Stale,     ///< the device's parts went stale (nothing delivered within staleAfter)
+    Fresh,     ///< data again after Stale (or the first data)
+    Info,      ///< identification, measured rate, lock acquired, track regained, ...
   };
   DeviceId device = DeviceId::Flock;
   Kind kind = Kind::State;
@@ -102,6 +113,7 @@ class DeviceLayer {
   using SampleHandler = std::function<void(const SampleEvent&)>;
   using EventHandler = std::function<void(const DeviceEvent&)>;
   using FrameHandler = std::function<void(const body::BodyFrame&)>;
+  using InputHandler = std::function<void(const BodyInput&)>;
 
   /// The links must outlive the layer; a device of the rig whose link is
   /// nullptr is left out (reported by start()).
@@ -135,6 +147,8 @@ class DeviceLayer {
   void onDeviceEvent(EventHandler handler);
   /// Called after each frame is published (also available via frames()).
   void onFrame(FrameHandler handler);
+  /// Every body-model input as the layer feeds it to the model.
+  void onBodyInput(InputHandler handler);
 
   struct Impl;
 
