@@ -31,7 +31,8 @@ SimRig::SimRig(VirtualScheduler& scheduler, const RigFile& rig,
   }
   for (const GloveSpec& g : rig_.gloves) {
     const auto i = static_cast<std::size_t>(g.side);
-    gloveWires_[i] = makeWire(scheduler, std::string(deviceName(gloveDevice(g.side))), gloveLine(g));
+    gloveWires_[i] =
+        makeWire(scheduler, std::string(deviceName(gloveDevice(g.side))), gloveLine(g));
     hosts.glove[i] = &gloveWires_[i]->host();
     devices.glove[i] = &gloveWires_[i]->device();
   }
@@ -55,14 +56,17 @@ Status SimRig::start() {
   return layer_->start();
 }
 
-void SimRig::stop() { layer_->stop(); }
+void SimRig::stop() {
+  layer_->stop();
+}
 
 bool SimRig::runUntilStreaming(Duration limit) {
   const Instant end = scheduler_.now() + limit;
   while (scheduler_.now() < end) {
     scheduler_.runFor(std::chrono::milliseconds(10));
-    const body::BodyFrame* f = layer_->frames().latest();
-    if (!f || f->stale != 0) continue;
+    // Every device the rig has is fresh and a frame is out. (Parts of a
+    // device the rig does not have stay stale in every frame.)
+    if (!layer_->frames().latest()) continue;
     bool all = true;
     for (const DeviceStatus& s : layer_->status()) all = all && !s.stale;
     if (all) return true;
@@ -76,7 +80,9 @@ link::SimWire* SimRig::flockWire(std::size_t i) {
 link::SimWire* SimRig::gloveWire(body::Side side) {
   return gloveWires_[static_cast<std::size_t>(side)].get();
 }
-link::SimWire* SimRig::eyeWire() { return eyeWire_.get(); }
+link::SimWire* SimRig::eyeWire() {
+  return eyeWire_.get();
+}
 
 link::SimWire* SimRig::wire(DeviceId id) {
   switch (id) {

@@ -33,9 +33,10 @@ class SimRig {
   /// Starts the device layer (the emulators are powered from construction).
   Status start();
   void stop();
-  /// Runs virtual time until every device of the rig has delivered a
-  /// sample and the first frame with no stale part is published, or
-  /// `limit` passes. True when it did.
+  /// Runs virtual time until every device of the rig is fresh (has
+  /// delivered within its stale time) and a frame is published, or `limit`
+  /// passes. True when it did. Works for partial rigs too: the parts of a
+  /// device the rig does not have stay stale.
   bool runUntilStreaming(Duration limit = std::chrono::seconds(30));
 
   [[nodiscard]] DeviceLayer& layer() { return *layer_; }

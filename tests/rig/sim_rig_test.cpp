@@ -331,3 +331,28 @@ TEST(SimRig, GarbageBurstIsResynchronised) {
 
 }  // namespace
 }  // namespace director::rig
+
+namespace director::rig {
+namespace {
+
+TEST(SimRig, APartialRigStreamsToo) {
+  // The eye tracker alone: the flock's and gloves' parts stay stale in
+  // every frame, and the rig still counts as streaming once the eye is.
+  RigFile eyeOnly = thesisRig();
+  eyeOnly.flock.reset();
+  eyeOnly.gloves.clear();
+  eyeOnly.body.birds.clear();
+  eyeOnly.body.gloves.clear();
+  VirtualScheduler sched;
+  const motion::ScriptedSubject subject =
+      motion::ScriptedSubject::nominal(eyeOnly.body, script(kHeldPose));
+  SimRig sim(sched, eyeOnly, subject, subject.model().subject(), 3);
+  ASSERT_TRUE(sim.start().isOk());
+  ASSERT_TRUE(sim.runUntilStreaming(5s));
+  ASSERT_EQ(sim.layer().devices(), std::vector<DeviceId>{DeviceId::Eye});
+  EXPECT_FALSE(sim.layer().status(DeviceId::Eye).stale);
+  EXPECT_NE(sim.layer().frames().latest()->stale, 0u);
+}
+
+}  // namespace
+}  // namespace director::rig
