@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/director_process.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -104,49 +106,7 @@ TEST(GloveRealtime, TwoGlovesAt85HzOverPtysFor10Seconds) {
 }
 
 #ifdef DIRECTOR_BINARY
-/// `director emulate glove ...` as a child process; its first stdout line.
-struct Emulator {
-  explicit Emulator(std::vector<std::string> args) {
-    int out[2];
-    if (pipe(out) != 0) return;
-    pid = fork();
-    if (pid == 0) {
-      dup2(out[1], STDOUT_FILENO);
-      close(out[0]);
-      close(out[1]);
-      std::vector<char*> argv;
-      static std::string bin = DIRECTOR_BINARY;
-      argv.push_back(bin.data());
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(bin.c_str(), argv.data());
-      _exit(127);
-    }
-    close(out[1]);
-    stdoutFile = fdopen(out[0], "r");
-  }
-  /// Reads the `link ...` line (blocking read of a pipe the child writes once).
-  std::string firstLine() {
-    char buf[512] = {};
-    if (!stdoutFile || !fgets(buf, sizeof buf, stdoutFile)) return {};
-    std::string s(buf);
-    if (!s.empty() && s.back() == '\n') s.pop_back();
-    return s;
-  }
-  int terminate() {
-    kill(pid, SIGTERM);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    pid = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  ~Emulator() {
-    if (pid > 0) terminate();
-    if (stdoutFile) fclose(stdoutFile);
-  }
-  pid_t pid = -1;
-  FILE* stdoutFile = nullptr;
-};
+using Director = testing::DirectorProcess;
 
 TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
   const auto dir =
@@ -159,11 +119,10 @@ TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
          "columns thumb_rotation\nrepeat\n0 10\n0.5 200\n1 10\n";
   }
   const auto linkPath = dir / "glove-left";
-  Emulator emu({"--log-level", "warn", "emulate", "glove", "--hand", "left", "--sensors", "22",
+  Director emu({"--log-level", "warn", "emulate", "glove", "--hand", "left", "--sensors", "22",
                 "--link", "pty:" + linkPath.string(), "--raw-motion", script.string(), "--fault",
                 "unplug@1.2", "--fault", "replug@1.6"});
-  ASSERT_GT(emu.pid, 0);
-  const std::string line = emu.firstLine();
+  const std::string line = emu.readLine(10s).value_or("");
   ASSERT_EQ(line, "link glove-left " + linkPath.string());
 
   io::RealtimeRunner runner;
@@ -203,7 +162,7 @@ TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
   EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
     return e.kind == SessionEvent::Kind::GloveUnplugged;
   }));
-  EXPECT_EQ(emu.terminate(), 0);
+  EXPECT_EQ(emu.stop(SIGTERM), 0);
   std::filesystem::remove_all(dir);
 }
 
@@ -212,12 +171,7 @@ TEST(GloveRealtime, DirectorEmulateGloveRefusesBadInput) {
        {std::vector<std::string>{"emulate", "glove", "--sensors", "20"},
         std::vector<std::string>{"emulate", "glove", "--fault", "explode@1"},
         std::vector<std::string>{"emulate", "glove", "--link", "carrier-pigeon"}}) {
-    Emulator emu(args);
-    int status = 0;
-    waitpid(emu.pid, &status, 0);
-    emu.pid = -1;
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 2) << args.back();
+    EXPECT_EQ(Director(args).wait(), 2) << args.back();
   }
 }
 #endif

@@ -8,4 +8,4 @@ director_add_test(fob_realtime
   LABELS realtime)
 # The CLI test runs the director program as a user would.
 add_dependencies(test_fob_realtime director)
-target_compile_definitions(test_fob_realtime PRIVATE DIRECTOR_BIN="$<TARGET_FILE:director>")
+target_compile_definitions(test_fob_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/director_process.hpp"
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -19,60 +21,13 @@
 namespace director::fob {
 namespace {
 
-/// A child process whose stdout we read line by line.
-class Child {
- public:
-  explicit Child(std::vector<std::string> args) {
-    int out[2];
-    if (pipe(out) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(out[1], STDOUT_FILENO);
-      close(out[0]);
-      close(out[1]);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    close(out[1]);
-    stdout_ = fdopen(out[0], "r");
-  }
-  ~Child() {
-    if (pid_ > 0 && !waited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (stdout_) fclose(stdout_);
-  }
-  std::string readLine() {
-    char buf[512];
-    if (!stdout_ || !fgets(buf, sizeof buf, stdout_)) return {};
-    std::string s(buf);
-    if (!s.empty() && s.back() == '\n') s.pop_back();
-    return s;
-  }
-  /// SIGINT, then the exit status (or -1).
-  int interrupt() {
-    kill(pid_, SIGINT);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    waited_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  FILE* stdout_ = nullptr;
-  bool waited_ = false;
-};
+using Director = testing::DirectorProcess;
 
 TEST(FobCli, EmulateFlockServesAPtyUntilSigint) {
   const std::string link = "/tmp/director-fob-cli-test-" + std::to_string(getpid());
-  Child emulator({DIRECTOR_BIN, "--log-level", "warn", "emulate", "flock", "--birds", "2", "--link",
-                  "pty:" + link});
-  const std::string line = emulator.readLine();
+  Director emulator(
+      {"--log-level", "warn", "emulate", "flock", "--birds", "2", "--link", "pty:" + link});
+  const std::string line = emulator.readLine(10s).value_or("");
   ASSERT_EQ(line, "link 1 " + link);
 
   io::RealtimeRunner runner;
@@ -92,7 +47,7 @@ TEST(FobCli, EmulateFlockServesAPtyUntilSigint) {
   EXPECT_EQ(session.info().model, "6DFOB");
   session.stop();
   runner.runUntil([] { return false; }, 50ms);
-  EXPECT_EQ(emulator.interrupt(), 0);
+  EXPECT_EQ(emulator.stop(SIGINT), 0);
   EXPECT_NE(access(link.c_str(), F_OK), 0) << "the symlink is removed on exit";
 }
 
