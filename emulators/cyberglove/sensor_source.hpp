@@ -5,9 +5,9 @@
 ///
 /// The device model asks its source at the instant it samples (the start of
 /// each record's digitising, §6.2). A source can be a raw-value script
-/// (raw_script.hpp), a constant, or later the body model's forward model
-/// (posture → ideal sensor readings), which only has to implement this
-/// interface with plain types.
+/// (raw_script.hpp, `director emulate glove --raw-motion`), a constant, or
+/// the body model's forward model (posture → ideal sensor readings:
+/// rig::SubjectGloveSource in rig/subject_sources.hpp, `--motion`).
 #pragma once
 
 #include <array>
