@@ -11,8 +11,24 @@ include_guard(GLOBAL)
 
 option(DIRECTOR_WERROR "Treat compiler warnings as errors" ON)
 option(DIRECTOR_PCH "Precompile the headers every test program parses (gtest, gmock, std)" ON)
-option(DIRECTOR_UNITY_TESTS
-  "Compile each test program's sources as one translation unit (headers parsed once)" ON)
+option(DIRECTOR_UNITY
+  "Compile each library's, test program's and the director program's sources in a few translation units (headers parsed once per unit)" ON)
+
+# Unity builds (docs/performance.md, "Build time"): the sources of one target
+# are compiled as a few translation units, so Asio, CLI11, Eigen, gtest and
+# the module headers are parsed and their inline code generated once per unit
+# rather than once per file. batch 0 = the whole target in one unit.
+# Opt a target out with NO_UNITY where its files define the same file-local
+# names.
+function(director_unity target batch)
+  if(DIRECTOR_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+    # In a unity file every .cpp is an included file, so GCC takes a class
+    # with a member of a file-local type for one defined in a header
+    # (-Wsubobject-linkage). Here it is defined in a .cpp, which is fine.
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+  endif()
+endfunction()
 
 # Build speed (docs/performance.md, "Build time"). mold links the ~35
 # programs several times faster than GNU ld; GCC 12 takes -fuse-ld=mold.
@@ -32,7 +48,7 @@ function(director_apply_warnings target)
 endfunction()
 
 function(director_add_library name)
-  cmake_parse_arguments(ARG "INTERFACE" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "INTERFACE;NO_UNITY" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
   set(target director_${name})
   if(ARG_INTERFACE)
     add_library(${target} INTERFACE)
@@ -45,6 +61,9 @@ function(director_add_library name)
     target_link_libraries(${target} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
     target_compile_features(${target} PUBLIC cxx_std_20)
     director_apply_warnings(${target})
+    if(NOT ARG_NO_UNITY)
+      director_unity(${target} 0)
+    endif()
   endif()
   add_library(director::${name} ALIAS ${target})
 endfunction()
@@ -79,11 +98,8 @@ function(director_add_test name)
     target_compile_options(${target} PRIVATE -Winvalid-pch)
   endif()
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  # A test program's files share most of their headers (gtest, the module
-  # under test, Eigen or Asio): one translation unit parses them once.
-  # NO_UNITY for a program whose files define the same file-local names.
-  if(DIRECTOR_UNITY_TESTS AND NOT ARG_NO_UNITY)
-    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  if(NOT ARG_NO_UNITY)
+    director_unity(${target} 0)
   endif()
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)

@@ -3,6 +3,9 @@
 director_add_library(io
   SOURCES file.cpp runner.cpp termios.cpp paced_channel.cpp device_link.cpp pty.cpp tcp.cpp link_spec.cpp
           signals.cpp capture_file.cpp ports.cpp
-          serial_port.cpp
+          serial_port.cpp asio_impl.cpp
   DEPENDS director::capture director::link Boost::headers Threads::Threads util
   PRIVATE_DEPENDS spdlog::spdlog)
+# Asio is compiled once, in asio_impl.cpp; everything that links io sees
+# only its headers (docs/performance.md, "Build time").
+target_compile_definitions(director_io PUBLIC BOOST_ASIO_SEPARATE_COMPILATION)

@@ -3,10 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "core/body/text.hpp"
 
 namespace director::scenario {
 namespace {
@@ -30,11 +31,6 @@ ordered_json seriesJson(const std::vector<std::array<double, 2>>& points) {
   return a;
 }
 
-std::string fmt(const char* format, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
 
 }  // namespace
 
@@ -170,7 +166,7 @@ std::string junitXml(const RunResult& r) {
     << r.failures() << "\" skipped=\"" << skipped << "\">\n";
   o << "  <testsuite name=\"" << xmlEscape(r.scenario) << "\" tests=\"" << r.checks.size()
     << "\" failures=\"" << r.failures() << "\" skipped=\"" << skipped << "\" time=\""
-    << fmt("%.3f", r.wall.seconds) << "\">\n";
+    << body::text::printf("%.3f", r.wall.seconds) << "\">\n";
   o << "    <properties><property name=\"mode\" value=\"" << xmlEscape(r.mode)
     << "\"/><property name=\"seed\" value=\"" << r.seed << "\"/><property name=\"file\" value=\""
     << xmlEscape(r.file) << "\"/></properties>\n";
@@ -199,7 +195,7 @@ std::string goldenText(const RunResult& r) {
   for (const auto& c : r.beeCommands) o << c << "\n";
   o << "[segments]\n";
   for (const auto& s : r.segments)
-    if (s.kept) o << s.pair << " " << fmt("%.1f", s.start) << " " << fmt("%.1f", s.end) << "\n";
+    if (s.kept) o << s.pair << " " << body::text::printf("%.1f", s.start) << " " << body::text::printf("%.1f", s.end) << "\n";
   o << "[faults]\n";
   for (const auto& f : r.faults)
     o << f.label << ": " << (f.recoverySeconds ? "recovered" : "not recovered") << "\n";
@@ -210,8 +206,8 @@ std::string goldenText(const RunResult& r) {
 }
 
 std::string progressLine(const RunResult& r, double elapsed) {
-  std::string line = fmt("elapsed %5.1f", elapsed) + fmt("/%.1f s", r.durationSeconds);
-  for (const auto& d : r.devices) line += "  " + d.name + fmt(" %.1f Hz", d.deliveredHz);
+  std::string line = body::text::printf("elapsed %5.1f", elapsed) + body::text::printf("/%.1f s", r.durationSeconds);
+  for (const auto& d : r.devices) line += "  " + d.name + body::text::printf(" %.1f Hz", d.deliveredHz);
   if (r.checks.empty()) return line + "  assertions " + std::to_string(r.plannedChecks);
   std::size_t passed = 0;
   for (const auto& c : r.checks) passed += c.pass ? 1 : 0;

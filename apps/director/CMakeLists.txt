@@ -7,3 +7,6 @@ target_link_libraries(director PRIVATE director::io director::capture director::
   director::glove_emulator director::glove_driver director::eye_driver director::server
   director::rig_live director::scenario CLI11::CLI11 spdlog::spdlog)
 director_apply_warnings(director)
+# Every command file parses CLI11, spdlog and most of the modules: compiled
+# in batches of seven, they are parsed three times instead of twenty.
+director_unity(director 7)

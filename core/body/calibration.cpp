@@ -32,12 +32,6 @@ constexpr std::array<DimensionField, 12> kDimensionFields = {{
     {"eye_up_cm", &BodyDimensions::eyeUpCm},
 }};
 
-std::string vec(const Vec3& v) {
-  return "[" + text::number(v.x()) + ", " + text::number(v.y()) + ", " + text::number(v.z()) + "]";
-}
-std::string vec(const Vec2& v) {
-  return "[" + text::number(v.x()) + ", " + text::number(v.y()) + "]";
-}
 
 std::string quoted(const std::string& s) {
   std::string q = "\"";
@@ -188,8 +182,8 @@ std::string formatCalibration(const SubjectCalibration& c) {
   s += "mounts:\n";
   for (std::size_t i = 0; i < kSiteCount; ++i) {
     const Mount& m = c.mounts[i];
-    s += "  " + std::string(siteName(static_cast<Site>(i))) + ": {offset_cm: " + vec(m.offsetCm) +
-         ", rotation_deg: " + vec(toZyxDeg(m.R_Seg_S)) + "}\n";
+    s += "  " + std::string(siteName(static_cast<Site>(i))) + ": {offset_cm: " + text::list(m.offsetCm) +
+         ", rotation_deg: " + text::list(toZyxDeg(m.R_Seg_S)) + "}\n";
   }
   s += "gloves:\n";
   for (Side side : {Side::Left, Side::Right}) {
@@ -206,7 +200,7 @@ std::string formatCalibration(const SubjectCalibration& c) {
   }
   s += "eye:\n  points:\n";
   for (std::size_t j = 0; j < 9; ++j) {
-    s += "    - {target_deg: " + vec(c.eye.targetDeg[j]) + ", raw_px: " + vec(c.eye.rawPx[j]) +
+    s += "    - {target_deg: " + text::list(c.eye.targetDeg[j]) + ", raw_px: " + text::list(c.eye.rawPx[j]) +
          "}\n";
   }
   return s;

@@ -14,9 +14,6 @@ constexpr std::array<std::string_view, kSiteCount> kSiteNames = {"left.cuff", "r
 constexpr std::array<std::string_view, 6> kHemisphereNames = {"forward", "aft",  "upper",
                                                               "lower",   "left", "right"};
 
-std::string vec(const Vec3& v) {
-  return "[" + text::number(v.x()) + ", " + text::number(v.y()) + ", " + text::number(v.z()) + "]";
-}
 
 bool readMount(yaml::Reader& r, const YAML::Node& node, const std::string& field, Mount* mount) {
   if (!r.optVec3(node, "offset_cm", field, &mount->offsetCm)) return false;
@@ -235,18 +232,18 @@ std::string formatRig(const Rig& rig) {
   s += "# Y to the user's left, Z up, cm) and which bird sits where (docs/body-model.md).\n";
   s += "rig: " + rig.name + "\n";
   s += "transmitter:\n";
-  s += "  position_cm: " + vec(rig.transmitter.positionCm) + "\n";
-  s += "  rotation_deg: " + vec(rig.transmitter.rotationDeg) +
+  s += "  position_cm: " + text::list(rig.transmitter.positionCm) + "\n";
+  s += "  rotation_deg: " + text::list(rig.transmitter.rotationDeg) +
        "   # rz, ry, rx beyond the standard mounting\n";
   s += "  full_scale_inch: " + text::number(rig.transmitter.fullScaleInch) + "\n";
   s += "  hemisphere: " + std::string(hemisphereName(rig.transmitter.hemisphere)) + "\n";
-  s += "standing_cm: " + vec(rig.standingCm) + "   # torso centre in the standing pose\n";
+  s += "standing_cm: " + text::list(rig.standingCm) + "   # torso centre in the standing pose\n";
   s += rig.birds.empty() ? "birds: []\n" : "birds:\n";
   for (const BirdBinding& b : rig.birds) {
     s += "  - unit: " + std::to_string(b.unit) + "\n";
     s += "    site: " + std::string(siteName(b.site)) + "\n";
-    s += "    offset_cm: " + vec(b.mount.offsetCm) + "\n";
-    s += "    rotation_deg: " + vec(toZyxDeg(b.mount.R_Seg_S)) + "\n";
+    s += "    offset_cm: " + text::list(b.mount.offsetCm) + "\n";
+    s += "    rotation_deg: " + text::list(toZyxDeg(b.mount.R_Seg_S)) + "\n";
   }
   s += rig.gloves.empty() ? "gloves: []\n" : "gloves:\n";
   for (const GloveBinding& g : rig.gloves) {

@@ -16,6 +16,15 @@ namespace director::body::text {
 /// "-3.0000000000000004"): readable and lossless.
 [[nodiscard]] std::string number(double value);
 
+/// A fixed-size vector as a YAML flow list of lossless numbers
+/// ("[1.5, 0, -2]"); `V` has size() and operator[] (an Eigen vector).
+template <class V>
+[[nodiscard]] std::string list(const V& v) {
+  std::string out = "[";
+  for (int i = 0; i < static_cast<int>(v.size()); ++i) out += (i ? ", " : "") + number(v[i]);
+  return out + "]";
+}
+
 /// The candidate closest to `word` by edit distance, if it is close enough
 /// to be a likely typo (for "unknown field 'keyframe' (did you mean
 /// 'keyframes'?)"); empty otherwise.

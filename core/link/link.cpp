@@ -6,9 +6,6 @@
 #include <charconv>
 
 namespace director::link {
-namespace {
-constexpr std::int64_t kNsPerSecond = 1'000'000'000;
-}
 
 Duration LineSettings::characterTime() const {
   return Duration{static_cast<std::int64_t>(bitsPerCharacter()) * kNsPerSecond / baud};

@@ -6,8 +6,6 @@
 namespace director::link {
 namespace {
 
-constexpr std::int64_t kNsPerSecond = 1'000'000'000;
-
 /// The level of bit cell `bit` of a character (0 = start bit).
 bool cellLevel(const LineSettings& s, std::uint8_t value, int bit) {
   if (bit == 0) return false;  // start bit: space
