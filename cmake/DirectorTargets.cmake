@@ -47,6 +47,18 @@ function(director_apply_warnings target)
     $<$<BOOL:${DIRECTOR_WERROR}>:-Werror>)
 endfunction()
 
+# The test programs' own files (fixtures, gtest assertions: template-heavy,
+# never hot) may be compiled with other optimisation flags than the code
+# under test, which the libraries hold. Appended after CMAKE_CXX_FLAGS, so
+# "-O1" here overrides the build type's -O2 for test files only. Each preset
+# sets it (docs/performance.md, "Build time").
+set(DIRECTOR_TEST_CXX_FLAGS "" CACHE STRING
+  "Extra compile flags for the test programs' own files (e.g. -O1), after the build type's")
+function(director_apply_test_flags target)
+  separate_arguments(flags UNIX_COMMAND "${DIRECTOR_TEST_CXX_FLAGS}")
+  target_compile_options(${target} PRIVATE ${flags})
+endfunction()
+
 function(director_add_library name)
   cmake_parse_arguments(ARG "INTERFACE;NO_UNITY" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
   set(target director_${name})
@@ -78,6 +90,7 @@ if(DIRECTOR_PCH)
   target_link_libraries(director_test_pch PRIVATE GTest::gtest GTest::gmock)
   target_compile_features(director_test_pch PRIVATE cxx_std_20)
   director_apply_warnings(director_test_pch)
+  director_apply_test_flags(director_test_pch)
   target_precompile_headers(director_test_pch PRIVATE
     <algorithm> <array> <chrono> <cstdint> <functional> <map> <memory>
     <optional> <span> <string> <string_view> <utility> <vector>
@@ -93,6 +106,7 @@ function(director_add_test name)
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
   director_apply_warnings(${target})
+  director_apply_test_flags(${target})
   if(DIRECTOR_PCH)
     target_precompile_headers(${target} REUSE_FROM director_test_pch)
     target_compile_options(${target} PRIVATE -Winvalid-pch)
