@@ -16,6 +16,7 @@
 
 #include "core/capture/capture.hpp"
 #include "core/status.hpp"
+#include "io/file.hpp"
 
 namespace director::io {
 
@@ -31,23 +32,19 @@ class CaptureFileSink final : public capture::Sink {
   /// Appends one event. A failed write is remembered in status() and later
   /// events are counted as lost; recording never throws.
   void record(const capture::Event& event) override;
-  /// Flushes to stable storage (fsync) and closes; further events are lost.
+  /// Flushes to stable storage and closes; further events are lost.
   Status close();
 
-  [[nodiscard]] const Status& status() const { return status_; }
-  [[nodiscard]] std::uint64_t eventsWritten() const { return written_; }
-  [[nodiscard]] std::uint64_t eventsLost() const { return lost_; }
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] const Status& status() const { return file_->status(); }
+  [[nodiscard]] std::uint64_t eventsWritten() const { return file_->framesWritten(); }
+  [[nodiscard]] std::uint64_t eventsLost() const { return file_->framesLost(); }
+  [[nodiscard]] const std::filesystem::path& path() const { return file_->path(); }
 
  private:
-  CaptureFileSink(int fd, std::filesystem::path path) : fd_(fd), path_(std::move(path)) {}
+  explicit CaptureFileSink(std::unique_ptr<AppendOnlyFile> file) : file_(std::move(file)) {}
 
-  int fd_;
-  std::filesystem::path path_;
-  Status status_;
-  std::uint64_t written_ = 0;
-  std::uint64_t lost_ = 0;
-  bytes::Bytes frame_;
+  std::unique_ptr<AppendOnlyFile> file_;
+  bytes::Bytes frame_;  ///< reused for each event's frame
 };
 
 /// Reads a capture file. IoError when it cannot be read, InvalidArgument

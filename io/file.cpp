@@ -63,6 +63,59 @@ bool writeAll(int fd, bytes::ByteSpan data) {
   return true;
 }
 
+std::unique_ptr<AppendOnlyFile> AppendOnlyFile::create(const std::filesystem::path& path,
+                                                       std::string_view what,
+                                                       bytes::ByteSpan header, Status& status) {
+  const std::string name(what);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    status = errnoStatus("cannot create " + name, path);
+    return nullptr;
+  }
+  if (!writeAll(fd, header)) {
+    status = errnoStatus("cannot write " + name, path);
+    ::close(fd);
+    return nullptr;
+  }
+  status = Status::ok();
+  return std::unique_ptr<AppendOnlyFile>(new AppendOnlyFile(fd, path, what));
+}
+
+AppendOnlyFile::~AppendOnlyFile() {
+  (void)close();
+}
+
+Status AppendOnlyFile::append(bytes::ByteSpan frame) {
+  if (fd_ < 0 || !status_) {
+    ++lost_;
+    return status_.isOk() ? Status(Errc::Closed, what_ + " " + path_.string() + " is closed")
+                          : status_;
+  }
+  // One write per frame: a kill between writes loses nothing complete.
+  if (!writeAll(fd_, frame)) {
+    status_ = errnoStatus("cannot write " + what_, path_);
+    ++lost_;
+    return status_;
+  }
+  ++written_;
+  return Status::ok();
+}
+
+Status AppendOnlyFile::sync() {
+  if (fd_ >= 0 && status_ && ::fdatasync(fd_) != 0) {
+    status_ = errnoStatus("cannot flush " + what_, path_);
+  }
+  return status_;
+}
+
+Status AppendOnlyFile::close() {
+  if (fd_ < 0) return status_;
+  (void)sync();
+  ::close(fd_);
+  fd_ = -1;
+  return status_;
+}
+
 Status writeTextFileAtomic(const std::filesystem::path& path, const std::string& text) {
   const auto* begin = reinterpret_cast<const std::uint8_t*>(text.data());
   return writeFileAtomic(path, bytes::ByteSpan(begin, text.size()));

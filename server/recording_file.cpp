@@ -14,7 +14,6 @@ namespace director::server {
 namespace {
 
 using io::errnoText;
-using io::writeAll;
 
 constexpr std::size_t kChunk = 64 * 1024;
 
@@ -23,56 +22,26 @@ constexpr std::size_t kChunk = 64 * 1024;
 std::unique_ptr<RecordingWriter> RecordingWriter::create(const std::filesystem::path& path,
                                                          const framing::TextHeader& header,
                                                          Status& status) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    status = {Errc::IoError, "cannot create recording " + path.string() + ": " + errnoText(errno)};
-    return nullptr;
-  }
-  if (!writeAll(fd, bms::encodeRecordingStart(header))) {
-    status = {Errc::IoError, "cannot write recording " + path.string() + ": " + errnoText(errno)};
-    ::close(fd);
-    return nullptr;
-  }
-  status = Status::ok();
-  return std::unique_ptr<RecordingWriter>(new RecordingWriter(fd, path));
+  auto file =
+      io::AppendOnlyFile::create(path, "recording", bms::encodeRecordingStart(header), status);
+  if (!file) return nullptr;
+  return std::unique_ptr<RecordingWriter>(new RecordingWriter(std::move(file)));
 }
 
-RecordingWriter::~RecordingWriter() {
-  (void)close();
-}
+RecordingWriter::~RecordingWriter() = default;
 
 Status RecordingWriter::append(Instant receivedAt, bytes::ByteSpan message) {
-  if (fd_ < 0 || !status_) {
-    ++lost_;
-    return status_.isOk() ? Status(Errc::Closed, "recording " + path_.string() + " is closed")
-                          : status_;
-  }
   frame_.clear();
   bms::appendEntry(frame_, receivedAt, message);
-  // One write per frame: a kill between writes loses nothing complete.
-  if (!writeAll(fd_, frame_)) {
-    status_ = {Errc::IoError,
-               "writing recording " + path_.string() + " failed: " + errnoText(errno)};
-    ++lost_;
-    return status_;
-  }
-  ++entries_;
-  return Status::ok();
+  return file_->append(frame_);
 }
 
 Status RecordingWriter::sync() {
-  if (fd_ >= 0 && status_ && ::fdatasync(fd_) != 0) {
-    status_ = {Errc::IoError, "cannot flush recording " + path_.string() + ": " + errnoText(errno)};
-  }
-  return status_;
+  return file_->sync();
 }
 
 Status RecordingWriter::close() {
-  if (fd_ < 0) return status_;
-  (void)sync();
-  ::close(fd_);
-  fd_ = -1;
-  return status_;
+  return file_->close();
 }
 
 std::unique_ptr<RecordingReader> RecordingReader::open(const std::filesystem::path& path,

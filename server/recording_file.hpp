@@ -17,6 +17,7 @@
 
 #include "core/bms/recording.hpp"
 #include "core/status.hpp"
+#include "io/file.hpp"
 
 namespace director::server {
 
@@ -37,19 +38,15 @@ class RecordingWriter {
   /// Syncs and closes; later appends are lost.
   Status close();
 
-  [[nodiscard]] std::uint64_t entries() const { return entries_; }
-  [[nodiscard]] std::uint64_t lost() const { return lost_; }
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::uint64_t entries() const { return file_->framesWritten(); }
+  [[nodiscard]] std::uint64_t lost() const { return file_->framesLost(); }
+  [[nodiscard]] const std::filesystem::path& path() const { return file_->path(); }
 
  private:
-  RecordingWriter(int fd, std::filesystem::path path) : fd_(fd), path_(std::move(path)) {}
+  explicit RecordingWriter(std::unique_ptr<io::AppendOnlyFile> file) : file_(std::move(file)) {}
 
-  int fd_;
-  std::filesystem::path path_;
-  Status status_;
-  std::uint64_t entries_ = 0;
-  std::uint64_t lost_ = 0;
-  bytes::Bytes frame_;
+  std::unique_ptr<io::AppendOnlyFile> file_;
+  bytes::Bytes frame_;  ///< reused for each entry's frame
 };
 
 class RecordingReader {

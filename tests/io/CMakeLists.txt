@@ -6,5 +6,5 @@ director_add_test(io_realtime
   DEPENDS director::io
   LABELS realtime)
 director_add_test(io
-  SOURCES link_spec_test.cpp capture_file_test.cpp ports_test.cpp
+  SOURCES link_spec_test.cpp capture_file_test.cpp file_test.cpp ports_test.cpp
   DEPENDS director::io)
