@@ -97,6 +97,13 @@ if(DIRECTOR_PCH)
     <gmock/gmock.h> <gtest/gtest.h>)
 endif()
 
+# One CTest test per gtest case (default: a failure names its case, each
+# case runs in a fresh process), or one per test program. The sanitizer
+# preset takes the second: a sanitized process costs about 90 ms to start
+# and to check for leaks at exit, so 790 processes cost a minute of CI for
+# nothing the sanitizers need (docs/performance.md, "Build time").
+option(DIRECTOR_TEST_PER_CASE "Register each gtest case as its own CTest test" ON)
+
 # Labels in use: unit (rings 1-2, virtual time), realtime (ring 3, real
 # ptys and the wall clock), scenario (ring 4). Real-time tests run one at a
 # time (RESOURCE_LOCK) so they do not disturb each other's timing.
@@ -121,12 +128,21 @@ function(director_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
-  set(props LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+  set(props LABELS "${ARG_LABELS}")
   if(ARG_SERIAL OR "realtime" IN_LIST ARG_LABELS)
-    list(APPEND props RESOURCE_LOCK realtime)
+    # COST: CTest starts these first, so the one-at-a-time chain of real-time
+    # tests (about a minute) overlaps the rest of the suite instead of
+    # trailing it.
+    list(APPEND props RESOURCE_LOCK realtime COST 100)
   endif()
-  gtest_discover_tests(${target}
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    DISCOVERY_TIMEOUT 60
-    PROPERTIES ${props})
+  if(DIRECTOR_TEST_PER_CASE)
+    gtest_discover_tests(${target}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      DISCOVERY_TIMEOUT 60
+      PROPERTIES ${props} TIMEOUT ${ARG_TIMEOUT})
+  else()
+    # The whole program as one test: gtest still names each failing case.
+    add_test(NAME ${target} COMMAND ${target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${target} PROPERTIES ${props} TIMEOUT 900)
+  endif()
 endfunction()

@@ -103,8 +103,11 @@ TEST(RealtimeRunner, PostFromAnotherThreadRunsOnTheRunnerThread) {
 
 TEST(RealtimeRunner, StopEndsRun) {
   RealtimeRunner runner;
-  runner.scheduleAfter(10ms, [&] { runner.stop(); });
+  // `start` first: the timer is due 10 ms after the instant it is scheduled
+  // at, which is no earlier than `start` (read after it, a slow moment
+  // between the two made the elapsed time look short).
   const Instant start = runner.now();
+  runner.scheduleAfter(10ms, [&] { runner.stop(); });
   runner.run();
   EXPECT_GE(runner.now() - start, 10ms);
   EXPECT_LT(runner.now() - start, 2s);
