@@ -54,6 +54,11 @@ endfunction()
 # sets it (docs/performance.md, "Build time").
 set(DIRECTOR_TEST_CXX_FLAGS "" CACHE STRING
   "Extra compile flags for the test programs' own files (e.g. -O1), after the build type's")
+# The same for the director program's own files (command-line glue: the
+# devices, the body model and the server it runs are in the libraries).
+# Empty in the default preset: the program users run is fully optimised.
+set(DIRECTOR_PROGRAM_CXX_FLAGS "" CACHE STRING
+  "Extra compile flags for the director program's own files, after the build type's")
 function(director_apply_test_flags target)
   separate_arguments(flags UNIX_COMMAND "${DIRECTOR_TEST_CXX_FLAGS}")
   target_compile_options(${target} PRIVATE ${flags})
