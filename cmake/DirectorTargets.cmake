@@ -59,8 +59,10 @@ set(DIRECTOR_TEST_CXX_FLAGS "" CACHE STRING
 # Empty in the default preset: the program users run is fully optimised.
 set(DIRECTOR_PROGRAM_CXX_FLAGS "" CACHE STRING
   "Extra compile flags for the director program's own files, after the build type's")
-function(director_apply_test_flags target)
-  separate_arguments(flags UNIX_COMMAND "${DIRECTOR_TEST_CXX_FLAGS}")
+# director_apply_extra_flags(<target> <variable>): the flags one of these
+# variables holds, on <target>'s own files.
+function(director_apply_extra_flags target variable)
+  separate_arguments(flags UNIX_COMMAND "${${variable}}")
   target_compile_options(${target} PRIVATE ${flags})
 endfunction()
 
@@ -95,7 +97,7 @@ if(DIRECTOR_PCH)
   target_link_libraries(director_test_pch PRIVATE GTest::gtest GTest::gmock)
   target_compile_features(director_test_pch PRIVATE cxx_std_20)
   director_apply_warnings(director_test_pch)
-  director_apply_test_flags(director_test_pch)
+  director_apply_extra_flags(director_test_pch DIRECTOR_TEST_CXX_FLAGS)
   target_precompile_headers(director_test_pch PRIVATE
     <algorithm> <array> <chrono> <cstdint> <functional> <map> <memory>
     <optional> <span> <string> <string_view> <utility> <vector>
@@ -118,7 +120,7 @@ function(director_add_test name)
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
   director_apply_warnings(${target})
-  director_apply_test_flags(${target})
+  director_apply_extra_flags(${target} DIRECTOR_TEST_CXX_FLAGS)
   if(DIRECTOR_PCH)
     target_precompile_headers(${target} REUSE_FROM director_test_pch)
     target_compile_options(${target} PRIVATE -Winvalid-pch)

@@ -34,9 +34,9 @@ struct Timeline {
 
 using Instant = Timeline::time_point;
 
-/// The start of a virtual run.
 /// Nanoseconds in a second, the unit of Duration and Instant.
 inline constexpr std::int64_t kNsPerSecond = 1'000'000'000;
+/// The start of a virtual run.
 inline constexpr Instant kTimeZero{};
 
 using namespace std::chrono_literals;

@@ -9,6 +9,7 @@
 namespace director::scenario {
 namespace {
 
+namespace text = body::text;
 
 bool selected(const std::string& want, const DeviceFigures& d) {
   return want == "all" || want == d.name || want == d.kind || want == d.link;
@@ -44,11 +45,12 @@ void rate(const CheckSpec& spec, RunResult& r) {
   if (devices.empty()) r.checks.push_back(missing);
   for (const auto* d : devices) {
     CheckResult c = make("rate " + d->name, spec);
-    c.expected = body::text::printf("%.2f Hz ± %.1f %%", d->nominalHz, spec.tolerance * 100.0);
-    c.actual = body::text::printf("%.2f Hz", d->deliveredHz);
+    c.expected = text::printf("%.2f Hz ± %.1f %%", d->nominalHz, spec.tolerance * 100.0);
+    c.actual = text::printf("%.2f Hz", d->deliveredHz);
     c.pass = d->nominalHz > 0 &&
              std::abs(d->deliveredHz - d->nominalHz) <= spec.tolerance * d->nominalHz + 1e-9;
-    if (!c.pass) c.reason = body::text::printf("off by %.2f %%", 100.0 * (d->deliveredHz / d->nominalHz - 1.0));
+    if (!c.pass)
+      c.reason = text::printf("off by %.2f %%", 100.0 * (d->deliveredHz / d->nominalHz - 1.0));
     r.checks.push_back(c);
   }
 }
@@ -111,19 +113,18 @@ void latency(const CheckSpec& spec, RunResult& r) {
     if (s.stage != spec.stage || (spec.device != "all" ? s.device != spec.device : s.device != "all"))
       continue;
     found = true;
-    CheckResult c = make("latency " + s.device + " " +
-                             s.stage + " p" + body::text::printf("%g", spec.percentile),
-                         spec);
+    CheckResult c = make(
+        "latency " + s.device + " " + s.stage + " p" + text::printf("%g", spec.percentile), spec);
     const double v = percentile(s.samplesMs, spec.percentile);
-    c.expected = body::text::printf("p%g ≤ %g ms", spec.percentile, spec.maxMs);
-    c.actual = body::text::printf("%.3f ms over ", v) + std::to_string(s.samplesMs.size()) + " samples";
+    c.expected = text::printf("p%g ≤ %g ms", spec.percentile, spec.maxMs);
+    c.actual = text::printf("%.3f ms over ", v) + std::to_string(s.samplesMs.size()) + " samples";
     c.pass = !s.samplesMs.empty() && v <= spec.maxMs;
     if (s.samplesMs.empty()) c.reason = "no samples";
     r.checks.push_back(c);
   }
   if (!found) {
     CheckResult c = make("latency " + spec.device + " " + spec.stage, spec);
-    c.expected = body::text::printf("p%g ≤ %g ms", spec.percentile, spec.maxMs);
+    c.expected = text::printf("p%g ≤ %g ms", spec.percentile, spec.maxMs);
     c.actual = "stage not measured";
     r.checks.push_back(c);
   }
@@ -135,8 +136,8 @@ void recovery(const CheckSpec& spec, RunResult& r) {
     if (spec.device != "all" && f.device != spec.device && f.target != spec.device) continue;
     ++n;
     CheckResult c = make("recovery after " + f.label, spec);
-    c.expected = body::text::printf("samples again within %g s", spec.maxSeconds);
-    c.actual = f.recoverySeconds ? body::text::printf("%.3f s", *f.recoverySeconds) : "never recovered";
+    c.expected = text::printf("samples again within %g s", spec.maxSeconds);
+    c.actual = f.recoverySeconds ? text::printf("%.3f s", *f.recoverySeconds) : "never recovered";
     c.pass = f.recoverySeconds && *f.recoverySeconds <= spec.maxSeconds;
     r.checks.push_back(c);
   }
@@ -162,8 +163,8 @@ void angles(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
       continue;
     ++n;
     CheckResult c = make("angles " + a.dof, spec);
-    c.expected = body::text::printf("max |recovered − scripted| ≤ %g°", spec.maxErrorDeg);
-    c.actual = body::text::printf("max %.3f°, rms %.3f°", a.maxErrorDeg, a.rmsErrorDeg);
+    c.expected = text::printf("max |recovered − scripted| ≤ %g°", spec.maxErrorDeg);
+    c.actual = text::printf("max %.3f°, rms %.3f°", a.maxErrorDeg, a.rmsErrorDeg);
     c.pass = a.recovered.points.size() > 0 && a.maxErrorDeg <= spec.maxErrorDeg;
     r.checks.push_back(c);
   }
@@ -176,9 +177,8 @@ void angles(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
 }
 
 void segmentCheck(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
-  CheckResult c = make("segment " +
-                           std::string(segment::jointPairName(spec.pair)) +
-                           body::text::printf(" starting %g–%g s", spec.fromSeconds, spec.toSeconds),
+  CheckResult c = make("segment " + std::string(segment::jointPairName(spec.pair)) +
+                           text::printf(" starting %g–%g s", spec.fromSeconds, spec.toSeconds),
                        spec);
   if (!o.scriptedSubject) {
     c.skipped = true;
@@ -187,11 +187,11 @@ void segmentCheck(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
     return;
   }
   c.expected = "a kept " + std::string(segment::jointPairName(spec.pair)) + " segment" +
-               (spec.minLengthSeconds > 0 ? body::text::printf(" of ≥ %g s", spec.minLengthSeconds) : "");
+               (spec.minLengthSeconds > 0 ? text::printf(" of ≥ %g s", spec.minLengthSeconds) : "");
   std::string seen;
   for (const auto& s : r.segments) {
     if (!s.kept) continue;
-    seen += (seen.empty() ? "" : ", ") + s.pair + body::text::printf(" %.2f–%.2f s", s.start, s.end);
+    seen += (seen.empty() ? "" : ", ") + s.pair + text::printf(" %.2f–%.2f s", s.start, s.end);
     if (s.pair == segment::jointPairName(spec.pair) && s.start >= spec.fromSeconds &&
         s.start <= spec.toSeconds && s.end - s.start >= spec.minLengthSeconds)
       c.pass = true;
@@ -208,12 +208,12 @@ void commandCheck(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
     r.checks.push_back(c);
     return;
   }
-  c.expected = body::text::printf("sent within %g–%g s", spec.fromSeconds, spec.toSeconds);
+  c.expected = text::printf("sent within %g–%g s", spec.fromSeconds, spec.toSeconds);
   std::string when;
   for (const auto& d : r.decisions)
     for (const auto& line : d.sent)
       if (line == spec.send) {
-        when += (when.empty() ? "" : ", ") + body::text::printf("%.3f s", d.at);
+        when += (when.empty() ? "" : ", ") + text::printf("%.3f s", d.at);
         c.pass = c.pass || (d.at >= spec.fromSeconds && d.at <= spec.toSeconds);
       }
   c.actual = when.empty() ? "never sent" : "sent at " + when;
@@ -248,7 +248,8 @@ void budget(const CheckSpec& spec, RunResult& r) {
   for (const auto& b : r.budgets) {
     exceeded = exceeded || b.exceeded;
     detail += (detail.empty() ? "" : ", ") + b.link +
-              body::text::printf(" needs %.0f of %.0f bytes/s", b.neededBytesPerSecond, b.capacityBytesPerSecond);
+              text::printf(" needs %.0f of %.0f bytes/s", b.neededBytesPerSecond,
+                           b.capacityBytesPerSecond);
   }
   c.expected = spec.budgetExceeded ? "exceeded (detected and reported)" : "within the baud";
   c.actual = (exceeded ? "exceeded: " : "ok: ") + (detail.empty() ? std::string("no links") : detail);

@@ -12,6 +12,8 @@
 namespace director::scenario {
 namespace {
 
+namespace text = body::text;
+
 using nlohmann::ordered_json;
 
 // Figures to a microsecond (or a millionth): readable and exact to print.
@@ -30,7 +32,6 @@ ordered_json seriesJson(const std::vector<std::array<double, 2>>& points) {
   for (const auto& p : points) a.push_back({num(p[0]), num(p[1])});
   return a;
 }
-
 
 }  // namespace
 
@@ -166,7 +167,7 @@ std::string junitXml(const RunResult& r) {
     << r.failures() << "\" skipped=\"" << skipped << "\">\n";
   o << "  <testsuite name=\"" << xmlEscape(r.scenario) << "\" tests=\"" << r.checks.size()
     << "\" failures=\"" << r.failures() << "\" skipped=\"" << skipped << "\" time=\""
-    << body::text::printf("%.3f", r.wall.seconds) << "\">\n";
+    << text::printf("%.3f", r.wall.seconds) << "\">\n";
   o << "    <properties><property name=\"mode\" value=\"" << xmlEscape(r.mode)
     << "\"/><property name=\"seed\" value=\"" << r.seed << "\"/><property name=\"file\" value=\""
     << xmlEscape(r.file) << "\"/></properties>\n";
@@ -195,7 +196,9 @@ std::string goldenText(const RunResult& r) {
   for (const auto& c : r.beeCommands) o << c << "\n";
   o << "[segments]\n";
   for (const auto& s : r.segments)
-    if (s.kept) o << s.pair << " " << body::text::printf("%.1f", s.start) << " " << body::text::printf("%.1f", s.end) << "\n";
+    if (s.kept)
+      o << s.pair << " " << text::printf("%.1f", s.start) << " " << text::printf("%.1f", s.end)
+        << "\n";
   o << "[faults]\n";
   for (const auto& f : r.faults)
     o << f.label << ": " << (f.recoverySeconds ? "recovered" : "not recovered") << "\n";
@@ -206,8 +209,9 @@ std::string goldenText(const RunResult& r) {
 }
 
 std::string progressLine(const RunResult& r, double elapsed) {
-  std::string line = body::text::printf("elapsed %5.1f", elapsed) + body::text::printf("/%.1f s", r.durationSeconds);
-  for (const auto& d : r.devices) line += "  " + d.name + body::text::printf(" %.1f Hz", d.deliveredHz);
+  std::string line =
+      text::printf("elapsed %5.1f", elapsed) + text::printf("/%.1f s", r.durationSeconds);
+  for (const auto& d : r.devices) line += "  " + d.name + text::printf(" %.1f Hz", d.deliveredHz);
   if (r.checks.empty()) return line + "  assertions " + std::to_string(r.plannedChecks);
   std::size_t passed = 0;
   for (const auto& c : r.checks) passed += c.pass ? 1 : 0;

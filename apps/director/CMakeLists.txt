@@ -7,8 +7,7 @@ target_link_libraries(director PRIVATE director::io director::capture director::
   director::glove_emulator director::glove_driver director::eye_driver director::server
   director::rig_live director::scenario CLI11::CLI11 spdlog::spdlog)
 director_apply_warnings(director)
-separate_arguments(_program_flags UNIX_COMMAND "${DIRECTOR_PROGRAM_CXX_FLAGS}")
-target_compile_options(director PRIVATE ${_program_flags})
+director_apply_extra_flags(director DIRECTOR_PROGRAM_CXX_FLAGS)
 # Every command file parses CLI11, spdlog and most of the modules: compiled
 # in batches of seven, they are parsed three times instead of twenty.
 director_unity(director 7)

@@ -32,7 +32,6 @@ constexpr std::array<DimensionField, 12> kDimensionFields = {{
     {"eye_up_cm", &BodyDimensions::eyeUpCm},
 }};
 
-
 std::string quoted(const std::string& s) {
   std::string q = "\"";
   for (char ch : s) {
@@ -182,7 +181,8 @@ std::string formatCalibration(const SubjectCalibration& c) {
   s += "mounts:\n";
   for (std::size_t i = 0; i < kSiteCount; ++i) {
     const Mount& m = c.mounts[i];
-    s += "  " + std::string(siteName(static_cast<Site>(i))) + ": {offset_cm: " + text::list(m.offsetCm) +
+    s += "  " + std::string(siteName(static_cast<Site>(i))) +
+         ": {offset_cm: " + text::list(m.offsetCm) +
          ", rotation_deg: " + text::list(toZyxDeg(m.R_Seg_S)) + "}\n";
   }
   s += "gloves:\n";
@@ -200,8 +200,8 @@ std::string formatCalibration(const SubjectCalibration& c) {
   }
   s += "eye:\n  points:\n";
   for (std::size_t j = 0; j < 9; ++j) {
-    s += "    - {target_deg: " + text::list(c.eye.targetDeg[j]) + ", raw_px: " + text::list(c.eye.rawPx[j]) +
-         "}\n";
+    s += "    - {target_deg: " + text::list(c.eye.targetDeg[j]) +
+         ", raw_px: " + text::list(c.eye.rawPx[j]) + "}\n";
   }
   return s;
 }

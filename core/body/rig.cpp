@@ -14,7 +14,6 @@ constexpr std::array<std::string_view, kSiteCount> kSiteNames = {"left.cuff", "r
 constexpr std::array<std::string_view, 6> kHemisphereNames = {"forward", "aft",  "upper",
                                                               "lower",   "left", "right"};
 
-
 bool readMount(yaml::Reader& r, const YAML::Node& node, const std::string& field, Mount* mount) {
   if (!r.optVec3(node, "offset_cm", field, &mount->offsetCm)) return false;
   Vec3 rotation = toZyxDeg(mount->R_Seg_S);

@@ -67,38 +67,38 @@ constexpr auto NoArgs = ArgShape::None;
 constexpr auto Args = ArgShape::Fixed;
 constexpr auto Calibration = ArgShape::Calibration;
 constexpr auto Actuators = ArgShape::Actuators;
-constexpr auto FixedBytes = PayloadShape::Fixed;
+constexpr auto Binary = PayloadShape::Fixed;  // a fixed-size binary reply
 constexpr auto PerSensorPair = PayloadShape::PerSensorPair;
 constexpr auto Text = PayloadShape::Text;
 
 // letter, name, role, args, argBytes, boolean, reply, replyBytes, ascii, asciiArgs, section
 constexpr std::array kCommands{
     CommandSpec{'?', "command summary", QueryOnly, NoArgs, 0, false, Text, 0, 0, 0, "§3.5"},
-    CommandSpec{'A', "CyberTouch actuators", Set, Actuators, 0, false, FixedBytes, 6, 0, 0, "§3.2"},
-    CommandSpec{'B', "baud-divide code", Set, Args, 1, false, FixedBytes, 1, 'b', 1, "§1.1"},
+    CommandSpec{'A', "CyberTouch actuators", Set, Actuators, 0, false, Binary, 6, 0, 0, "§3.2"},
+    CommandSpec{'B', "baud-divide code", Set, Args, 1, false, Binary, 1, 'b', 1, "§1.1"},
     CommandSpec{'C', "hardware offset/gain", Set, Calibration, 0, false, PerSensorPair, 0, 'c', 0,
                 "§3.4"},
-    CommandSpec{'D', "timestamp in records", Set, Args, 1, true, FixedBytes, 1, 'd', 1, "§3.2, §4.3"},
-    CommandSpec{'F', "digital filter", Set, Args, 1, true, FixedBytes, 1, 'f', 1, "§3.2"},
-    CommandSpec{'G', "poll one record / glove OK", Poll, NoArgs, 0, false, FixedBytes, 1, 'g', 0,
+    CommandSpec{'D', "timestamp in records", Set, Args, 1, true, Binary, 1, 'd', 1, "§3.2, §4.3"},
+    CommandSpec{'F', "digital filter", Set, Args, 1, true, Binary, 1, 'f', 1, "§3.2"},
+    CommandSpec{'G', "poll one record / glove OK", Poll, NoArgs, 0, false, Binary, 1, 'g', 0,
                 "§3.1, §3.5"},
-    CommandSpec{'J', "wrist switch controls light", Set, Args, 1, true, FixedBytes, 1, 'j', 1, "§3.2"},
-    CommandSpec{'K', "hardware sensor mask", QueryOnly, NoArgs, 0, false, FixedBytes, 3, 0, 0, "§3.5"},
-    CommandSpec{'L', "wrist light", Set, Args, 1, true, FixedBytes, 1, 'l', 1, "§3.2"},
-    CommandSpec{'M', "software sensor mask", Set, Args, 3, false, FixedBytes, 3, 'm', 3, "§3.2, §5"},
-    CommandSpec{'N', "values per record", Set, Args, 1, false, FixedBytes, 1, 'n', 1, "§3.2, §4.1"},
-    CommandSpec{'P', "parameter flags", Set, Args, 3, false, FixedBytes, 3, 'p', 3, "§3.3"},
-    CommandSpec{'Q', "quantized values", Set, Args, 1, true, FixedBytes, 1, 'q', 1, "§3.2"},
-    CommandSpec{'R', "right hand", QueryOnly, NoArgs, 0, false, FixedBytes, 1, 0, 0, "§3.5"},
-    CommandSpec{'S', "stream records / sensor count", Stream, NoArgs, 0, false, FixedBytes, 1, 's', 0,
+    CommandSpec{'J', "wrist switch controls light", Set, Args, 1, true, Binary, 1, 'j', 1, "§3.2"},
+    CommandSpec{'K', "hardware sensor mask", QueryOnly, NoArgs, 0, false, Binary, 3, 0, 0, "§3.5"},
+    CommandSpec{'L', "wrist light", Set, Args, 1, true, Binary, 1, 'l', 1, "§3.2"},
+    CommandSpec{'M', "software sensor mask", Set, Args, 3, false, Binary, 3, 'm', 3, "§3.2, §5"},
+    CommandSpec{'N', "values per record", Set, Args, 1, false, Binary, 1, 'n', 1, "§3.2, §4.1"},
+    CommandSpec{'P', "parameter flags", Set, Args, 3, false, Binary, 3, 'p', 3, "§3.3"},
+    CommandSpec{'Q', "quantized values", Set, Args, 1, true, Binary, 1, 'q', 1, "§3.2"},
+    CommandSpec{'R', "right hand", QueryOnly, NoArgs, 0, false, Binary, 1, 0, 0, "§3.5"},
+    CommandSpec{'S', "stream records / sensor count", Stream, NoArgs, 0, false, Binary, 1, 's', 0,
                 "§3.1, §3.5"},
-    CommandSpec{'T', "sample period", Set, Args, 4, false, FixedBytes, 4, 't', 2, "§3.2, §6.1"},
-    CommandSpec{'U', "status byte in records", Set, Args, 1, true, FixedBytes, 1, 'u', 1, "§3.2, §4.4"},
-    CommandSpec{'V', "version", QueryOnly, NoArgs, 0, false, FixedBytes, 4, 0, 0, "§3.5"},
-    CommandSpec{'W', "wrist switch", Set, Args, 1, true, FixedBytes, 1, 'w', 1, "§3.2"},
-    CommandSpec{'Y', "external sync, binary records", Set, Args, 1, true, FixedBytes, 1, 0, 0, "§3.2"},
+    CommandSpec{'T', "sample period", Set, Args, 4, false, Binary, 4, 't', 2, "§3.2, §6.1"},
+    CommandSpec{'U', "status byte in records", Set, Args, 1, true, Binary, 1, 'u', 1, "§3.2, §4.4"},
+    CommandSpec{'V', "version", QueryOnly, NoArgs, 0, false, Binary, 4, 0, 0, "§3.5"},
+    CommandSpec{'W', "wrist switch", Set, Args, 1, true, Binary, 1, 'w', 1, "§3.2"},
+    CommandSpec{'Y', "external sync, binary records", Set, Args, 1, true, Binary, 1, 0, 0, "§3.2"},
     CommandSpec{'i', "information text", QueryOnly, NoArgs, 0, false, Text, 0, 0, 0, "§3.5"},
-    CommandSpec{'y', "external sync, ASCII records", Set, Args, 1, true, FixedBytes, 1, 0, 0, "§3.2"},
+    CommandSpec{'y', "external sync, ASCII records", Set, Args, 1, true, Binary, 1, 0, 0, "§3.2"},
 };
 
 constexpr std::array<SensorInfo, kMaskBits> kSensors{{
