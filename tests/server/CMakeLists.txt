@@ -4,5 +4,4 @@ director_add_test(server
   LABELS realtime)
 director_add_test(server_files
   SOURCES recording_file_test.cpp playback_test.cpp sample_format_test.cpp
-  DEPENDS director::server
-  NO_UNITY)  # its files define the same file-local helpers
+  DEPENDS director::server)

@@ -12,6 +12,7 @@
 #include "core/scheduler.hpp"
 #include "server/playback.hpp"
 #include "tests/core/bms/synthetic.hpp"
+#include "tests/support/temp_file.hpp"
 
 namespace director::server {
 namespace {
@@ -20,16 +21,9 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using bms::testing::expectedValues;
 
-constexpr body::PartMask kMask = body::kMaskLA | body::kMaskEYE;
+constexpr body::PartMask kPlaybackMask = body::kMaskLA | body::kMaskEYE;
 constexpr Instant kRecordedMidnight{Duration{-50'000'000'000'000}};
 constexpr Instant kFirst{std::chrono::seconds(1000)};  // recorded instant of the first update
-
-fs::path tempFile(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("director-playback-test-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
 
 struct Spec {
   std::uint32_t records = 50;
@@ -40,7 +34,7 @@ struct Spec {
 };
 
 fs::path writeRecording(const std::string& name, const Spec& spec) {
-  const fs::path path = tempFile(name);
+  const fs::path path = testing::tempFile("playback", name);
   Status status;
   auto writer = RecordingWriter::create(
       path,
@@ -51,14 +45,14 @@ fs::path writeRecording(const std::string& name, const Spec& spec) {
       status);
   EXPECT_TRUE(status) << status.toString();
   bms::Calibration c;
-  c.config = {kMask, 100'000, bms::Mode::Stream};
-  c.limits = bms::calibrationLimits(bms::testing::testInfo().ranges, kMask);
+  c.config = {kPlaybackMask, 100'000, bms::Mode::Stream};
+  c.limits = bms::calibrationLimits(bms::testing::testInfo().ranges, kPlaybackMask);
   EXPECT_TRUE(writer->append(kFirst, bms::encode(c)));
   for (std::uint32_t n = 1; n <= spec.records; ++n) {
     bms::DataRecord d;
     d.frameSequence = n;
     d.recordSequence = n;
-    d.mask = spec.dropEyeFromOdd && n % 2 == 1 ? body::kMaskLA : kMask;
+    d.mask = spec.dropEyeFromOdd && n % 2 == 1 ? body::kMaskLA : kPlaybackMask;
     d.stale = n % 3 == 0 ? (spec.staleEvery3rd & d.mask) : 0;
     d.modelUpdatedAt = kFirst + (n - 1) * spec.spacing;
     d.timestamp = bms::timestampOf(d.modelUpdatedAt, kRecordedMidnight);
@@ -100,12 +94,12 @@ struct Player {
 TEST(Playback, InfoComesFromTheHeaderAndCalibration) {
   Player p(writeRecording("info.bodydata", {}), {});
   const bms::SourceInfo& info = p.source->info();
-  EXPECT_EQ(info.available, kMask);
+  EXPECT_EQ(info.available, kPlaybackMask);
   EXPECT_EQ(info.rig, "thesis");
   EXPECT_EQ(info.subject, "ab");
   EXPECT_DOUBLE_EQ(info.nominalRateHz, 100.0);
-  EXPECT_EQ(bms::calibrationLimits(info.ranges, kMask),
-            bms::calibrationLimits(bms::testing::testInfo().ranges, kMask));
+  EXPECT_EQ(bms::calibrationLimits(info.ranges, kPlaybackMask),
+            bms::calibrationLimits(bms::testing::testInfo().ranges, kPlaybackMask));
   EXPECT_EQ(p.source->latest(), nullptr);
   EXPECT_FALSE(info.replayTimeline);  // at 1x model time is the steady clock
   Player fast(writeRecording("info4x.bodydata", {}), {4.0, false});
@@ -126,8 +120,8 @@ TEST(Playback, AtOneTimesTheOriginalRhythmOnTheSteadyClock) {
     EXPECT_EQ(f.updatedAt, at);  // model time is the steady clock at 1x
     EXPECT_EQ(f.sequence, i + 1);
     std::vector<std::int16_t> q;
-    bms::quantizeFrame(f, kMask, q);
-    EXPECT_EQ(q, expectedValues(i + 1, kMask));
+    bms::quantizeFrame(f, kPlaybackMask, q);
+    EXPECT_EQ(q, expectedValues(i + 1, kPlaybackMask));
     // The time of day of the original.
     EXPECT_EQ(bms::timestampOf(f.updatedAt, p.source->info().midnightAt),
               bms::timestampOf(kFirst + static_cast<std::int64_t>(i) * 10ms, kRecordedMidnight));
@@ -243,7 +237,7 @@ TEST(Playback, ASessionOnAPlaybackPicksTheSameRecordsAtEverySpeed) {
 }
 
 TEST(Playback, ARecordingWithoutCalibrationIsRefused) {
-  const fs::path path = tempFile("nocal.bodydata");
+  const fs::path path = testing::tempFile("playback", "nocal.bodydata");
   Status status;
   {
     auto writer = RecordingWriter::create(path, {}, status);

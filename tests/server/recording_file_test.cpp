@@ -13,6 +13,7 @@
 #include "core/bms/values.hpp"
 #include "server/recording_file.hpp"
 #include "tests/core/bms/synthetic.hpp"
+#include "tests/support/temp_file.hpp"
 
 namespace director::server {
 namespace {
@@ -21,20 +22,12 @@ namespace fs = std::filesystem;
 using bms::testing::expectedValues;
 using bms::testing::syntheticFrame;
 
-constexpr body::PartMask kMask = body::kMaskRA | body::kMaskRH;
-
-/// A fresh file name in the test's temporary directory.
-fs::path tempFile(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("director-recording-test-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+constexpr body::PartMask kRecordingMask = body::kMaskRA | body::kMaskRH;
 
 bytes::Bytes calibrationMessage() {
   bms::Calibration c;
-  c.config = {kMask, 100'000, bms::Mode::Stream};
-  c.limits = bms::calibrationLimits(bms::testing::testInfo().ranges, kMask);
+  c.config = {kRecordingMask, 100'000, bms::Mode::Stream};
+  c.limits = bms::calibrationLimits(bms::testing::testInfo().ranges, kRecordingMask);
   return bms::encode(c);
 }
 
@@ -42,16 +35,16 @@ bytes::Bytes dataMessage(std::uint32_t n) {
   bms::DataRecord d;
   d.frameSequence = n;
   d.recordSequence = n;
-  d.mask = kMask;
+  d.mask = kRecordingMask;
   d.modelUpdatedAt = Instant{std::chrono::milliseconds(10 * n)};
   d.sentAt = d.modelUpdatedAt;
-  d.values = expectedValues(n, kMask);
+  d.values = expectedValues(n, kRecordingMask);
   return bms::encode(d);
 }
 
 /// Writes a header, the calibration and `records` DATA entries; returns the
 /// file offsets where each entry ends.
-std::vector<std::uintmax_t> writeRecording(const fs::path& path, std::uint32_t records) {
+std::vector<std::uintmax_t> writeRecordingWithOffsets(const fs::path& path, std::uint32_t records) {
   Status status;
   auto writer = RecordingWriter::create(path, {{"rig", "thesis"}, {"created-by", "test"}}, status);
   EXPECT_TRUE(status) << status.toString();
@@ -98,8 +91,8 @@ void expectRecords(const Read& r, std::size_t dataRecords) {
 }
 
 TEST(RecordingFile, WhatIsWrittenReadsBack) {
-  const fs::path path = tempFile("round-trip.bodydata");
-  writeRecording(path, 500);  // larger than one read chunk
+  const fs::path path = testing::tempFile("recording", "round-trip.bodydata");
+  writeRecordingWithOffsets(path, 500);  // larger than one read chunk
   const Read r = readRecording(path);
   expectRecords(r, 500);
   EXPECT_FALSE(r.problem);
@@ -107,9 +100,9 @@ TEST(RecordingFile, WhatIsWrittenReadsBack) {
 }
 
 TEST(RecordingFile, CutAtEveryByteOfTheLastRecordLosesOnlyThatRecord) {
-  const fs::path whole = tempFile("whole.bodydata");
-  const auto ends = writeRecording(whole, 6);
-  const fs::path cut = tempFile("cut.bodydata");
+  const fs::path whole = testing::tempFile("recording", "whole.bodydata");
+  const auto ends = writeRecordingWithOffsets(whole, 6);
+  const fs::path cut = testing::tempFile("recording", "cut.bodydata");
   for (std::uintmax_t size = ends[ends.size() - 2]; size <= ends.back(); ++size) {
     fs::copy_file(whole, cut, fs::copy_options::overwrite_existing);
     fs::resize_file(cut, size);
@@ -127,7 +120,7 @@ TEST(RecordingFile, CutAtEveryByteOfTheLastRecordLosesOnlyThatRecord) {
 }
 
 TEST(RecordingFile, NotARecordingIsRefusedWithAReason) {
-  const fs::path path = tempFile("not.bodydata");
+  const fs::path path = testing::tempFile("recording", "not.bodydata");
   {
     Status status;
     ASSERT_TRUE(RecordingWriter::create(path, {}, status));
@@ -136,7 +129,7 @@ TEST(RecordingFile, NotARecordingIsRefusedWithAReason) {
   Status status;
   EXPECT_FALSE(RecordingReader::open(path, status));
   EXPECT_EQ(status.code(), Errc::InvalidArgument);
-  EXPECT_FALSE(RecordingReader::open(tempFile("missing.bodydata"), status));
+  EXPECT_FALSE(RecordingReader::open(testing::tempFile("recording", "missing.bodydata"), status));
   EXPECT_EQ(status.code(), Errc::IoError);
   EXPECT_FALSE(RecordingWriter::create("/nonexistent-dir/x.bodydata", {}, status));
   EXPECT_EQ(status.code(), Errc::IoError);
@@ -144,7 +137,7 @@ TEST(RecordingFile, NotARecordingIsRefusedWithAReason) {
 }
 
 TEST(RecordingFile, ARecorderKilledWithSigkillLeavesEveryCompleteRecord) {
-  const fs::path path = tempFile("killed.bodydata");
+  const fs::path path = testing::tempFile("recording", "killed.bodydata");
   int ready[2];
   ASSERT_EQ(::pipe(ready), 0);
   const pid_t child = ::fork();

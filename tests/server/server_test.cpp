@@ -15,6 +15,7 @@
 #include "server/playback.hpp"
 #include "server/recorder.hpp"
 #include "tests/core/bms/synthetic.hpp"
+#include "tests/support/temp_file.hpp"
 
 namespace director::server {
 namespace {
@@ -432,13 +433,6 @@ TEST(Server, AClientOfNoServerIsToldSo) {
   EXPECT_EQ(status.code(), Errc::InvalidArgument);
 }
 
-std::filesystem::path tempFile(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("director-server-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir / name;
-}
-
 std::vector<std::pair<std::uint32_t, std::uint32_t>> framesAndTimestamps(
     const std::vector<bms::BodySample>& samples) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
@@ -468,7 +462,7 @@ std::vector<bms::BodySample> recordLive(const std::filesystem::path& path,
 }
 
 TEST(Recorder, WritesTheSessionAsItWasOnTheWire) {
-  const auto path = tempFile("live.bodydata");
+  const auto path = testing::tempFile("server", "live.bodydata");
   const auto samples = recordLive(path);
   Status status;
   auto reader = RecordingReader::open(path, status);
@@ -494,7 +488,7 @@ TEST(Recorder, WritesTheSessionAsItWasOnTheWire) {
 }
 
 TEST(DataFileMode, BehavesLikeANetworkClientOfThePlayedRecording) {
-  const auto path = tempFile("for-play.bodydata");
+  const auto path = testing::tempFile("server", "for-play.bodydata");
   const auto recorded = recordLive(path);
   const bms::SessionConfig config{body::kMaskLA | body::kMaskEYE, 50'000, bms::Mode::Stream};
 
@@ -542,7 +536,7 @@ TEST(DataFileMode, BehavesLikeANetworkClientOfThePlayedRecording) {
 }
 
 TEST(DataFileMode, PollingAFileAnswersWithTheCurrentUpdate) {
-  const auto path = tempFile("poll.bodydata");
+  const auto path = testing::tempFile("server", "poll.bodydata");
   recordLive(path);
   io::RealtimeRunner runner;
   ClientOptions options;
@@ -558,7 +552,7 @@ TEST(DataFileMode, PollingAFileAnswersWithTheCurrentUpdate) {
 }
 
 TEST(DataFileMode, PartsTheRecordingLacksAreRefusedAsAServerWould) {
-  const auto path = tempFile("arms.bodydata");
+  const auto path = testing::tempFile("server", "arms.bodydata");
   recordLive(path, body::kMaskLA | body::kMaskRA);
   io::RealtimeRunner runner;
   ClientOptions options;

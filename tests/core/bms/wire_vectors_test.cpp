@@ -10,6 +10,7 @@
 #include "core/bms/values.hpp"
 #include "core/bms/wire.hpp"
 #include "tests/core/bms/doc_vectors.hpp"
+#include "tests/core/bms/synthetic.hpp"
 
 namespace director::bms {
 namespace {
@@ -20,7 +21,7 @@ using body::kMaskTOR;
 constexpr Instant at(std::int64_t ns) {
   return Instant{Duration{ns}};
 }
-constexpr Instant kMidnight = at(-36'000'000'000'000);  // the steady clock's zero was 10:00:00
+using testing::kMidnight;
 
 const std::map<std::string, bytes::Bytes>& protocolVectors() {
   static const auto v = testing::docVectors("bms-protocol.md");

@@ -7,13 +7,12 @@
 #include "core/director/utterance.hpp"
 #include "core/scheduler.hpp"
 #include "core/segment/synthetic.hpp"
+#include "tests/core/director/rig.hpp"
 
 namespace director::control {
 namespace {
 
-Instant at(double s) {
-  return kTimeZero + fromSeconds(s);
-}
+using testing::at;
 
 TEST(Transcript, ParsesUtterancesWithEvenOrGivenWordTimes) {
   Status status;
