@@ -87,21 +87,23 @@ function(director_add_library name)
   add_library(director::${name} ALIAS ${target})
 endfunction()
 
-# One precompiled header for every test program (REUSE_FROM): gtest, gmock
-# and the standard headers the tests share. It is built with the tests'
-# warnings; -Winvalid-pch (an error under DIRECTOR_WERROR) makes a test whose
-# flags stop matching fail loudly instead of silently parsing everything again.
+# One precompiled header for every test program (REUSE_FROM): gtest, gmock,
+# the standard headers the tests share, and Eigen's Core and Geometry, which
+# 15 of the 30 test units include through the body model's headers (about
+# 1.5 s of parsing each). It is built with the tests' warnings; -Winvalid-pch
+# (an error under DIRECTOR_WERROR) makes a test whose flags stop matching
+# fail loudly instead of silently parsing everything again.
 if(DIRECTOR_PCH)
   file(WRITE ${PROJECT_BINARY_DIR}/director_test_pch.cpp "// the precompiled header's own translation unit\n")
   add_library(director_test_pch OBJECT ${PROJECT_BINARY_DIR}/director_test_pch.cpp)
-  target_link_libraries(director_test_pch PRIVATE GTest::gtest GTest::gmock)
+  target_link_libraries(director_test_pch PRIVATE GTest::gtest GTest::gmock Eigen3::Eigen)
   target_compile_features(director_test_pch PRIVATE cxx_std_20)
   director_apply_warnings(director_test_pch)
   director_apply_extra_flags(director_test_pch DIRECTOR_TEST_CXX_FLAGS)
   target_precompile_headers(director_test_pch PRIVATE
     <algorithm> <array> <chrono> <cstdint> <functional> <map> <memory>
     <optional> <span> <string> <string_view> <utility> <vector>
-    <gmock/gmock.h> <gtest/gtest.h>)
+    <gmock/gmock.h> <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
 endif()
 
 # One CTest test per gtest case (default: a failure names its case, each
