@@ -4,7 +4,8 @@
 #     builds director_<name> with the alias director::<name>. The include
 #     root is the repository root, so code includes "core/time.hpp",
 #     "drivers/flock_of_birds/codec.hpp" and so on.
-#   director_add_test(<name> SOURCES ... DEPENDS ... [LABELS ...] [SERIAL])
+#   director_add_test(<name> SOURCES ... DEPENDS ... [LABELS ...] [SERIAL]
+#                     [RATE_CASES <gtest pattern>...])
 #     builds one GoogleTest program and registers each TEST with CTest.
 
 include_guard(GLOBAL)
@@ -113,11 +114,22 @@ endif()
 # nothing the sanitizers need (docs/performance.md, "Build time").
 option(DIRECTOR_TEST_PER_CASE "Register each gtest case as its own CTest test" ON)
 
+# Rate cases: real-time cases that run a device for seconds on the wall
+# clock to measure its rate and count lost records (RATE_CASES names them,
+# as gtest patterns). Their assertions are about timing, which only the
+# optimised build measures truly; the sanitizer preset leaves them out
+# (DIRECTOR_RATE_CASES=OFF). What they run is still run under the
+# sanitizers: on the wall clock by the shorter real-time cases of the same
+# programs (the `director emulate ...` / `director ... read` pairs), and for
+# ten virtual minutes by the pair tests (FobPairLongRun, GloveSessionTest,
+# EyePair). docs/performance.md, "Build time (CI)".
+option(DIRECTOR_RATE_CASES "Run the real-time rate cases (seconds of wall clock each)" ON)
+
 # Labels in use: unit (rings 1-2, virtual time), realtime (ring 3, real
 # ptys and the wall clock), scenario (ring 4). Real-time tests run one at a
 # time (RESOURCE_LOCK) so they do not disturb each other's timing.
 function(director_add_test name)
-  cmake_parse_arguments(ARG "SERIAL;NO_UNITY" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL;NO_UNITY" "TIMEOUT" "SOURCES;DEPENDS;LABELS;RATE_CASES" ${ARGN})
   set(target test_${name})
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
@@ -144,14 +156,29 @@ function(director_add_test name)
     # trailing it.
     list(APPEND props RESOURCE_LOCK realtime COST 100)
   endif()
+  # A negative gtest filter ("-A.*:B.C") when the rate cases are left out.
+  set(filter "")
+  if(ARG_RATE_CASES AND NOT DIRECTOR_RATE_CASES)
+    list(JOIN ARG_RATE_CASES ":" patterns)
+    set(filter "-${patterns}")
+  endif()
   if(DIRECTOR_TEST_PER_CASE)
+    set(discover_filter "")
+    if(filter)
+      set(discover_filter TEST_FILTER "${filter}")
+    endif()
     gtest_discover_tests(${target}
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
       DISCOVERY_TIMEOUT 60
+      ${discover_filter}
       PROPERTIES ${props} TIMEOUT ${ARG_TIMEOUT})
   else()
     # The whole program as one test: gtest still names each failing case.
-    add_test(NAME ${target} COMMAND ${target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set(filter_argument "")
+    if(filter)
+      set(filter_argument "--gtest_filter=${filter}")
+    endif()
+    add_test(NAME ${target} COMMAND ${target} ${filter_argument} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(${target} PROPERTIES ${props} TIMEOUT 900)
   endif()
 endfunction()

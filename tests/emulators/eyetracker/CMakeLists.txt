@@ -7,6 +7,8 @@ director_add_test(eye_emulator
 director_add_test(eye_realtime
   SOURCES realtime_test.cpp cli_test.cpp
   DEPENDS director::eye_emulator director::io
-  LABELS realtime)
+  LABELS realtime
+  RATE_CASES EyeRealtime.IscanAt60HzForTenSecondsOverAPtyLosesNothing
+             EyeRealtime.AslAt60HzForFiveSecondsOverAPtyLosesNothing)
 target_compile_definitions(test_eye_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")
 add_dependencies(test_eye_realtime director)
