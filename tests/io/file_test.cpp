@@ -2,9 +2,9 @@
 // io::AppendOnlyFile: the writer under byte captures and body-data recordings.
 #include "io/file.hpp"
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
+
+#include "tests/support/temp_file.hpp"
 
 namespace director::io {
 namespace {
@@ -17,8 +17,7 @@ bytes::Bytes text(std::string_view s) {
 class AppendOnlyFileTest : public ::testing::Test {
  protected:
   void TearDown() override { fs::remove(path); }
-  fs::path path =
-      fs::temp_directory_path() / ("director-append-" + std::to_string(::getpid()) + ".bin");
+  fs::path path = director::testing::tempFile("append", "frames.bin");
 };
 
 TEST_F(AppendOnlyFileTest, HeaderThenEachFrameInOrderAndReadableWhileOpen) {
