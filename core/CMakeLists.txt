@@ -6,6 +6,7 @@ director_add_library(core
           text.cpp)
 
 add_subdirectory(link)
+add_subdirectory(device)
 add_subdirectory(capture)
 add_subdirectory(body)
 add_subdirectory(motion)

@@ -123,28 +123,6 @@ std::string_view deviceName(DeviceId id) {
   return "?";
 }
 
-std::string_view deviceEventKindName(DeviceEvent::Kind kind) {
-  switch (kind) {
-    case DeviceEvent::Kind::State:
-      return "state";
-    case DeviceEvent::Kind::Reset:
-      return "reset";
-    case DeviceEvent::Kind::Watchdog:
-      return "watchdog";
-    case DeviceEvent::Kind::Error:
-      return "error";
-    case DeviceEvent::Kind::Warning:
-      return "warning";
-    case DeviceEvent::Kind::Stale:
-      return "stale";
-    case DeviceEvent::Kind::Fresh:
-      return "fresh";
-    case DeviceEvent::Kind::Info:
-      return "info";
-  }
-  return "?";
-}
-
 struct DeviceLayer::Impl {
   Impl(Executor& executor, const RigFile& rigFile, body::SubjectCalibration calibration,
        HostLinks hostLinks)
@@ -163,15 +141,29 @@ struct DeviceLayer::Impl {
     buildSessions();
   }
 
-  void emit(DeviceId device, DeviceEvent::Kind kind, Instant at, std::string text) {
-    if (eventHandler) eventHandler(DeviceEvent{device, kind, at, std::move(text)});
+  // Every session's events, as they come: only the device's name is added.
+  void forward(DeviceId id, const device::Event& e) {
+    if (!eventHandler) return;
+    device::Event out = e;
+    out.device = std::string(deviceName(id));
+    eventHandler(out);
+  }
+
+  void emitStale(DeviceId id, bool stale, Instant at, std::string text) {
+    if (!eventHandler) return;
+    device::Event e;
+    e.device = std::string(deviceName(id));
+    e.kind = stale ? device::EventKind::Stale : device::EventKind::Fresh;
+    e.severity = stale ? device::Severity::Warning : device::Severity::Info;
+    e.name = stale ? "stale" : "fresh";
+    e.at = at;
+    e.text = std::move(text);
+    eventHandler(e);
   }
 
   void sampleSeen(DeviceId device, int unit, std::uint64_t sequence, const SampleTiming& timing,
                   int source) {
-    const auto d = static_cast<std::size_t>(device);
-    ++records[d];
-    rates[d].add(ex.now());
+    rates[static_cast<std::size_t>(device)].add(ex.now());
     // source: the body-model source the sample fed, or kNoSource.
     if (source >= 0) lastSample[static_cast<std::size_t>(source)] = ex.now();
     if (sampleHandler) sampleHandler(SampleEvent{device, unit, sequence, timing});
@@ -200,7 +192,7 @@ struct DeviceLayer::Impl {
       if (allLinks) {
         flock = std::make_unique<fob::Session>(ex, links.flock, c);
         flock->onSample([this](const fob::Sample& s) { flockSample(s); });
-        flock->onEvent([this](const fob::SessionEvent& e) { flockEvent(e); });
+        flock->onEvent([this](const device::Event& e) { forward(DeviceId::Flock, e); });
       }
     }
     for (const GloveSpec& g : rig.gloves) {
@@ -213,19 +205,21 @@ struct DeviceLayer::Impl {
       c.mode = glove::SessionMode::Stream;
       c.rateHz = g.rateHz;
       if (rig.watchdog) c.watchdog = *rig.watchdog;
-      gloves[i] = std::make_unique<glove::GloveSession>(ex, *links.glove[i], c);
+      gloves[i] = std::make_unique<glove::Session>(ex, *links.glove[i], c);
       const body::Side side = g.side;
       gloves[i]->onSample([this, side](const glove::Sample& s) { gloveSample(side, s); });
-      gloves[i]->onEvent([this, side](const glove::SessionEvent& e) { gloveEvent(side, e); });
+      gloves[i]->onEvent(
+          [this, side](const device::Event& e) { forward(gloveDevice(side), e); });
     }
     if (rig.eye && links.eye) {
-      eye::EyeSessionConfig c;
+      eye::SessionConfig c;
       c.protocol = rig.eye->protocol;
+      c.rateHz = rig.eye->rateHz;
       c.line = eyeLine(*rig.eye);
       if (rig.watchdog) c.watchdogTimeout = *rig.watchdog;
-      eyeSession = std::make_unique<eye::EyeSession>(ex, *links.eye, c);
+      eyeSession = std::make_unique<eye::Session>(ex, *links.eye, c);
       eyeSession->onSample([this](const eye::EyeSample& s) { eyeSample(s); });
-      eyeSession->onEvent([this](const eye::EyeEvent& e) { eyeEvent(e); });
+      eyeSession->onEvent([this](const device::Event& e) { forward(DeviceId::Eye, e); });
     }
   }
 
@@ -292,111 +286,6 @@ struct DeviceLayer::Impl {
     if (inputHandler) inputHandler(BodyInput{DeviceId::Eye, 0, e});
     // A blink is data (the eye is shut), not silence: the part stays fresh.
     sampleSeen(DeviceId::Eye, 0, s.index, s.timing, kEyeSource);
-  }
-
-  // --- events ----------------------------------------------------------------------------
-
-  void flockEvent(const fob::SessionEvent& e) {
-    using K = fob::SessionEvent::Kind;
-    DeviceEvent::Kind kind = DeviceEvent::Kind::Info;
-    switch (e.kind) {
-      case K::State:
-        kind = DeviceEvent::Kind::State;
-        break;
-      case K::Reset:
-      case K::Recovered:
-        kind = DeviceEvent::Kind::Reset;
-        break;
-      case K::Watchdog:
-        kind = DeviceEvent::Kind::Watchdog;
-        break;
-      case K::DeviceError:
-      case K::StepFailed:
-        kind = DeviceEvent::Kind::Error;
-        break;
-      case K::Warning:
-        kind = DeviceEvent::Kind::Warning;
-        break;
-      case K::Identified:
-      case K::RateMeasured:
-        kind = DeviceEvent::Kind::Info;
-        break;
-    }
-    std::string text = std::string(fob::eventKindName(e.kind)) + ": " + e.text;
-    if (e.address >= 0 && e.kind != K::State) text += " (bird " + std::to_string(e.address) + ")";
-    emit(DeviceId::Flock, kind, e.at, std::move(text));
-  }
-
-  void gloveEvent(body::Side side, const glove::SessionEvent& e) {
-    using K = glove::SessionEvent::Kind;
-    DeviceEvent::Kind kind = DeviceEvent::Kind::Info;
-    switch (e.kind) {
-      case K::StateChanged:
-        kind = DeviceEvent::Kind::State;
-        break;
-      case K::WatchdogExpired:
-        kind = DeviceEvent::Kind::Watchdog;
-        break;
-      case K::Reinitialising:
-      case K::DeviceReset:
-      case K::ResetDone:
-        kind = DeviceEvent::Kind::Reset;
-        break;
-      case K::ReplyTimeout:
-      case K::CommandRejected:
-      case K::AttemptFailed:
-      case K::HandMismatch:
-      case K::LinkHungUp:
-        kind = DeviceEvent::Kind::Error;
-        break;
-      case K::GloveUnplugged:
-      case K::SamplingTooFast:
-      case K::SyncTooFast:
-      case K::RateAboveAchievable:
-      case K::StopUnacknowledged:
-      case K::ResetUnanswered:
-        kind = DeviceEvent::Kind::Warning;
-        break;
-      default:
-        kind = DeviceEvent::Kind::Info;
-        break;
-    }
-    std::string text = std::string(glove::sessionEventName(e.kind));
-    if (e.kind == K::StateChanged) text += ": " + std::string(glove::sessionStateName(e.state));
-    if (!e.detail.empty()) text += ": " + e.detail;
-    emit(gloveDevice(side), kind, e.at, std::move(text));
-  }
-
-  void eyeEvent(const eye::EyeEvent& e) {
-    using K = eye::EyeEventKind;
-    DeviceEvent::Kind kind = DeviceEvent::Kind::Info;
-    switch (e.kind) {
-      case K::Started:
-      case K::Stopped:
-        kind = DeviceEvent::Kind::State;
-        break;
-      case K::WatchdogFired:
-        kind = DeviceEvent::Kind::Watchdog;
-        break;
-      case K::LockLost:
-      case K::FramesMissed:
-      case K::FrameDiscontinuity:
-      case K::LinkWarning:
-        kind = DeviceEvent::Kind::Warning;
-        break;
-      case K::LayoutMismatch:
-      case K::HungUp:
-        kind = DeviceEvent::Kind::Error;
-        break;
-      case K::Locked:
-      case K::TrackLost:
-      case K::TrackRegained:
-        kind = DeviceEvent::Kind::Info;
-        break;
-    }
-    std::string text = std::string(eye::eyeEventKindName(e.kind));
-    if (!e.detail.empty()) text += ": " + e.detail;
-    emit(DeviceId::Eye, kind, e.at, std::move(text));
   }
 
   // --- the update cycle (thesis 3.2.2 f) ---------------------------------------------
@@ -496,14 +385,14 @@ struct DeviceLayer::Impl {
       if (isStale != stale_[d]) {
         stale_[d] = isStale;
         if (isStale) {
-          emit(id, DeviceEvent::Kind::Stale, now,
-               "no data for " +
-                   std::to_string(
-                       std::chrono::duration_cast<std::chrono::milliseconds>(staleAfter(id))
-                           .count()) +
-                   " ms: its parts are marked stale");
+          emitStale(id, true, now,
+                    "no data for " +
+                        std::to_string(
+                            std::chrono::duration_cast<std::chrono::milliseconds>(staleAfter(id))
+                                .count()) +
+                        " ms: its parts are marked stale");
         } else {
-          emit(id, DeviceEvent::Kind::Fresh, now, "data flowing: its parts are fresh");
+          emitStale(id, false, now, "data flowing: its parts are fresh");
         }
       }
     }
@@ -511,50 +400,33 @@ struct DeviceLayer::Impl {
     if (frameHandler) frameHandler(frame);
   }
 
+  [[nodiscard]] const device::Session* sessionOf(DeviceId id) const {
+    switch (id) {
+      case DeviceId::Flock:
+        return flock.get();
+      case DeviceId::LeftGlove:
+        return gloves[0].get();
+      case DeviceId::RightGlove:
+        return gloves[1].get();
+      case DeviceId::Eye:
+        return eyeSession.get();
+    }
+    return nullptr;
+  }
+
   [[nodiscard]] DeviceStatus statusOf(DeviceId id) const {
     DeviceStatus st;
     st.id = id;
     st.name = std::string(deviceName(id));
     const auto d = static_cast<std::size_t>(id);
-    st.records = records[d];
     st.rateHz = rates[d].hz(ex.now());
     st.stale = deviceStale(id, ex.now());
-    switch (id) {
-      case DeviceId::Flock: {
-        if (!flock) break;
-        st.state = std::string(fob::sessionStateName(flock->state()));
-        const fob::SessionCounters c = flock->counters();
-        st.resyncs = c.resyncs;
-        st.discardedBytes = c.bytesDiscarded;
-        st.resets = c.initialisations > 0 ? c.initialisations - 1 : 0;
-        st.lost = c.missed;
-        const int birds = rig.flock ? rig.flock->birds : 1;
-        st.rateHz /= std::max(1, birds);
-        break;
-      }
-      case DeviceId::LeftGlove:
-      case DeviceId::RightGlove: {
-        const auto& g = gloves[id == DeviceId::LeftGlove ? 0 : 1];
-        if (!g) break;
-        st.state = std::string(glove::sessionStateName(g->state()));
-        st.resyncs = g->decoderCounters().resyncs;
-        st.discardedBytes = g->decoderCounters().bytesDiscarded;
-        st.resets = g->counters().reinitialisations;
-        st.lost = g->counters().pollTimeouts;
-        break;
-      }
-      case DeviceId::Eye: {
-        if (!eyeSession) break;
-        st.state =
-            eyeSession->started() ? (eyeSession->locked() ? "streaming" : "hunting") : "stopped";
-        const eye::EyeSessionCounters c = eyeSession->counters();
-        st.resyncs = c.decoder.resyncs;
-        st.discardedBytes = c.decoder.bytesDiscarded;
-        st.resets = c.watchdogFires;
-        st.lost = c.framesMissed;
-        break;
-      }
+    if (const device::Session* s = sessionOf(id)) {
+      st.state = std::string(s->stateText());
+      st.deviceState = s->state();
+      st.counters = s->counters();
     }
+    if (id == DeviceId::Flock) st.rateHz /= std::max(1, rig.flock ? rig.flock->birds : 1);
     return st;
   }
 
@@ -564,13 +436,12 @@ struct DeviceLayer::Impl {
   bms::FrameHub hub;
   HostLinks links;
   std::unique_ptr<fob::Session> flock;
-  std::array<std::unique_ptr<glove::GloveSession>, body::kSideCount> gloves;
-  std::unique_ptr<eye::EyeSession> eyeSession;
+  std::array<std::unique_ptr<glove::Session>, body::kSideCount> gloves;
+  std::unique_ptr<eye::Session> eyeSession;
   PeriodicTimer updateTimer;
   std::map<int, Source> unitSource;
   std::array<std::optional<Instant>, kSourceCount> lastSample{};
   std::optional<Instant> lastFlock;
-  std::array<std::uint64_t, kDeviceCount> records{};
   mutable std::array<RateMeter, kDeviceCount> rates;
   std::array<bool, kDeviceCount> stale_{true, true, true, true};
   bool running = false;
@@ -598,9 +469,10 @@ Status DeviceLayer::start() {
   }
   for (const GloveSpec& g : m.rig.gloves) {
     auto& session = m.gloves[static_cast<std::size_t>(g.side)];
-    if (session)
-      session->start();
-    else if (result)
+    if (session) {
+      if (Status s = session->start(); !s && result)
+        result = Status(s.code(), std::string(deviceName(gloveDevice(g.side))) + ": " + s.reason());
+    } else if (result)
       result = {Errc::InvalidArgument,
                 std::string(deviceName(gloveDevice(g.side))) + ": no host link"};
   }
@@ -626,9 +498,9 @@ void DeviceLayer::stop() {
   if (!m.running) return;
   m.running = false;
   m.updateTimer.stop();
-  if (m.flock) m.flock->stop();
+  if (m.flock) (void)m.flock->stop();
   for (auto& g : m.gloves) {
-    if (g) g->stop();
+    if (g) (void)g->stop();
   }
   if (m.eyeSession) (void)m.eyeSession->stop();
 }

@@ -35,6 +35,7 @@
 #include "core/bms/frame_source.hpp"
 #include "core/body/body_model.hpp"
 #include "core/body/calibration.hpp"
+#include "core/device/vocabulary.hpp"
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "core/timing.hpp"
@@ -59,17 +60,15 @@ inline constexpr std::size_t kDeviceCount = 4;
   return side == body::Side::Left ? DeviceId::LeftGlove : DeviceId::RightGlove;
 }
 
+/// One device as its status line shows it: the shared vocabulary.
 struct DeviceStatus {
   DeviceId id = DeviceId::Flock;
   std::string name;   ///< deviceName(id)
-  std::string state;  ///< the driver session's state ("Running", "streaming", "started", ...)
+  std::string state;  ///< the driver's own state name ("running", "streaming", ...)
+  device::State deviceState = device::State::Idle;
   double rateHz = 0;  ///< records per second (per bird for the flock) over the last status window
-  std::uint64_t records = 0;         ///< samples delivered (all birds for the flock)
-  std::uint64_t resyncs = 0;         ///< the decoder lost and found the framing again
-  std::uint64_t discardedBytes = 0;  ///< bytes dropped while resynchronising or draining
-  std::uint64_t resets = 0;          ///< watchdog / re-initialisations after start-up
-  std::uint64_t lost = 0;            ///< records the driver estimates it missed
-  bool stale = true;                 ///< nothing delivered within staleAfter
+  device::Counters counters;  ///< the session's, with one meaning for every device
+  bool stale = true;          ///< nothing delivered within staleAfter
 };
 
 /// Every driver sample as it is decoded, before filtering.
@@ -90,23 +89,9 @@ struct BodyInput {
   std::variant<body::BirdSample, body::GloveSample, body::EyeSample> sample;
 };
 
-struct DeviceEvent {
-  enum class Kind : std::uint8_t {
-    State,     ///< the session's state changed
-    Reset,     ///< the driver reset / re-initialised the device (watchdog, device restart)
-    Watchdog,  ///< no record in time
-    Error,     ///< the device reported an error or a step failed
-    Warning,   ///< something odd that does not stop the device
-    Stale,     ///< the device's parts went stale (nothing delivered within staleAfter)
-    Fresh,     ///< data again after Stale (or the first data)
-    Info,      ///< identification, measured rate, lock acquired, track regained, ...
-  };
-  DeviceId device = DeviceId::Flock;
-  Kind kind = Kind::State;
-  Instant at{};
-  std::string text;  ///< readable: "watchdog: no record from bird 3 for 250 ms"
-};
-[[nodiscard]] std::string_view deviceEventKindName(DeviceEvent::Kind kind);
+/// A session's event as the layer hands it on (device::Event, with
+/// `device` set to the device's name), plus the layer's own Stale and Fresh.
+using DeviceEvent = device::Event;
 
 class DeviceLayer {
  public:

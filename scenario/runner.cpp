@@ -307,9 +307,10 @@ class Observer {
       for (std::size_t w = 0; w < pd.perSecond.size() && static_cast<double>(w) + 1.0 <= span + 1e-9; ++w)
         d.rateSeries.push_back({static_cast<double>(w) + 0.5, pd.perSecond[w] / units});
       const auto st = layer_.status(setup_[i].id);
-      d.lost = st.lost - lostAtStart_[i];
-      d.resyncs = st.resyncs - resyncsAtStart_[i];
-      d.resets = st.resets - resetsAtStart_[i];
+      const device::Counters c = st.counters.since(countersAtStart_[i]);
+      d.lost = c.recordsLost;
+      d.resyncs = c.resyncs;
+      d.resets = c.reinitialisations;
       // Record bytes from the wire time of a record (10 bits a byte at the baud).
       const double wireMs = percentile(pd.wire, 50.0);
       d.recordBytes = setup_[i].specRecordBytes > 0
@@ -365,12 +366,7 @@ class Observer {
 
   // Counters at scenario time 0, so figures cover the scenario only.
   void snapshotCounters() {
-    for (const auto& s : setup_) {
-      const auto st = layer_.status(s.id);
-      lostAtStart_.push_back(st.lost);
-      resyncsAtStart_.push_back(st.resyncs);
-      resetsAtStart_.push_back(st.resets);
-    }
+    for (const auto& s : setup_) countersAtStart_.push_back(layer_.status(s.id).counters);
   }
 
   void setEmitted(std::size_t i, std::uint64_t n) { r_.devices[i].emitted = n; }
@@ -465,7 +461,7 @@ class Observer {
   std::vector<Instant> faultEnds_;
   std::vector<double> sq_;
   std::vector<std::uint64_t> n_;
-  std::vector<std::uint64_t> lostAtStart_, resyncsAtStart_, resetsAtStart_;
+  std::vector<device::Counters> countersAtStart_;
 };
 
 // The controller, bee and words, as `director direct` wires them.

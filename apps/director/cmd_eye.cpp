@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/event_log.hpp"
 #include "apps/director/host_link.hpp"
 #include "drivers/eyetracker/session.hpp"
 #include "io/link_spec.hpp"
@@ -46,7 +47,7 @@ std::string sampleLine(const eye::EyeSample& s) {
 }
 
 int runEyeRead(const EyeReadOptions& o) {
-  eye::EyeSessionConfig config;
+  eye::SessionConfig config;
   const auto protocol = eye::parseEyeProtocol(o.protocol);
   const auto commands = eye::parseIscanCommandBytes(o.commands);
   if (!protocol || !commands) {
@@ -65,7 +66,7 @@ int runEyeRead(const EyeReadOptions& o) {
   config.layout = *layout;
   if (o.baud != 0) config.line = link::serial8N1(o.baud);
   config.watchdogTimeout = fromSeconds(o.watchdogSeconds);
-  if (Status st = eye::EyeSession::validate(config); !st) {
+  if (Status st = eye::Session::validate(config); !st) {
     spdlog::error("{}", st.reason());
     return kExitUsage;
   }
@@ -76,27 +77,14 @@ int runEyeRead(const EyeReadOptions& o) {
                                     config.line.value_or(eye::defaultLineSettings(*protocol)), rc);
   if (!host) return rc;
 
-  eye::EyeSession session(runner, *host, config);
+  eye::Session session(runner, *host, config);
   std::uint64_t samples = 0;
   session.onSample([&](const eye::EyeSample& s) {
     ++samples;
     if (!o.output.quiet && s.index % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const eye::EyeEvent& e) {
-    using Kind = eye::EyeEventKind;
-    const bool bad = e.kind == Kind::LockLost || e.kind == Kind::TrackLost ||
-                     e.kind == Kind::WatchdogFired || e.kind == Kind::FramesMissed ||
-                     e.kind == Kind::FrameDiscontinuity || e.kind == Kind::LayoutMismatch ||
-                     e.kind == Kind::LinkWarning || e.kind == Kind::HungUp;
-    const std::string text = fmt::format("eye: {}{}{}", eye::eyeEventKindName(e.kind),
-                                         e.detail.empty() ? "" : ": ", e.detail);
-    if (bad) {
-      spdlog::warn("{}", text);
-    } else {
-      spdlog::info("{}", text);
-    }
-  });
+  session.onEvent([&](const device::Event& e) { logEvent(e, "eye: " + e.describe()); });
   if (Status st = session.start(); !st) {
     spdlog::error("eye: {}", st.reason());
     return kExitCheckFailed;
@@ -109,12 +97,12 @@ int runEyeRead(const EyeReadOptions& o) {
   runner.runUntil([] { return false; }, 50ms);  // let the stop byte go out
   std::cout.flush();
 
-  const eye::EyeSessionCounters c = session.counters();
+  const eye::ProtocolCounters c = session.protocolCounters();
   spdlog::info(
-      "eye: {} samples ({} loss of track, {} track losses); decoder: {} bytes, {} records, {} "
-      "discarded, {} resyncs; {} watchdog fires, {} frames missed",
-      samples, c.lossOfTrackSamples, c.trackLosses, c.decoder.bytesFed, c.decoder.records,
-      c.decoder.bytesDiscarded, c.decoder.resyncs, c.watchdogFires, c.framesMissed);
+      "eye: {} samples ({} loss of track, {} track losses); {} bytes, {} discarded, {} resyncs, "
+      "{} lost; {} watchdog expiries, {} frames missed",
+      samples, c.lossOfTrackSamples, c.trackLosses, c.bytesReceived, c.bytesDiscarded, c.resyncs,
+      c.recordsLost, c.watchdogExpiries, c.framesMissed);
   return samples > 0 ? kExitOk : kExitCheckFailed;
 }
 

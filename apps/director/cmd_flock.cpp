@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/event_log.hpp"
 #include "apps/director/host_link.hpp"
 #include "drivers/flock_of_birds/session.hpp"
 #include "io/link_spec.hpp"
@@ -107,16 +108,9 @@ int runRead(const ReadOptions& o) {
     if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const SessionEvent& e) {
-    ranOnce |= e.kind == SessionEvent::Kind::State && session.state() == SessionState::Running;
-    const bool bad =
-        e.kind == SessionEvent::Kind::DeviceError || e.kind == SessionEvent::Kind::StepFailed ||
-        e.kind == SessionEvent::Kind::Watchdog || e.kind == SessionEvent::Kind::Warning;
-    if (bad) {
-      spdlog::warn("{}: {}", eventKindName(e.kind), e.text);
-    } else {
-      spdlog::info("{}: {}", eventKindName(e.kind), e.text);
-    }
+  session.onEvent([&](const device::Event& e) {
+    ranOnce |= session.state() == device::State::Running;
+    logEvent(e, e.describe());
   });
   if (Status st = session.start(); !st) {
     spdlog::error("{}", st.reason());
@@ -126,19 +120,19 @@ int runRead(const ReadOptions& o) {
   if (o.output.durationSeconds > 0)
     end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
   io::runUntilSignal(runner);
-  session.stop();
+  (void)session.stop();
   runner.runUntil([] { return false; }, 50ms);  // let STREAM STOP and SLEEP go out
   std::cout.flush();
 
-  const SessionCounters c = session.counters();
+  const ProtocolCounters c = session.protocolCounters();
   for (const BirdCounters& b : session.birdCounters()) {
-    spdlog::info("bird {}: {} records, {} missed", b.address, b.records, b.missed);
+    spdlog::info("bird {}: {} records, {} lost", b.address, b.records, b.recordsLost);
   }
   spdlog::info(
-      "{} samples; bytes {} (discarded {}), resyncs {}, watchdog resets {}, initialisations {}, "
+      "{} samples; bytes {} (discarded {}), resyncs {}, watchdog expiries {}, initialisations {}, "
       "device errors {}",
-      samples, c.bytesReceived, c.bytesDiscarded, c.resyncs, c.watchdogResets, c.initialisations,
-      c.deviceErrors);
+      samples, c.bytesReceived, c.bytesDiscarded, c.resyncs, c.watchdogExpiries,
+      c.initialisations, c.deviceErrors);
   return ranOnce ? kExitOk : kExitCheckFailed;
 }
 

@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/event_log.hpp"
 #include "apps/director/host_link.hpp"
 #include "drivers/cyberglove/session.hpp"
 #include "io/link_spec.hpp"
@@ -63,7 +64,7 @@ int runGloveRead(const GloveReadOptions& o) {
   auto host = openHostLinkOrExplain(runner, o.link, config.line, rc);
   if (!host) return rc;
 
-  glove::GloveSession session(runner, *host, config);
+  glove::Session session(runner, *host, config);
   std::uint64_t samples = 0;
   bool ranOnce = false;
   session.onSample([&](const glove::Sample& s) {
@@ -71,45 +72,32 @@ int runGloveRead(const GloveReadOptions& o) {
     if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const glove::SessionEvent& e) {
-    using Kind = glove::SessionEvent::Kind;
-    ranOnce |= e.state == glove::SessionState::Streaming || e.state == glove::SessionState::Polling;
-    if (e.kind == Kind::StateChanged) {
-      spdlog::debug("{}: state {}", config.name, glove::sessionStateName(e.state));
-      return;
-    }
-    const bool bad = e.kind == Kind::GloveUnplugged || e.kind == Kind::SamplingTooFast ||
-                     e.kind == Kind::SyncTooFast || e.kind == Kind::ReplyTimeout ||
-                     e.kind == Kind::CommandRejected || e.kind == Kind::WatchdogExpired ||
-                     e.kind == Kind::HandMismatch || e.kind == Kind::AttemptFailed ||
-                     e.kind == Kind::LinkHungUp || e.kind == Kind::DeviceReset ||
-                     e.kind == Kind::RateAboveAchievable;
-    const std::string text = fmt::format("{}: {}{}{}", config.name, glove::sessionEventName(e.kind),
-                                         e.detail.empty() ? "" : ": ", e.detail);
-    if (bad) {
-      spdlog::warn("{}", text);
-    } else {
-      spdlog::info("{}", text);
-    }
+  session.onEvent([&](const device::Event& e) {
+    ranOnce |= session.state() == device::State::Running;
+    logEvent(e, config.name + ": " + e.describe());
   });
-  session.start();
+  if (Status st = session.start(); !st) {
+    spdlog::error("{}: {}", config.name, st.reason());
+    return kExitCheckFailed;
+  }
   Timer end(runner);
   if (o.output.durationSeconds > 0)
     end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
   io::runUntilSignal(runner);
-  session.stop();
+  (void)session.stop();
   // Let Ctrl-C go out and `03 00` come back (§10 step 8) before closing.
-  runner.runUntil([&] { return session.state() != glove::SessionState::Stopping; }, 300ms);
+  runner.runUntil(
+      [&] { return session.protocolState() != glove::SessionState::Stopping; }, 300ms);
   std::cout.flush();
 
-  const glove::SessionCounters& c = session.counters();
-  const auto& d = session.decoderCounters();
+  const glove::ProtocolCounters c = session.protocolCounters();
   spdlog::info(
-      "{}: {} samples ({} with error flags); decoder: {} bytes, {} discarded, {} resyncs; {} "
+      "{}: {} samples ({} with error flags); {} bytes, {} discarded, {} resyncs, {} lost; {} "
       "initialisation attempts ({} failed), {} re-initialisations, {} watchdog expiries, {} reply "
       "timeouts",
-      config.name, samples, c.samplesWithErrors, d.bytesIn, d.bytesDiscarded, d.resyncs, c.attempts,
-      c.attemptsFailed, c.reinitialisations, c.watchdogExpiries, c.replyTimeouts);
+      config.name, samples, c.samplesWithErrors, c.bytesReceived, c.bytesDiscarded, c.resyncs,
+      c.recordsLost, c.attempts, c.attemptsFailed, c.reinitialisations, c.watchdogExpiries,
+      c.replyTimeouts);
   return ranOnce ? kExitOk : kExitCheckFailed;
 }
 

@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/event_log.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/body/calibration.hpp"
 #include "io/file.hpp"
@@ -35,10 +36,12 @@ struct ServeOptions {
 };
 
 std::string statusLine(const rig::DeviceStatus& s) {
+  const device::Counters& c = s.counters;
   return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
-                     "lost {}",
+                     "lost {}, watchdog {}",
                      s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
-                     s.records, s.resyncs, s.discardedBytes, s.resets, s.lost);
+                     c.records, c.resyncs, c.bytesDiscarded, c.reinitialisations, c.recordsLost,
+                     c.watchdogExpiries);
 }
 
 int runServe(const ServeOptions& o) {
@@ -119,24 +122,8 @@ int runServe(const ServeOptions& o) {
   std::cout.flush();
   spdlog::info("rig '{}': model at {} Hz; calibration: {}; emulated motion: {}", rigFile.name,
                rigFile.modelUpdateHz, calibrationName, anyEmulated ? motionName : "none");
-  live.layer().onDeviceEvent([](const rig::DeviceEvent& e) {
-    const std::string line = fmt::format("{} {}: {}", rig::deviceName(e.device),
-                                         rig::deviceEventKindName(e.kind), e.text);
-    switch (e.kind) {
-      case rig::DeviceEvent::Kind::Error:
-      case rig::DeviceEvent::Kind::Watchdog:
-      case rig::DeviceEvent::Kind::Stale:
-        spdlog::warn("{}", line);
-        break;
-      case rig::DeviceEvent::Kind::Warning:
-      case rig::DeviceEvent::Kind::Reset:
-      case rig::DeviceEvent::Kind::Fresh:
-        spdlog::info("{}", line);
-        break;
-      default:
-        spdlog::debug("{}", line);
-        break;
-    }
+  live.layer().onDeviceEvent([](const device::Event& e) {
+    logEvent(e, fmt::format("{} {}", e.device, e.describe()));
   });
   if (live.server()) {
     live.server()->setEventHandler([](const server::ServerEvent& e) {

@@ -107,12 +107,12 @@ void BM_SessionStep(benchmark::State& state) {
   dc.sensors = 22;
   GloveDevice device(sched, wire.device(), source, dc);
   bench::HandlerKeepingHostEnd host(wire.host());
-  GloveSession session(sched, host, {});
+  Session session(sched, host, {});
   std::uint64_t samples = 0;
   session.onSample([&](const Sample&) { ++samples; });
-  session.start();
+  (void)session.start();
   sched.runFor(1s);
-  if (session.state() != SessionState::Streaming) {
+  if (session.protocolState() != SessionState::Streaming) {
     state.SkipWithError("session did not reach streaming");
     return;
   }
@@ -144,11 +144,11 @@ void BM_PairVirtualTime(benchmark::State& state) {
     link::SimWire wire(sched, w);
     ConstantSource source = ConstantSource::uniform(100);
     GloveDevice device(sched, wire.device(), source, {});
-    GloveSession session(sched, wire.host(), {});
-    session.start();
+    Session session(sched, wire.host(), {});
+    (void)session.start();
     state.ResumeTiming();
     sched.runFor(60s);
-    records += session.counters().samples;
+    records += session.counters().records;
     virtualSeconds += 60;
   }
   state.counters["records"] =
@@ -177,7 +177,7 @@ void BM_Recovery(benchmark::State& state) {
       DeviceConfig dc;
       dc.bannerOnRestart = which != 6;
       GloveDevice device(sched, wire.device(), source, dc);
-      GloveSession session(sched, wire.host(), {});
+      Session session(sched, wire.host(), {});
       std::optional<Instant> firstClean;
       std::uint64_t clean = 0;
       Instant from = kTimeZero + 1000s;  // nothing counts until the fault
@@ -187,7 +187,7 @@ void BM_Recovery(benchmark::State& state) {
           ++clean;
         }
       });
-      session.start();
+      (void)session.start();
       sched.runFor(1s + phase * SamplePeriod{1355, 1}.period() / 16);
       const Instant faultAt = sched.now();
       Instant back = faultAt;  // when the glove itself is fine again

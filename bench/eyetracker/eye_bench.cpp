@@ -133,9 +133,9 @@ void BM_SessionPerRecord(benchmark::State& state) {
   const std::size_t length = protocol == EyeProtocol::Iscan ? 10 : kAslRecordLength;
   VirtualScheduler sched;
   DirectHostEnd host;
-  EyeSessionConfig config;
+  SessionConfig config;
   config.protocol = protocol;
-  EyeSession session(sched, host, config);
+  Session session(sched, host, config);
   double sum = 0;
   session.onSample([&sum](const EyeSample& s) {
     if (const auto g = s.gazeSignal()) sum += g->h;
@@ -168,13 +168,13 @@ void BM_PairVirtualMinute(benchmark::State& state) {
     EyeDeviceConfig dc;
     dc.protocol = protocol;
     EyeDevice device(sched, wire.device(), source, dc);
-    EyeSessionConfig sc;
+    SessionConfig sc;
     sc.protocol = protocol;
-    EyeSession session(sched, wire.host(), sc);
+    Session session(sched, wire.host(), sc);
     (void)device.powerOn();
     (void)session.start();
     sched.runUntil(kTimeZero + 60s);
-    samples += session.counters().samples;
+    samples += session.counters().records;
   }
   state.counters["virtual s/s"] = benchmark::Counter(60.0 * static_cast<double>(state.iterations()),
                                                      benchmark::Counter::kIsRate);

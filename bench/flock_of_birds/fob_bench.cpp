@@ -111,7 +111,7 @@ struct RunningFlock {
       benchmark::DoNotOptimize(lastX = (*s.positionIn)[0]);
     });
     (void)session->start();
-    while (session->state() != SessionState::Running) sched.runFor(10ms);
+    while (session->protocolState() != SessionState::Running) sched.runFor(10ms);
     sched.runFor(20ms);
   }
   VirtualScheduler sched;
@@ -143,7 +143,7 @@ void BM_SessionStep(benchmark::State& state) {
   }
   state.counters["samples/s"] =
       benchmark::Counter(static_cast<double>(state.iterations() * 4), benchmark::Counter::kIsRate);
-  if (flock.session->counters().missed != 0) state.SkipWithError("the session counted losses");
+  if (flock.session->counters().recordsLost != 0) state.SkipWithError("the session counted losses");
 }
 BENCHMARK(BM_SessionStep);
 

@@ -36,51 +36,37 @@ std::string_view sessionStateName(SessionState s) {
   return "?";
 }
 
-std::string_view sessionEventName(SessionEvent::Kind k) {
-  using K = SessionEvent::Kind;
-  switch (k) {
-    case K::StateChanged:
-      return "state";
-    case K::Identified:
-      return "identified";
-    case K::Configured:
-      return "configured";
-    case K::RateAboveAchievable:
-      return "rate-above-achievable";
-    case K::GloveUnplugged:
-      return "glove-unplugged";
-    case K::GlovePlugged:
-      return "glove-plugged";
-    case K::SamplingTooFast:
-      return "sampling-too-fast";
-    case K::SamplingOk:
-      return "sampling-ok";
-    case K::SyncTooFast:
-      return "sync-too-fast";
-    case K::ReplyTimeout:
-      return "reply-timeout";
-    case K::CommandRejected:
-      return "command-rejected";
-    case K::StopUnacknowledged:
-      return "stop-unacknowledged";
-    case K::ResetDone:
-      return "reset-done";
-    case K::ResetUnanswered:
-      return "reset-unanswered";
-    case K::DeviceReset:
-      return "device-reset";
-    case K::WatchdogExpired:
-      return "watchdog-expired";
-    case K::Reinitialising:
-      return "reinitialising";
-    case K::HandMismatch:
-      return "hand-mismatch";
-    case K::AttemptFailed:
-      return "attempt-failed";
-    case K::LinkHungUp:
-      return "link-hung-up";
-  }
-  return "?";
+const device::EventSpec& eventSpec(EventCode code) {
+  using device::EventKind;
+  using device::Severity;
+  using C = EventCode;
+  static constexpr device::EventSpec kTable[] = {
+      {std::uint16_t(C::StateChanged), "state", EventKind::State, Severity::Debug},
+      {std::uint16_t(C::Identified), "identified", EventKind::Info, Severity::Info},
+      {std::uint16_t(C::Configured), "configured", EventKind::Info, Severity::Info},
+      {std::uint16_t(C::RateAboveAchievable), "rate-above-achievable", EventKind::Warning,
+       Severity::Warning},
+      {std::uint16_t(C::GloveUnplugged), "glove-unplugged", EventKind::Warning, Severity::Warning},
+      {std::uint16_t(C::GlovePlugged), "glove-plugged", EventKind::Info, Severity::Info},
+      {std::uint16_t(C::SamplingTooFast), "sampling-too-fast", EventKind::Warning,
+       Severity::Warning},
+      {std::uint16_t(C::SamplingOk), "sampling-ok", EventKind::Info, Severity::Info},
+      {std::uint16_t(C::SyncTooFast), "sync-too-fast", EventKind::Warning, Severity::Warning},
+      {std::uint16_t(C::ReplyTimeout), "reply-timeout", EventKind::Error, Severity::Warning},
+      {std::uint16_t(C::CommandRejected), "command-rejected", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::StopUnacknowledged), "stop-unacknowledged", EventKind::Warning,
+       Severity::Info},
+      {std::uint16_t(C::ResetDone), "reset-done", EventKind::Reset, Severity::Info},
+      {std::uint16_t(C::ResetUnanswered), "reset-unanswered", EventKind::Warning, Severity::Info},
+      {std::uint16_t(C::DeviceReset), "device-reset", EventKind::Reset, Severity::Warning},
+      {std::uint16_t(C::WatchdogExpired), "watchdog-expired", EventKind::Watchdog,
+       Severity::Warning},
+      {std::uint16_t(C::Reinitialising), "reinitialising", EventKind::Reset, Severity::Info},
+      {std::uint16_t(C::HandMismatch), "hand-mismatch", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::AttemptFailed), "attempt-failed", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::LinkHungUp), "link-hung-up", EventKind::Error, Severity::Error},
+  };
+  return kTable[static_cast<std::size_t>(code)];
 }
 
 std::optional<std::uint8_t> Sample::value(Sensor s) const {
@@ -102,7 +88,7 @@ std::string hex2(std::uint32_t v, int digits) {
 
 }  // namespace
 
-GloveSession::GloveSession(Executor& executor, link::HostEnd& host, SessionConfig config)
+Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
     : executor_(executor),
       host_(host),
       config_(std::move(config)),
@@ -120,57 +106,89 @@ GloveSession::GloveSession(Executor& executor, link::HostEnd& host, SessionConfi
     pollTimeout_.cancel();
     steps_.clear();
     active_.reset();
-    emit(SessionEvent::Kind::LinkHungUp, h.reason);
+    emit(EventCode::LinkHungUp, h.reason);
     setState(SessionState::Idle);
   });
 }
 
-GloveSession::~GloveSession() {
+Session::~Session() {
   host_.onReceive({});
   host_.onHangup({});
 }
 
-Duration GloveSession::watchdogTimeout() const {
+Duration Session::watchdogTimeout() const {
   if (config_.watchdog > Duration::zero()) return config_.watchdog;
   const Duration period = config_.rateHz > 0 ? fromSeconds(1.0 / config_.rateHz) : 100ms;
   return std::max<Duration>(250ms, 8 * period);
 }
 
-void GloveSession::setState(SessionState s) {
+void Session::setState(SessionState s) {
   if (s == state_) return;
   state_ = s;
-  emit(SessionEvent::Kind::StateChanged, std::string(sessionStateName(s)));
+  emit(EventCode::StateChanged, std::string(sessionStateName(s)));
 }
 
-void GloveSession::emit(SessionEvent::Kind k, std::string detail) {
+
+void Session::emit(EventCode code, std::string text) {
   if (!eventHandler_) return;
-  eventHandler_(SessionEvent{k, executor_.now(), state_, std::move(detail)});
+  eventHandler_(device::makeEvent(eventSpec(code), executor_.now(), std::move(text)));
+}
+
+device::State Session::state() const {
+  switch (state_) {
+    case SessionState::Idle: return device::State::Idle;
+    case SessionState::Draining:
+    case SessionState::Resetting:
+    case SessionState::Identifying:
+    case SessionState::WaitingForGlove:
+    case SessionState::Configuring:
+      return recovering_ ? device::State::Recovering : device::State::Starting;
+    case SessionState::Retrying: return device::State::Recovering;
+    case SessionState::Streaming:
+    case SessionState::Polling: return device::State::Running;
+    case SessionState::Stopping:
+    case SessionState::Ready: return device::State::Stopped;
+    case SessionState::Failed: return device::State::Failed;
+  }
+  return device::State::Idle;
+}
+
+ProtocolCounters Session::protocolCounters() const {
+  ProtocolCounters c = counters_;
+  const DecoderCounters& d = decoder_.counters();
+  c.bytesReceived = d.bytesIn + counters_.bytesDrained;
+  c.bytesDiscarded = d.bytesDiscarded;
+  c.resyncs = d.resyncs;
+  c.recordsLost = counters_.pollTimeouts + loss_.lost();
+  return c;
 }
 
 // --- requests ---------------------------------------------------------------------------
 
-void GloveSession::start() {
+Status Session::start() {
   const Target wanted = config_.mode == SessionMode::Stream ? Target::Stream : Target::Poll;
   if (state_ == SessionState::Ready && configured_) {
     target_ = wanted;
     enterTarget();
-    return;
+    return Status::ok();
   }
   if (state_ != SessionState::Idle && state_ != SessionState::Failed &&
       state_ != SessionState::Ready) {
     target_ = wanted;  // an attempt is under way; it ends in the wanted mode
-    return;
+    return Status::ok();
   }
   target_ = wanted;
   const Status s = host_.setLineSettings(config_.line);
   if (!s && s.code() != Errc::Unsupported) {
-    emit(SessionEvent::Kind::AttemptFailed,
+    emit(EventCode::AttemptFailed,
          "cannot set " + config_.line.toString() + ": " + s.reason());
   }
+  recovering_ = false;
   beginAttempt(config_.resetOnStart);
+  return Status::ok();
 }
 
-void GloveSession::stop() {
+Status Session::stop() {
   switch (state_) {
     case SessionState::Streaming:
     case SessionState::Polling:
@@ -178,6 +196,7 @@ void GloveSession::stop() {
       pollTicker_.stop();
       pollTimeout_.cancel();
       pollOutstanding_ = false;
+      loss_.pause();  // a deliberate pause is not a loss
       target_ = Target::Ready;
       setState(SessionState::Stopping);
       // §8.4 / §9.3: the rest of the record in flight, then `03 00`.
@@ -187,22 +206,22 @@ void GloveSession::stop() {
         std::vector<DecoderEvent> none;
         decoder_.expire(none);
         decoder_.expect(Expectation::none());
-        emit(SessionEvent::Kind::StopUnacknowledged, "no 03 00 after Ctrl-C");
+        emit(EventCode::StopUnacknowledged, "no 03 00 after Ctrl-C");
         setState(SessionState::Ready);
       });
-      return;
+      return Status::ok();
     case SessionState::Idle:
     case SessionState::Ready:
     case SessionState::Failed:
     case SessionState::Stopping:
-      return;
+      return Status::ok();
     default:
       target_ = Target::Ready;
-      return;  // initialisation ends in Ready
+      return Status::ok();  // initialisation ends in Ready
   }
 }
 
-void GloveSession::reset() {
+void Session::reset() {
   if (state_ == SessionState::Idle || state_ == SessionState::Failed ||
       state_ == SessionState::Ready || state_ == SessionState::Stopping) {
     target_ = Target::Ready;
@@ -212,7 +231,7 @@ void GloveSession::reset() {
 
 // --- initialisation ----------------------------------------------------------------------
 
-void GloveSession::beginAttempt(bool withReset) {
+void Session::beginAttempt(bool withReset) {
   stepTimer_.cancel();
   watchdog_.cancel();
   retryTimer_.cancel();
@@ -244,11 +263,11 @@ void GloveSession::beginAttempt(bool withReset) {
       s.optional = true;  // "some hardware reportedly fails here, so do not make it fatal"
       s.what = "Ctrl-R";
       s.onReply = [this](const Reply&) {
-        emit(SessionEvent::Kind::ResetDone, "12 0D 0A 00");
+        emit(EventCode::ResetDone, "12 0D 0A 00");
         return true;
       };
       s.onTimeout = [this] {
-        emit(SessionEvent::Kind::ResetUnanswered, "no 12 0D 0A 00 within the reset timeout");
+        emit(EventCode::ResetUnanswered, "no 12 0D 0A 00 within the reset timeout");
       };
       s.state = SessionState::Resetting;
       steps_.push_back(std::move(s));
@@ -258,7 +277,7 @@ void GloveSession::beginAttempt(bool withReset) {
   });
 }
 
-GloveSession::Step GloveSession::queryStep(std::uint8_t letter, std::size_t payload,
+Session::Step Session::queryStep(std::uint8_t letter, std::size_t payload,
                                            std::string what,
                                            std::function<bool(const Reply&)> onPayload) {
   Step s;
@@ -278,20 +297,20 @@ GloveSession::Step GloveSession::queryStep(std::uint8_t letter, std::size_t payl
   return s;
 }
 
-GloveSession::Step GloveSession::gloveOkStep() {
+Session::Step Session::gloveOkStep() {
   // §3.5 / §9.10: `?G` must be 3 (initialised and plugged) before anything else.
   return queryStep('G', 1, "?G (glove OK)", [this](const Reply& r) {
     const std::uint8_t v = r.payload[0];
     if ((v & (kGloveValid | kGlovePlugged)) == (kGloveValid | kGlovePlugged)) {
       if (unplugged_) {
         unplugged_ = false;
-        emit(SessionEvent::Kind::GlovePlugged, "?G = 3");
+        emit(EventCode::GlovePlugged, "?G = 3");
       }
       return true;
     }
     if (!unplugged_) {
       unplugged_ = true;
-      emit(SessionEvent::Kind::GloveUnplugged, "?G = " + std::to_string(v));
+      emit(EventCode::GloveUnplugged, "?G = " + std::to_string(v));
     }
     setState(SessionState::WaitingForGlove);
     retryTimer_.armAfter(config_.retryDelay, [this] {
@@ -302,7 +321,7 @@ GloveSession::Step GloveSession::gloveOkStep() {
   });
 }
 
-void GloveSession::queueIdentify() {
+void Session::queueIdentify() {
   steps_.push_back(gloveOkStep());
   steps_.push_back(queryStep('S', 1, "?S (sensor count)", [this](const Reply& r) {
     const std::uint8_t n = r.payload[0];
@@ -327,7 +346,7 @@ void GloveSession::queueIdentify() {
       const std::string why = "the glove on " + host_.name() + " is a " +
                               std::string(handName(info_.hand)) + " glove, expected " +
                               std::string(handName(*config_.expectedHand)) + " (ports swapped?)";
-      emit(SessionEvent::Kind::HandMismatch, why);
+      emit(EventCode::HandMismatch, why);
       stepTimer_.cancel();
       steps_.clear();
       setState(SessionState::Failed);
@@ -369,13 +388,13 @@ void GloveSession::queueIdentify() {
       d += ", version " + std::to_string(*info_.firmwareVersion) + "/" +
            std::to_string(*info_.formatVersion);
     }
-    emit(SessionEvent::Kind::Identified, d);
+    emit(EventCode::Identified, d);
     return queueConfigure();
   };
   steps_.push_back(std::move(done));
 }
 
-GloveSession::Step GloveSession::setStep(Bytes bytes, std::string what) {
+Session::Step Session::setStep(Bytes bytes, std::string what) {
   Step s;
   const std::uint8_t letter = bytes[0];
   s.bytes = std::move(bytes);
@@ -387,7 +406,7 @@ GloveSession::Step GloveSession::setStep(Bytes bytes, std::string what) {
     if (!r.ok()) {
       const std::string why =
           what + " refused with e" + std::string(1, static_cast<char>(*r.errors.ordered()[0]));
-      emit(SessionEvent::Kind::CommandRejected, why);
+      emit(EventCode::CommandRejected, why);
       attemptFailed(why);
       return false;
     }
@@ -396,10 +415,10 @@ GloveSession::Step GloveSession::setStep(Bytes bytes, std::string what) {
   return s;
 }
 
-bool GloveSession::queueConfigure() {
+bool Session::queueConfigure() {
   const std::uint32_t mask = config_.sensorMask.value_or(info_.hardwareMask) & info_.hardwareMask;
   if (mask == 0) {
-    emit(SessionEvent::Kind::AttemptFailed,
+    emit(EventCode::AttemptFailed,
          "the configured sensor mask " + hex2(*config_.sensorMask, 6) +
              " selects none of the glove's sensors (K=" + hex2(info_.hardwareMask, 6) + ")");
     setState(SessionState::Failed);
@@ -431,7 +450,7 @@ bool GloveSession::queueConfigure() {
     t.state = SessionState::Configuring;
     t.onReply = [this](const Reply& r) {
       if (!r.ok()) {
-        emit(SessionEvent::Kind::CommandRejected, "t refused");
+        emit(EventCode::CommandRejected, "t refused");
         attemptFailed("t (sample period, ASCII) refused");
         return false;
       }
@@ -452,7 +471,7 @@ bool GloveSession::queueConfigure() {
                   setup_.format.status ? 1 : 0, setup_.format.timestamp ? 1 : 0,
                   setup_.filter ? 1 : 0, setup_.period.w1, setup_.period.w2,
                   setup_.period.rateHz());
-    emit(SessionEvent::Kind::Configured, d);
+    emit(EventCode::Configured, d);
     // §6.2: warn when the line and the digitiser cannot keep up with T.
     const link::LineSettings line = host_.lineSettings();
     const Duration cycle =
@@ -467,7 +486,7 @@ bool GloveSession::queueConfigure() {
                     "the filter %s (spec §6.2); records will carry e s",
                     setup_.period.rateHz(), 1.0 / toSeconds(cycle), setup_.format.sensors,
                     line.baud, setup_.filter ? "on" : "off");
-      emit(SessionEvent::Kind::RateAboveAchievable, w);
+      emit(EventCode::RateAboveAchievable, w);
     }
     return true;
   };
@@ -477,7 +496,7 @@ bool GloveSession::queueConfigure() {
   return true;
 }
 
-void GloveSession::runNextStep() {
+void Session::runNextStep() {
   for (;;) {
     if (steps_.empty()) {
       active_.reset();
@@ -502,14 +521,14 @@ void GloveSession::runNextStep() {
   }
 }
 
-void GloveSession::stepTimedOut(std::uint64_t id) {
+void Session::stepTimedOut(std::uint64_t id) {
   decoder_.expire(events_);  // may resolve an ambiguous `? X e c 00`
   dispatch();
   if (!active_ || id != stepId_) return;  // the reply came after all; later steps run
   ++counters_.replyTimeouts;
   Step step = std::move(*active_);
   active_.reset();
-  emit(SessionEvent::Kind::ReplyTimeout, "no reply to " + step.what);
+  emit(EventCode::ReplyTimeout, "no reply to " + step.what);
   decoder_.expect(Expectation::none());
   if (step.optional) {
     if (step.onTimeout) step.onTimeout();
@@ -519,19 +538,22 @@ void GloveSession::stepTimedOut(std::uint64_t id) {
   attemptFailed("no reply to " + step.what);
 }
 
-void GloveSession::attemptFailed(const std::string& why) {
+void Session::attemptFailed(const std::string& why) {
   ++counters_.attemptsFailed;
   stepTimer_.cancel();
   steps_.clear();
   active_.reset();
   decoder_.setRecordFormat(std::nullopt);
   decoder_.reset();
-  emit(SessionEvent::Kind::AttemptFailed, why);
+  emit(EventCode::AttemptFailed, why);
+  recovering_ = true;
+  loss_.pause();
   setState(SessionState::Retrying);
   retryTimer_.armAfter(config_.retryDelay, [this] { beginAttempt(false); });
 }
 
-void GloveSession::enterTarget() {
+void Session::enterTarget() {
+  recovering_ = false;
   switch (target_) {
     case Target::Ready:
       setState(SessionState::Ready);
@@ -550,21 +572,22 @@ void GloveSession::enterTarget() {
   }
 }
 
-void GloveSession::reinitialise(const std::string& why) {
+void Session::reinitialise(const std::string& why) {
   ++counters_.reinitialisations;
-  emit(SessionEvent::Kind::Reinitialising, why);
+  recovering_ = true;
+  emit(EventCode::Reinitialising, why);
   beginAttempt(false);
 }
 
-void GloveSession::armWatchdog() {
+void Session::armWatchdog() {
   watchdog_.armAfter(watchdogTimeout(), [this] {
     ++counters_.watchdogExpiries;
-    emit(SessionEvent::Kind::WatchdogExpired, "no record for " + formatDuration(watchdogTimeout()));
+    emit(EventCode::WatchdogExpired, "no record for " + formatDuration(watchdogTimeout()));
     reinitialise("watchdog");
   });
 }
 
-Duration GloveSession::pollReplyTimeout() const {
+Duration Session::pollReplyTimeout() const {
   // The reply takes the digitising time plus its wire time (§6.2); allow
   // twice that plus 5 ms, at least one poll period, at most replyTimeout.
   const link::LineSettings line = host_.lineSettings();
@@ -576,7 +599,7 @@ Duration GloveSession::pollReplyTimeout() const {
   return std::min(config_.replyTimeout, std::max(period, 2 * expected + 5ms));
 }
 
-void GloveSession::pollTick() {
+void Session::pollTick() {
   if (pollOutstanding_) {
     ++counters_.pollsSkipped;
     return;
@@ -587,14 +610,14 @@ void GloveSession::pollTick() {
   pollTimeout_.armAfter(pollReplyTimeout(), [this] { pollTimedOut(); });
 }
 
-void GloveSession::pollTimedOut() {
+void Session::pollTimedOut() {
   decoder_.expire(events_);
   dispatch();
   if (!pollOutstanding_) return;
   pollOutstanding_ = false;
   ++counters_.pollTimeouts;
   ++pollMisses_;
-  emit(SessionEvent::Kind::ReplyTimeout, "no record in reply to G");
+  emit(EventCode::ReplyTimeout, "no record in reply to G");
   if (pollMisses_ >= config_.pollTimeoutsBeforeReinit) {
     reinitialise(std::to_string(pollMisses_) + " polls unanswered");
   }
@@ -602,7 +625,7 @@ void GloveSession::pollTimedOut() {
 
 // --- bytes in ----------------------------------------------------------------------------------
 
-void GloveSession::receive(std::span<const std::uint8_t> data, Instant at) {
+void Session::receive(std::span<const std::uint8_t> data, Instant at) {
   if (state_ == SessionState::Draining) {
     counters_.bytesDrained += data.size();  // §10 step 2: drop whatever was in flight
     return;
@@ -611,7 +634,7 @@ void GloveSession::receive(std::span<const std::uint8_t> data, Instant at) {
   dispatch();
 }
 
-void GloveSession::dispatch() {
+void Session::dispatch() {
   if (events_.empty()) return;
   std::vector<DecoderEvent> batch;
   batch.swap(events_);
@@ -628,13 +651,13 @@ void GloveSession::dispatch() {
   }
 }
 
-void GloveSession::handleReply(const Reply& reply) {
+void Session::handleReply(const Reply& reply) {
   if (reply.kind == ReplyKind::Control && !reply.solicited) {
     if (reply.letter == kReset || reply.letter == 'R' || reply.letter == 'r') {
       // An unsolicited `12 0D 0A 00`: the CGIU restarted (power glitch,
       // watchdog) and is back at its defaults, not streaming.
       ++counters_.deviceResets;
-      emit(SessionEvent::Kind::DeviceReset, "unsolicited 12 0D 0A 00");
+      emit(EventCode::DeviceReset, "unsolicited 12 0D 0A 00");
       if (state_ != SessionState::Idle && state_ != SessionState::Failed &&
           state_ != SessionState::Draining && state_ != SessionState::Resetting) {
         reinitialise("device restarted");
@@ -657,7 +680,7 @@ void GloveSession::handleReply(const Reply& reply) {
   runNextStep();
 }
 
-void GloveSession::handleRecord(const RecordEvent& ev) {
+void Session::handleRecord(const RecordEvent& ev) {
   if (state_ != SessionState::Streaming && state_ != SessionState::Polling &&
       state_ != SessionState::Stopping) {
     return;
@@ -687,35 +710,43 @@ void GloveSession::handleRecord(const RecordEvent& ev) {
         mapDeviceTime(*r.timestamp, ev.lastByte, recordLength(r.format(), r.errors), &deviceTime);
     s.deviceTime = deviceTime;
   }
-  ++counters_.samples;
+  ++counters_.records;
   if (!r.errors.empty()) ++counters_.samplesWithErrors;
   noteErrors(r.errors, s.status);
+  // Streaming on the T grid: a lost record shows as a gap. Records that
+  // carry e s come back to back at the glove's own pace, not on the grid.
+  if (state_ == SessionState::Streaming && !tooFast_) {
+    loss_.setPeriod(setup_.period.period());
+    loss_.record(ev.firstByte);
+  } else {
+    loss_.pause();
+  }
   s.timing.decoded = executor_.now();
   if (sampleHandler_) sampleHandler_(s);
 }
 
-void GloveSession::noteErrors(const ErrorSet& errors, std::optional<GloveStatus> status) {
+void Session::noteErrors(const ErrorSet& errors, std::optional<GloveStatus> status) {
   const bool unplugged = errors.has(ErrorCode::GloveNotPlugged) || (status && !status->plugged);
   if (unplugged != unplugged_) {
     unplugged_ = unplugged;
-    emit(unplugged ? SessionEvent::Kind::GloveUnplugged : SessionEvent::Kind::GlovePlugged,
+    emit(unplugged ? EventCode::GloveUnplugged : EventCode::GlovePlugged,
          unplugged ? "records carry e g" : "records clean again");
   }
   const bool tooFast = errors.has(ErrorCode::SamplingTooFast);
   if (tooFast != tooFast_) {
     tooFast_ = tooFast;
-    emit(tooFast ? SessionEvent::Kind::SamplingTooFast : SessionEvent::Kind::SamplingOk,
+    emit(tooFast ? EventCode::SamplingTooFast : EventCode::SamplingOk,
          tooFast ? "records carry e s: T is shorter than the glove can sample and send"
                  : "records without e s");
   }
   const bool syncTooFast = errors.has(ErrorCode::SyncTooFast);
   if (syncTooFast && !syncTooFast_) {
-    emit(SessionEvent::Kind::SyncTooFast, "records carry e y: external sync faster than sampling");
+    emit(EventCode::SyncTooFast, "records carry e y: external sync faster than sampling");
   }
   syncTooFast_ = syncTooFast;
 }
 
-std::optional<Instant> GloveSession::mapDeviceTime(std::uint32_t ticks, Instant lastByte,
+std::optional<Instant> Session::mapDeviceTime(std::uint32_t ticks, Instant lastByte,
                                                    std::size_t recordBytes, Duration* deviceTime) {
   // §4.3: unwrap the 32-bit count (it wraps after ~10.36 h).
   if (!lastTicks_) {

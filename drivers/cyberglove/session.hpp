@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "core/device/stream_loss.hpp"
+#include "core/device/vocabulary.hpp"
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "core/timing.hpp"
@@ -127,44 +129,40 @@ struct Sample {
   }
 };
 
-struct SessionEvent {
-  enum class Kind : std::uint8_t {
-    StateChanged,
-    Identified,  ///< ?G/?S/?K/?R answered; detail has the summary
-    Configured,
-    RateAboveAchievable,  ///< §6.2 model: the glove will flag records with es
-    GloveUnplugged,       ///< ?G ≠ 3, `e g` in records, or status bit 0 (edge)
-    GlovePlugged,         ///< back (edge)
-    SamplingTooFast,      ///< `e s` in records (edge)
-    SamplingOk,           ///< `e s` gone (edge)
-    SyncTooFast,          ///< `e y` in records (edge)
-    ReplyTimeout,         ///< a command went unanswered
-    CommandRejected,      ///< a set command came back with `e c`
-    StopUnacknowledged,   ///< no `03 00` after Ctrl-C (§10 step 8 expects it)
-    ResetDone,            ///< `12 0D 0A 00` arrived
-    ResetUnanswered,      ///< no reply to Ctrl-R (not fatal, §10 step 3)
-    DeviceReset,          ///< an unsolicited `12 0D 0A 00`: the CGIU restarted by itself
-    WatchdogExpired,
-    Reinitialising,
-    HandMismatch,
-    AttemptFailed,  ///< an initialisation attempt failed; detail says why
-    LinkHungUp,     ///< the port went away; the session is Idle
-  };
-  Kind kind = Kind::StateChanged;
-  Instant at{};
-  SessionState state = SessionState::Idle;
-  std::string detail;
+/// What the session reports (device::Event::code); kinds and severities
+/// are decided once, in eventSpec()'s table.
+enum class EventCode : std::uint16_t {
+  StateChanged,
+  Identified,  ///< ?G/?S/?K/?R answered; the text has the summary
+  Configured,
+  RateAboveAchievable,  ///< §6.2 model: the glove will flag records with es
+  GloveUnplugged,       ///< ?G ≠ 3, `e g` in records, or status bit 0 (edge)
+  GlovePlugged,         ///< back (edge)
+  SamplingTooFast,      ///< `e s` in records (edge)
+  SamplingOk,           ///< `e s` gone (edge)
+  SyncTooFast,          ///< `e y` in records (edge)
+  ReplyTimeout,         ///< a command went unanswered
+  CommandRejected,      ///< a set command came back with `e c`
+  StopUnacknowledged,   ///< no `03 00` after Ctrl-C (§10 step 8 expects it)
+  ResetDone,            ///< `12 0D 0A 00` arrived
+  ResetUnanswered,      ///< no reply to Ctrl-R (not fatal, §10 step 3)
+  DeviceReset,          ///< an unsolicited `12 0D 0A 00`: the CGIU restarted by itself
+  WatchdogExpired,
+  Reinitialising,
+  HandMismatch,
+  AttemptFailed,  ///< an initialisation attempt failed; the text says why
+  LinkHungUp,     ///< the port went away; the session is Idle
 };
+[[nodiscard]] const device::EventSpec& eventSpec(EventCode code);
+[[nodiscard]] inline bool is(const device::Event& e, EventCode code) {
+  return e.code == static_cast<std::uint16_t>(code);
+}
 
-[[nodiscard]] std::string_view sessionEventName(SessionEvent::Kind k);
-
-struct SessionCounters {
-  std::uint64_t samples = 0;
+/// The shared counters and what only the glove session counts.
+struct ProtocolCounters : device::Counters {
   std::uint64_t samplesWithErrors = 0;  ///< carried eg / es / ey
   std::uint64_t attempts = 0;           ///< initialisation attempts begun
   std::uint64_t attemptsFailed = 0;
-  std::uint64_t reinitialisations = 0;  ///< watchdog, poll timeouts or device reset
-  std::uint64_t watchdogExpiries = 0;
   std::uint64_t replyTimeouts = 0;
   std::uint64_t pollsSent = 0;
   std::uint64_t pollTimeouts = 0;
@@ -173,33 +171,36 @@ struct SessionCounters {
   std::uint64_t deviceResets = 0;  ///< unsolicited reset banners
 };
 
-class GloveSession {
+class Session final : public device::Session {
  public:
   using SampleHandler = std::function<void(const Sample&)>;
-  using EventHandler = std::function<void(const SessionEvent&)>;
 
-  GloveSession(Executor& executor, link::HostEnd& host, SessionConfig config);
-  ~GloveSession();
-  GloveSession(const GloveSession&) = delete;
-  GloveSession& operator=(const GloveSession&) = delete;
+  Session(Executor& executor, link::HostEnd& host, SessionConfig config);
+  ~Session() override;
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
   void onSample(SampleHandler h) { sampleHandler_ = std::move(h); }
-  void onEvent(EventHandler h) { eventHandler_ = std::move(h); }
+  void onEvent(EventHandler h) override { eventHandler_ = std::move(h); }
 
   /// Sets the host line, then initialises and enters the configured mode.
-  /// From Ready it only restarts sampling.
-  void start();
+  /// From Ready it only restarts sampling. A line the link refuses is an
+  /// event (AttemptFailed), not an error: the attempt goes on.
+  Status start() override;
   /// Stops streaming or polling (Ctrl-C, waits for `03 00`), then Ready.
-  void stop();
+  Status stop() override;
   /// Ctrl-C, Ctrl-R, waits for the restart (§2.1), re-identifies,
   /// reconfigures and resumes the mode that was running (or Ready).
   void reset();
 
-  [[nodiscard]] SessionState state() const { return state_; }
+  [[nodiscard]] device::State state() const override;
+  [[nodiscard]] std::string_view stateText() const override { return sessionStateName(state_); }
+  [[nodiscard]] device::Counters counters() const override { return protocolCounters(); }
+  [[nodiscard]] SessionState protocolState() const { return state_; }
+  [[nodiscard]] ProtocolCounters protocolCounters() const;
   [[nodiscard]] const GloveInfo& info() const { return info_; }
   [[nodiscard]] const GloveSetup& setup() const { return setup_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }
-  [[nodiscard]] const SessionCounters& counters() const { return counters_; }
   [[nodiscard]] const DecoderCounters& decoderCounters() const { return decoder_.counters(); }
   /// The watchdog in force (config or derived from the rate).
   [[nodiscard]] Duration watchdogTimeout() const;
@@ -222,7 +223,7 @@ class GloveSession {
   enum class Target : std::uint8_t { Ready, Stream, Poll };
 
   void setState(SessionState s);
-  void emit(SessionEvent::Kind k, std::string detail = {});
+  void emit(EventCode code, std::string text = {});
   void receive(std::span<const std::uint8_t> data, Instant at);
   void handleRecord(const RecordEvent& ev);
   void handleReply(const Reply& reply);
@@ -261,6 +262,7 @@ class GloveSession {
   GloveInfo info_;
   GloveSetup setup_;
   bool configured_ = false;
+  bool recovering_ = false;  ///< initialising again after a fault (state(): Recovering)
   bool unplugged_ = false;
   bool tooFast_ = false;
   bool syncTooFast_ = false;
@@ -282,7 +284,8 @@ class GloveSession {
   std::int64_t unwrappedTicks_ = 0;
   std::deque<std::pair<std::uint64_t, Duration>> offsetWindow_;
 
-  SessionCounters counters_;
+  ProtocolCounters counters_;
+  device::StreamLossMeter loss_;  ///< streaming: records lost by time
   std::uint64_t sequence_ = 0;
 };
 

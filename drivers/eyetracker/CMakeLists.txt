@@ -2,4 +2,4 @@
 # 12-byte records) and the host-side session. Spec: specs/eyetracker.md.
 director_add_library(eye_driver
   SOURCES iscan.cpp asl.cpp sample.cpp session.cpp
-  DEPENDS director::link)
+  DEPENDS director::link director::device)

@@ -5,37 +5,29 @@
 
 namespace director::eye {
 
-std::string_view eyeEventKindName(EyeEventKind kind) {
-  switch (kind) {
-    case EyeEventKind::Started:
-      return "started";
-    case EyeEventKind::Stopped:
-      return "stopped";
-    case EyeEventKind::Locked:
-      return "locked";
-    case EyeEventKind::LockLost:
-      return "lock-lost";
-    case EyeEventKind::TrackLost:
-      return "track-lost";
-    case EyeEventKind::TrackRegained:
-      return "track-regained";
-    case EyeEventKind::WatchdogFired:
-      return "watchdog";
-    case EyeEventKind::FramesMissed:
-      return "frames-missed";
-    case EyeEventKind::FrameDiscontinuity:
-      return "frame-discontinuity";
-    case EyeEventKind::LayoutMismatch:
-      return "layout-mismatch";
-    case EyeEventKind::LinkWarning:
-      return "link-warning";
-    case EyeEventKind::HungUp:
-      return "hung-up";
-  }
-  return "?";
+const device::EventSpec& eventSpec(EventCode code) {
+  using device::EventKind;
+  using device::Severity;
+  using C = EventCode;
+  static constexpr device::EventSpec kTable[] = {
+      {std::uint16_t(C::Started), "started", EventKind::State, Severity::Info},
+      {std::uint16_t(C::Stopped), "stopped", EventKind::State, Severity::Info},
+      {std::uint16_t(C::Locked), "locked", EventKind::Info, Severity::Info},
+      {std::uint16_t(C::LockLost), "lock-lost", EventKind::Warning, Severity::Warning},
+      {std::uint16_t(C::TrackLost), "track-lost", EventKind::Info, Severity::Warning},
+      {std::uint16_t(C::TrackRegained), "track-regained", EventKind::Info, Severity::Info},
+      {std::uint16_t(C::WatchdogFired), "watchdog", EventKind::Watchdog, Severity::Warning},
+      {std::uint16_t(C::FramesMissed), "frames-missed", EventKind::Warning, Severity::Warning},
+      {std::uint16_t(C::FrameDiscontinuity), "frame-discontinuity", EventKind::Warning,
+       Severity::Warning},
+      {std::uint16_t(C::LayoutMismatch), "layout-mismatch", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::LinkWarning), "link-warning", EventKind::Warning, Severity::Warning},
+      {std::uint16_t(C::HungUp), "hung-up", EventKind::Error, Severity::Error},
+  };
+  return kTable[static_cast<std::size_t>(code)];
 }
 
-EyeSession::EyeSession(Executor& executor, link::HostEnd& host, EyeSessionConfig config)
+Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
     : executor_(executor),
       host_(host),
       config_(std::move(config)),
@@ -45,17 +37,19 @@ EyeSession::EyeSession(Executor& executor, link::HostEnd& host, EyeSessionConfig
   host_.onReceive([this](std::span<const std::uint8_t> b, Instant at) { receive(b, at); });
   host_.onHangup([this](const link::Hangup& h) {
     started_ = false;
+    hungUp_ = true;
     watchdog_.cancel();
-    emitEvent(EyeEventKind::HungUp, h.reason);
+    loss_.pause();
+    emitEvent(EventCode::HungUp, h.reason);
   });
 }
 
-EyeSession::~EyeSession() {
+Session::~Session() {
   host_.onReceive({});
   host_.onHangup({});
 }
 
-Status EyeSession::validate(const EyeSessionConfig& config) {
+Status Session::validate(const SessionConfig& config) {
   if (config.watchdogTimeout < Duration::zero()) {
     return {Errc::InvalidArgument, "the watchdog timeout cannot be negative"};
   }
@@ -71,34 +65,51 @@ Status EyeSession::validate(const EyeSessionConfig& config) {
   return Status::ok();
 }
 
-link::LineSettings EyeSession::lineSettings() const {
+link::LineSettings Session::lineSettings() const {
   return config_.line.value_or(defaultLineSettings(config_.protocol));
 }
 
-bool EyeSession::locked() const {
+bool Session::locked() const {
   return config_.protocol == EyeProtocol::Iscan ? iscan_.locked() : asl_.locked();
 }
 
-EyeSessionCounters EyeSession::counters() const {
-  EyeSessionCounters c = counters_;
+ProtocolCounters Session::protocolCounters() const {
+  ProtocolCounters c = counters_;
   c.decoder = config_.protocol == EyeProtocol::Iscan ? iscan_.counters() : asl_.counters();
+  c.bytesReceived = c.decoder.bytesFed;
+  c.bytesDiscarded = c.decoder.bytesDiscarded;
+  c.resyncs = c.decoder.resyncs;
+  c.recordsLost = c.framesMissed + loss_.lost();
   return c;
 }
 
-Status EyeSession::writeByte(std::uint8_t value) {
+device::State Session::state() const {
+  if (hungUp_) return device::State::Failed;
+  if (!started_) return counters_.startsSent + counters_.stopsSent > 0 || seenLocks_ > 0
+                            ? device::State::Stopped
+                            : device::State::Idle;
+  if (locked()) return device::State::Running;
+  return seenLocks_ > 0 ? device::State::Recovering : device::State::Starting;
+}
+
+std::string_view Session::stateText() const {
+  return started_ ? (locked() ? "streaming" : "hunting") : "stopped";
+}
+
+Status Session::writeByte(std::uint8_t value) {
   if (!host_.isOpen()) return {Errc::Closed, "the eye tracker link is closed"};
   const std::array<std::uint8_t, 1> b{value};
   host_.write(b);
   return Status::ok();
 }
 
-Status EyeSession::start() {
+Status Session::start() {
   if (Status s = validate(config_); !s) return s;
   if (!host_.isOpen()) return {Errc::Closed, "the eye tracker link is closed"};
   if (Status s = host_.setLineSettings(lineSettings()); !s) {
     if (s.code() != Errc::Unsupported) return s;
     // A TCP link has no UART to set; the far end's serial server does.
-    emitEvent(EyeEventKind::LinkWarning, "line settings not set: " + s.reason());
+    emitEvent(EventCode::LinkWarning, "line settings not set: " + s.reason());
   }
   if (config_.protocol == EyeProtocol::Iscan) {
     if (config_.purgeBeforeStart) {
@@ -106,7 +117,7 @@ Status EyeSession::start() {
       if (Status s = writeByte(config_.commands.stop); !s) return s;
       ++counters_.stopsSent;
       if (Status s = host_.flushInput(); !s && s.code() != Errc::Unsupported) {
-        emitEvent(EyeEventKind::LinkWarning, "input not purged: " + s.reason());
+        emitEvent(EventCode::LinkWarning, "input not purged: " + s.reason());
       }
       iscan_.reset();
     }
@@ -114,8 +125,11 @@ Status EyeSession::start() {
     ++counters_.startsSent;
   }
   started_ = true;
+  hungUp_ = false;
   startedAt_ = executor_.now();
-  emitEvent(EyeEventKind::Started,
+  if (config_.protocol == EyeProtocol::Iscan && config_.rateHz && *config_.rateHz > 0)
+    loss_.setPeriod(fromSeconds(1.0 / *config_.rateHz));
+  emitEvent(EventCode::Started,
             config_.protocol == EyeProtocol::Iscan
                 ? "start byte sent, " + lineSettings().toString()
                 : "listening, " + lineSettings().toString() + " (ASL streams without commands)");
@@ -125,19 +139,20 @@ Status EyeSession::start() {
   return Status::ok();
 }
 
-Status EyeSession::stop() {
+Status Session::stop() {
   watchdog_.cancel();
   const bool was = started_;
   started_ = false;
+  loss_.pause();  // a deliberate pause is not a loss
   if (config_.protocol == EyeProtocol::Iscan) {
     if (Status s = writeByte(config_.commands.stop); !s) return s;  // §2.5
     ++counters_.stopsSent;
   }
-  if (was) emitEvent(EyeEventKind::Stopped, "");
+  if (was) emitEvent(EventCode::Stopped, "");
   return Status::ok();
 }
 
-Status EyeSession::sendMarker(std::uint8_t value) {
+Status Session::sendMarker(std::uint8_t value) {
   if (config_.protocol != EyeProtocol::Iscan) {
     return {Errc::Unsupported, "the ASL serial stream takes no host bytes (spec §3.1)"};
   }
@@ -147,11 +162,11 @@ Status EyeSession::sendMarker(std::uint8_t value) {
   return Status::ok();
 }
 
-void EyeSession::armWatchdog(Instant deadline) {
+void Session::armWatchdog(Instant deadline) {
   watchdog_.armAt(deadline, [this] { watchdogCheck(); });
 }
 
-void EyeSession::watchdogCheck() {
+void Session::watchdogCheck() {
   if (!started_) return;
   const Instant now = executor_.now();
   const Instant quietSince =
@@ -161,36 +176,40 @@ void EyeSession::watchdogCheck() {
     armWatchdog(quietSince + config_.watchdogTimeout);
     return;
   }
-  ++counters_.watchdogFires;
+  ++counters_.watchdogExpiries;
   std::string detail = "no record for " + formatDuration(now - quietSince);
   if (config_.protocol == EyeProtocol::Iscan) {
     if (writeByte(config_.commands.start)) {
       ++counters_.startsSent;
+      ++counters_.reinitialisations;  // re-sending start is the ISCAN session's re-initialisation
       detail += "; start re-sent";
     }
   }
-  emitEvent(EyeEventKind::WatchdogFired, std::move(detail), counters_.watchdogFires,
+  emitEvent(EventCode::WatchdogFired, std::move(detail), counters_.watchdogExpiries,
             now - quietSince);
   armWatchdog(now + config_.watchdogTimeout);
 }
 
-void EyeSession::emitEvent(EyeEventKind kind, std::string detail, std::uint64_t count,
-                           Duration duration) {
+void Session::emitEvent(EventCode code, std::string text, std::uint64_t count,
+                        Duration duration) {
   if (!eventHandler_) return;
-  eventHandler_(EyeEvent{kind, executor_.now(), std::move(detail), count, duration});
+  device::Event e = device::makeEvent(eventSpec(code), executor_.now(), std::move(text));
+  e.count = count;
+  e.duration = duration;
+  eventHandler_(e);
 }
 
-void EyeSession::noteDecoderState(std::uint64_t locks, std::uint64_t resyncs) {
+void Session::noteDecoderState(std::uint64_t locks, std::uint64_t resyncs) {
   // A decoder only loses a lock it holds and only locks when it has none,
   // so its locks and resyncs alternate: lock 1, loss 1, lock 2, ... That
   // fixes the order of the events one receive() produced.
   while (seenLocks_ < locks || seenResyncs_ < resyncs) {
     if (seenLocks_ == seenResyncs_ && seenLocks_ < locks) {
       ++seenLocks_;
-      emitEvent(EyeEventKind::Locked, "", seenLocks_);
+      emitEvent(EventCode::Locked, "", seenLocks_);
     } else if (seenResyncs_ < resyncs) {
       ++seenResyncs_;
-      emitEvent(EyeEventKind::LockLost, "a header was not where the framing said; hunting",
+      emitEvent(EventCode::LockLost, "a header was not where the framing said; hunting",
                 seenResyncs_);
     } else {
       seenLocks_ = locks;  // not reachable while the alternation holds
@@ -198,18 +217,18 @@ void EyeSession::noteDecoderState(std::uint64_t locks, std::uint64_t resyncs) {
   }
 }
 
-void EyeSession::noteFrameNumber(std::uint16_t frame) {
+void Session::noteFrameNumber(std::uint16_t frame) {
   if (lastFrame_) {
     const auto step = static_cast<std::uint16_t>(frame - *lastFrame_);  // §6 pitfall 13: wraps
     if (step != 1) {
       const std::uint32_t missed = static_cast<std::uint16_t>(step - 1);
       if (step != 0 && missed <= config_.maxFrameGap) {
         counters_.framesMissed += missed;
-        emitEvent(EyeEventKind::FramesMissed,
+        emitEvent(EventCode::FramesMissed,
                   "frame " + std::to_string(*lastFrame_) + " -> " + std::to_string(frame), missed);
       } else {
         ++counters_.frameDiscontinuities;
-        emitEvent(EyeEventKind::FrameDiscontinuity,
+        emitEvent(EventCode::FrameDiscontinuity,
                   "frame " + std::to_string(*lastFrame_) + " -> " + std::to_string(frame));
       }
     }
@@ -217,7 +236,7 @@ void EyeSession::noteFrameNumber(std::uint16_t frame) {
   lastFrame_ = frame;
 }
 
-void EyeSession::receive(bytes::ByteSpan bytes, Instant at) {
+void Session::receive(bytes::ByteSpan bytes, Instant at) {
   if (config_.protocol == EyeProtocol::Iscan) {
     iscanFrames_.clear();
     iscan_.feed(bytes, at, iscanFrames_);
@@ -228,7 +247,7 @@ void EyeSession::receive(bytes::ByteSpan bytes, Instant at) {
     }
     if (const auto n = iscan_.suspectedChannelCount(); n && n != reportedChannelCount_) {
       reportedChannelCount_ = n;
-      emitEvent(EyeEventKind::LayoutMismatch,
+      emitEvent(EventCode::LayoutMismatch,
                 "headers recur every " + std::to_string(2 + 2 * *n) + " bytes: the tracker sends " +
                     std::to_string(*n) + " channels, the layout has " +
                     std::to_string(config_.layout.channelCount()) + " (" +
@@ -247,10 +266,11 @@ void EyeSession::receive(bytes::ByteSpan bytes, Instant at) {
   }
 }
 
-void EyeSession::deliver(EyeSample sample, Instant firstByte, Instant lastByte) {
+void Session::deliver(EyeSample sample, Instant firstByte, Instant lastByte) {
   const Instant now = executor_.now();
   lastRecordAt_ = now;
-  sample.index = counters_.samples++;
+  sample.index = counters_.records++;
+  if (started_) loss_.record(firstByte);
   sample.timing.firstByte = firstByte;
   sample.timing.lastByte = lastByte;
   sample.timing.decoded = now;
@@ -260,12 +280,12 @@ void EyeSession::deliver(EyeSample sample, Instant firstByte, Instant lastByte) 
       tracking_ = false;
       trackLostAt_ = firstByte;
       ++counters_.trackLosses;
-      emitEvent(EyeEventKind::TrackLost, "all tracking values zero");
+      emitEvent(EventCode::TrackLost, "all tracking values zero");
     }
   } else if (!tracking_) {
     tracking_ = true;
     const Duration lost = trackLostAt_ ? firstByte - *trackLostAt_ : Duration::zero();
-    emitEvent(EyeEventKind::TrackRegained, "", 0, lost);
+    emitEvent(EventCode::TrackRegained, "", 0, lost);
     trackLostAt_.reset();
   }
   anySample_ = true;

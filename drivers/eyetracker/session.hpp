@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "core/device/stream_loss.hpp"
+#include "core/device/vocabulary.hpp"
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "core/status.hpp"
@@ -26,7 +28,7 @@
 
 namespace director::eye {
 
-struct EyeSessionConfig {
+struct SessionConfig {
   EyeProtocol protocol = EyeProtocol::Iscan;
   /// ISCAN: the channels the tracker is set to send (DQW parameter banks;
   /// no serial command selects them, §2.5), in channel order.
@@ -43,6 +45,10 @@ struct EyeSessionConfig {
   /// host has buffered, so stale bytes from an earlier run do not come
   /// first. ISCAN only.
   bool purgeBeforeStart = true;
+  /// The tracker's field rate, when known (the rig file says it): ISCAN
+  /// records carry no frame number, so records lost are estimated by time
+  /// on this grid (device::StreamLossMeter); nullopt counts none.
+  std::optional<double> rateHz;
   /// ASL: a frame-number step larger than this is a discontinuity (the
   /// tracker restarted, or a corrupt record slipped through), not a count
   /// of missed frames. One minute at 60 Hz.
@@ -51,7 +57,9 @@ struct EyeSessionConfig {
   AslDecoderOptions asl;
 };
 
-enum class EyeEventKind : std::uint8_t {
+/// What the session reports (device::Event::code); kinds and severities
+/// are decided once, in eventSpec()'s table.
+enum class EventCode : std::uint16_t {
   Started,             ///< start() sent the start command (ISCAN) / began listening (ASL)
   Stopped,             ///< stop()
   Locked,              ///< the decoder found the framing (first time or after a resync)
@@ -65,23 +73,16 @@ enum class EyeEventKind : std::uint8_t {
   LinkWarning,         ///< the link refused something the session could do without
   HungUp,              ///< the link went down
 };
+[[nodiscard]] const device::EventSpec& eventSpec(EventCode code);
+[[nodiscard]] inline bool is(const device::Event& e, EventCode code) {
+  return e.code == static_cast<std::uint16_t>(code);
+}
 
-[[nodiscard]] std::string_view eyeEventKindName(EyeEventKind kind);
-
-struct EyeEvent {
-  EyeEventKind kind = EyeEventKind::Started;
-  Instant at{};
-  std::string detail;
-  std::uint64_t count = 0;
-  Duration duration{};
-};
-
-struct EyeSessionCounters {
-  DecoderCounters decoder;  ///< bytes received, records, resyncs, bytes discarded, ...
-  std::uint64_t samples = 0;
+/// The shared counters and what only the eye-tracker session counts.
+struct ProtocolCounters : device::Counters {
+  DecoderCounters decoder;  ///< bytes fed, records, resyncs, bytes discarded, ...
   std::uint64_t lossOfTrackSamples = 0;
   std::uint64_t trackLosses = 0;  ///< TrackLost events
-  std::uint64_t watchdogFires = 0;
   std::uint64_t startsSent = 0;
   std::uint64_t stopsSent = 0;
   std::uint64_t markersSent = 0;
@@ -89,29 +90,28 @@ struct EyeSessionCounters {
   std::uint64_t frameDiscontinuities = 0;
 };
 
-class EyeSession {
+class Session final : public device::Session {
  public:
   using SampleHandler = std::function<void(const EyeSample&)>;
-  using EventHandler = std::function<void(const EyeEvent&)>;
 
   /// Takes over `host`'s receive and hang-up handlers until destroyed.
-  EyeSession(Executor& executor, link::HostEnd& host, EyeSessionConfig config = {});
-  ~EyeSession();
-  EyeSession(const EyeSession&) = delete;
-  EyeSession& operator=(const EyeSession&) = delete;
+  Session(Executor& executor, link::HostEnd& host, SessionConfig config = {});
+  ~Session() override;
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
   /// Checks a configuration without building a session.
-  [[nodiscard]] static Status validate(const EyeSessionConfig& config);
+  [[nodiscard]] static Status validate(const SessionConfig& config);
 
   void onSample(SampleHandler handler) { sampleHandler_ = std::move(handler); }
-  void onEvent(EventHandler handler) { eventHandler_ = std::move(handler); }
+  void onEvent(EventHandler handler) override { eventHandler_ = std::move(handler); }
 
   /// Sets the host line, then (ISCAN) purges if configured and sends the
   /// start byte; arms the watchdog. Closed if the link is down.
-  Status start();
+  Status start() override;
   /// ISCAN: sends the stop byte. Disarms the watchdog. Bytes still on the
   /// line are decoded and delivered.
-  Status stop();
+  Status stop() override;
   /// ISCAN: sends a sync marker 0..127 (§2.2, logged by the tracker as
   /// SerIn0). Unsupported for ASL.
   Status sendMarker(std::uint8_t value);
@@ -121,8 +121,15 @@ class EyeSession {
   /// False between a TrackLost and the next TrackRegained.
   [[nodiscard]] bool tracking() const { return tracking_; }
   [[nodiscard]] std::optional<Instant> lastRecordAt() const { return lastRecordAt_; }
-  [[nodiscard]] EyeSessionCounters counters() const;
-  [[nodiscard]] const EyeSessionConfig& config() const { return config_; }
+  /// Idle before start(), Starting until the decoder locks, Running while
+  /// locked, Recovering while hunting after a lost lock, Stopped, Failed
+  /// once the link hung up.
+  [[nodiscard]] device::State state() const override;
+  /// "streaming" (locked), "hunting" (started, no lock) or "stopped".
+  [[nodiscard]] std::string_view stateText() const override;
+  [[nodiscard]] device::Counters counters() const override { return protocolCounters(); }
+  [[nodiscard]] ProtocolCounters protocolCounters() const;
+  [[nodiscard]] const SessionConfig& config() const { return config_; }
   [[nodiscard]] link::LineSettings lineSettings() const;
 
  private:
@@ -132,13 +139,13 @@ class EyeSession {
   void noteDecoderState(std::uint64_t locks, std::uint64_t resyncs);
   void armWatchdog(Instant deadline);
   void watchdogCheck();
-  void emitEvent(EyeEventKind kind, std::string detail, std::uint64_t count = 0,
+  void emitEvent(EventCode code, std::string text, std::uint64_t count = 0,
                  Duration duration = {});
   Status writeByte(std::uint8_t value);
 
   Executor& executor_;
   link::HostEnd& host_;
-  EyeSessionConfig config_;
+  SessionConfig config_;
   IscanDecoder iscan_;
   AslDecoder asl_;
   std::vector<IscanFrame> iscanFrames_;
@@ -146,8 +153,10 @@ class EyeSession {
   SampleHandler sampleHandler_;
   EventHandler eventHandler_;
   Timer watchdog_;
-  EyeSessionCounters counters_;
+  ProtocolCounters counters_;
+  device::StreamLossMeter loss_;  ///< ISCAN with a known rate: records lost by time
   bool started_ = false;
+  bool hungUp_ = false;
   bool tracking_ = true;
   bool anySample_ = false;
   std::optional<Instant> trackLostAt_;

@@ -8,6 +8,8 @@
 #include <deque>
 #include <utility>
 
+#include "core/device/stream_loss.hpp"
+
 namespace director::fob {
 
 std::string_view configurationName(Configuration c) {
@@ -42,28 +44,22 @@ std::string_view sessionStateName(SessionState s) {
   return "?";
 }
 
-std::string_view eventKindName(SessionEvent::Kind k) {
-  switch (k) {
-    case SessionEvent::Kind::State:
-      return "state";
-    case SessionEvent::Kind::Identified:
-      return "identified";
-    case SessionEvent::Kind::Reset:
-      return "reset";
-    case SessionEvent::Kind::DeviceError:
-      return "device-error";
-    case SessionEvent::Kind::RateMeasured:
-      return "rate";
-    case SessionEvent::Kind::Watchdog:
-      return "watchdog";
-    case SessionEvent::Kind::Recovered:
-      return "recovered";
-    case SessionEvent::Kind::StepFailed:
-      return "step-failed";
-    case SessionEvent::Kind::Warning:
-      return "warning";
-  }
-  return "?";
+const device::EventSpec& eventSpec(EventCode code) {
+  using device::EventKind;
+  using device::Severity;
+  using C = EventCode;
+  static constexpr device::EventSpec kTable[] = {
+      {std::uint16_t(C::State), "state", EventKind::State, Severity::Debug},
+      {std::uint16_t(C::Identified), "identified", EventKind::Info, Severity::Info},
+      {std::uint16_t(C::Reset), "reset", EventKind::Reset, Severity::Info},
+      {std::uint16_t(C::DeviceError), "device-error", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::RateMeasured), "rate", EventKind::Info, Severity::Info},
+      {std::uint16_t(C::Watchdog), "watchdog", EventKind::Watchdog, Severity::Warning},
+      {std::uint16_t(C::Recovered), "recovered", EventKind::Reset, Severity::Info},
+      {std::uint16_t(C::StepFailed), "step-failed", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::Warning), "warning", EventKind::Warning, Severity::Warning},
+  };
+  return kTable[static_cast<std::size_t>(code)];
 }
 
 Status validate(const SessionConfig& c, std::size_t ports) {
@@ -177,15 +173,7 @@ struct Session::Impl {
     int port = 0;
     Format format = Format::PositionAngles;
     BirdCounters counters;
-    /// Stream loss accounting (see accountStreamRecord).
-    struct Segment {
-      bool active = false;
-      Instant phase{};                        ///< min over records j of (first byte - j * period)
-      std::uint64_t n = 0;                    ///< records in the segment
-      std::uint64_t live = 0;                 ///< records missed in the segment so far (confirmed)
-      std::array<std::uint64_t, 8> recent{};  ///< shortfall at the last records (a ring)
-    } segment;
-    std::uint64_t missedBefore = 0;  ///< closed segments and unanswered POINTs
+    device::StreamLossMeter loss;  ///< stream gaps and unanswered POINTs
     std::uint64_t sequence = 0;
     bool awaiting = false;  ///< point mode: requested, not yet received
   };
@@ -243,7 +231,7 @@ struct Session::Impl {
   std::optional<Instant> recoveringSince;
 
   FlockInfo info;
-  SessionCounters c;
+  ProtocolCounters c;
   std::vector<std::function<std::vector<Step>()>> pending;
 
   // --- configuration ---
@@ -272,21 +260,16 @@ struct Session::Impl {
   }
 
   // --- events ---
-  void emit(SessionEvent::Kind kind, std::string text, int address = -1,
-            std::optional<std::uint8_t> code = {}) {
+  void emit(EventCode code, std::string text, int unit = -1, std::uint64_t count = 0) {
     if (!eventHandler) return;
-    SessionEvent e;
-    e.kind = kind;
-    e.at = ex.now();
-    e.text = std::move(text);
-    e.address = address;
-    e.code = code;
+    device::Event e = device::makeEvent(eventSpec(code), ex.now(), std::move(text), unit);
+    e.count = count;
     eventHandler(e);
   }
   void setState(SessionState s) {
     if (s == state) return;
     state = s;
-    emit(SessionEvent::Kind::State, std::string(sessionStateName(s)));
+    emit(EventCode::State, std::string(sessionStateName(s)));
   }
 
   // --- the step machine ---
@@ -337,7 +320,7 @@ struct Session::Impl {
           // §1.6 / brief: where RTS does not exist (a pty), use the
           // software path instead.
           forceSoftwareReset = true;
-          emit(SessionEvent::Kind::Reset,
+          emit(EventCode::Reset,
                "RTS unavailable (" + st.reason() + "); using the software reset");
           abortProgram();
           std::vector<Step> plan = fullPlan();
@@ -350,7 +333,7 @@ struct Session::Impl {
       case Step::Kind::SetDtr: {
         const Status st = port->end->setDtr(s.flag);
         if (!st && st.code() != Errc::Unsupported)
-          emit(SessionEvent::Kind::Warning, "DTR: " + st.reason());
+          emit(EventCode::Warning, "DTR: " + st.reason());
         return;
       }
       case Step::Kind::Flush:
@@ -441,7 +424,7 @@ struct Session::Impl {
     if (hardwareResetPossible()) {
       s.push_back(callStep([this] {
         ++c.hardwareResets;
-        emit(SessionEvent::Kind::Reset, "hardware reset: RTS high " +
+        emit(EventCode::Reset, "hardware reset: RTS high " +
                                             formatDuration(cfg.timings.rtsPulse) +
                                             ", then low (§1.1)");
       }));
@@ -456,7 +439,7 @@ struct Session::Impl {
     } else {
       s.push_back(callStep([this] {
         ++c.softwareResets;
-        emit(SessionEvent::Kind::Reset,
+        emit(EventCode::Reset,
              std::string("software reset (no RTS on this link): XON, STREAM STOP, drain") +
                  (isFlock() ? ", FBB RESET" : ""));
       }));
@@ -483,7 +466,7 @@ struct Session::Impl {
         0, param::kExpandedErrorCode,
         [this, reads, diagnose](const bytes::Bytes& r) {
           if (r.size() < 2) {
-            emit(SessionEvent::Kind::Warning, "no reply to the error query (the flock is silent)");
+            emit(EventCode::Warning, "no reply to the error query (the flock is silent)");
             return;
           }
           if (r[0] == error::kNone) return;
@@ -523,8 +506,7 @@ struct Session::Impl {
         describeError(code, code == error::kNoFbbResponse ? std::optional(extra) : std::nullopt);
     if (from && code != error::kNoFbbResponse) text = "bird " + std::to_string(extra) + ": " + text;
     if (diagnose) text += " (read after the watchdog fired)";
-    emit(SessionEvent::Kind::DeviceError, text, from ? from->address : (isStandalone() ? 0 : 1),
-         code);
+    emit(EventCode::DeviceError, text, from ? from->address : (isStandalone() ? 0 : 1), code);
   }
 
   std::vector<Step> initPlan() {
@@ -557,12 +539,12 @@ struct Session::Impl {
       info.model = trimRight(std::string(r.begin(), r.end()));
       char rev[16];
       std::snprintf(rev, sizeof rev, "%d.%02d", info.firmwareMajor, info.firmwareMinor);
-      emit(SessionEvent::Kind::Identified, "master: model '" + info.model + "', firmware " + rev +
+      emit(EventCode::Identified, "master: model '" + info.model + "', firmware " + rev +
                                                ", crystal " + std::to_string(info.crystalMHz) +
                                                " MHz");
       const bool isErc = info.model.rfind("6DERC", 0) == 0;
       if (cfg.erc != isErc) {
-        emit(SessionEvent::Kind::Warning,
+        emit(EventCode::Warning,
              cfg.erc ? "an ERC was expected at address 1, the master is '" + info.model + "'"
                      : "the master is an ERC but the session expects no ERC");
       }
@@ -648,7 +630,7 @@ struct Session::Impl {
     const std::int64_t periodNs =
         measurementPeriodNumeratorNs(info.rateCount, info.crystalMHz) / info.crystalMHz;
     info.recordPeriod = Duration{periodNs * cfg.reportRate};
-    emit(SessionEvent::Kind::RateMeasured,
+    emit(EventCode::RateMeasured,
          "measurement rate " + formatHz(info.measurementRateHz) + " (crystal " +
              std::to_string(info.crystalMHz) + " MHz, count " + std::to_string(info.rateCount) +
              "); a record every " + formatDuration(info.recordPeriod) + " per bird");
@@ -660,7 +642,7 @@ struct Session::Impl {
       runningSince = ex.now();
       setState(SessionState::Running);
       if (recoveringSince) {
-        emit(SessionEvent::Kind::Recovered,
+        emit(EventCode::Recovered,
              "running again after " + formatDuration(ex.now() - *recoveringSince));
         recoveringSince.reset();
       }
@@ -739,7 +721,7 @@ struct Session::Impl {
     abortProgram();
     ++c.stepFailures;
     stopTimers();
-    emit(SessionEvent::Kind::StepFailed,
+    emit(EventCode::StepFailed,
          reason + "; starting again in " + formatDuration(cfg.timings.retryDelay));
     if (!recoveringSince) recoveringSince = ex.now();
     setState(SessionState::Recovering);
@@ -758,8 +740,9 @@ struct Session::Impl {
         state == SessionState::Failed)
       return;
     stopTimers();
-    if (watchdog) ++c.watchdogResets;
-    emit(watchdog ? SessionEvent::Kind::Watchdog : SessionEvent::Kind::Reset, reason);
+    ++c.reinitialisations;
+    if (watchdog) ++c.watchdogExpiries;
+    emit(watchdog ? EventCode::Watchdog : EventCode::Reset, reason);
     if (!recoveringSince) recoveringSince = ex.now();
     setState(SessionState::Recovering);
     for (Bird& b : birds) b.awaiting = false;
@@ -809,8 +792,8 @@ struct Session::Impl {
       for (Bird& b : birds) {
         if (b.awaiting) {
           b.awaiting = false;
-          ++b.missedBefore;
-          b.counters.missed = b.missedBefore;
+          b.loss.addLost(1);
+          b.counters.recordsLost = b.loss.lost();
         }
       }
       poll();
@@ -844,52 +827,9 @@ struct Session::Impl {
     }
   }
 
-  /// Stream records sit on the flock's measurement grid; arrivals are late
-  /// by a latency that varies (a pty delivers in bursts, a loaded host
-  /// reads late). The least-delayed arrival fixes the grid's phase, the
-  /// latest arrival's grid index says how many records there should have
-  /// been, and the shortfall is what was lost. A late latest arrival
-  /// would inflate the estimate; the smallest shortfall of the last eight
-  /// records is what is reported (a loss shows eight records later).
-  /// Segments restart every kSegmentRecords records so that a flock whose
-  /// crystal runs slightly off its nominal rate does not drift into the
-  /// count, and at deliberate pauses, which are not losses.
-  static constexpr std::uint64_t kSegmentRecords = 1000;
-
-  void accountStreamRecord(Bird& b, Instant firstByte) {
-    const std::int64_t period = info.recordPeriod.count();
-    Bird::Segment& s = b.segment;
-    if (period <= 0) return;
-    if (!s.active) {
-      s = {true, firstByte, 1, 0, {}};
-      return;
-    }
-    const auto j = static_cast<std::int64_t>(s.n++);
-    s.phase = std::min(s.phase, firstByte - Duration{j * period});
-    const auto index = std::llround(static_cast<double>((firstByte - s.phase).count()) /
-                                    static_cast<double>(period));
-    // Lateness only ever adds to the shortfall, so the loss is at most the
-    // smallest shortfall of the last few records: a late record inflates
-    // nothing, a real loss is confirmed once as many records have come.
-    s.recent[static_cast<std::size_t>(j) % s.recent.size()] =
-        index > j ? static_cast<std::uint64_t>(index - j) : 0;
-    if (s.n > s.recent.size()) {
-      s.live = *std::min_element(s.recent.begin(), s.recent.end());
-    }
-    b.counters.missed = b.missedBefore + s.live;
-    // Restart only at a quiet moment (no loss waiting to be confirmed).
-    const bool settled =
-        std::all_of(s.recent.begin(), s.recent.end(), [&](std::uint64_t v) { return v == s.live; });
-    if (s.n >= kSegmentRecords && settled) {
-      b.missedBefore += s.live;
-      s = {true, firstByte, 1, 0, {}};
-    }
-  }
-
   void closeSegment(Bird& b) {
-    b.missedBefore += b.segment.live;
-    b.segment = {};
-    b.counters.missed = b.missedBefore;
+    b.loss.pause();
+    b.counters.recordsLost = b.loss.lost();
   }
 
   void deliver(const DecodedRecord& r) {
@@ -906,7 +846,11 @@ struct Session::Impl {
     s.sensorIndex = static_cast<int>(bird - birds.data());
     s.sequence = bird->sequence++;
     s.timing.decoded = ex.now();
-    if (cfg.mode == DataMode::Stream) accountStreamRecord(*bird, r.firstByte);
+    if (cfg.mode == DataMode::Stream) {
+      bird->loss.setPeriod(info.recordPeriod);
+      bird->loss.record(r.firstByte);
+      bird->counters.recordsLost = bird->loss.lost();
+    }
     bird->counters.lastRecord = r.lastByte;
     ++bird->counters.records;
     ++c.records;
@@ -963,7 +907,7 @@ Session::Session(Executor& executor, std::vector<link::HostEnd*> ports, SessionC
     s.ports[i].end->onHangup([&s](const link::Hangup& h) {
       s.abortProgram();
       s.stopTimers();
-      s.emit(SessionEvent::Kind::Warning, "link closed: " + h.reason);
+      s.emit(EventCode::Warning, "link closed: " + h.reason);
       s.setState(SessionState::Failed);
     });
   }
@@ -998,17 +942,18 @@ Status Session::start() {
   return Status::ok();
 }
 
-void Session::stop() {
+Status Session::stop() {
   Impl& s = *impl_;
   s.abortProgram();
   s.stopTimers();
-  if (s.state == SessionState::Idle || s.state == SessionState::Failed) return;
+  if (s.state == SessionState::Idle || s.state == SessionState::Failed) return Status::ok();
   // §1.6: the usual shutdown, leave stream mode then SLEEP.
   for (int p : s.dataPorts())
     s.ports[static_cast<std::size_t>(p)].end->write(
         encodeCommand(cmd::streamStop(), s.cfg.addressing));
   s.ports[0].end->write(encodeCommand(cmd::sleep(), s.cfg.addressing));
   s.setState(SessionState::Stopped);
+  return Status::ok();
 }
 
 void Session::restart(std::string reason) {
@@ -1072,17 +1017,35 @@ void Session::queryMeasurementRate() {
   });
 }
 
-SessionState Session::state() const {
+SessionState Session::protocolState() const {
   return impl_->state;
 }
+
+device::State Session::state() const {
+  switch (impl_->state) {
+    case SessionState::Idle: return device::State::Idle;
+    case SessionState::Starting: return device::State::Starting;
+    case SessionState::Running:
+    case SessionState::Reconfiguring: return device::State::Running;
+    case SessionState::Recovering: return device::State::Recovering;
+    case SessionState::Stopped: return device::State::Stopped;
+    case SessionState::Failed: return device::State::Failed;
+  }
+  return device::State::Idle;
+}
+
+std::string_view Session::stateText() const {
+  return sessionStateName(impl_->state);
+}
+
 const SessionConfig& Session::config() const {
   return impl_->cfg;
 }
 
-SessionCounters Session::counters() const {
-  SessionCounters out = impl_->c;
-  out.missed = 0;
-  for (const Impl::Bird& b : impl_->birds) out.missed += b.counters.missed;
+ProtocolCounters Session::protocolCounters() const {
+  ProtocolCounters out = impl_->c;
+  out.recordsLost = 0;
+  for (const Impl::Bird& b : impl_->birds) out.recordsLost += b.counters.recordsLost;
   for (const Impl::Port& p : impl_->ports) {
     const DecoderCounters& d = p.decoder.counters();
     out.bytesDiscarded += d.bytesDiscarded;
@@ -1091,6 +1054,10 @@ SessionCounters Session::counters() const {
     out.badTrailers += d.badTrailers;
   }
   return out;
+}
+
+device::Counters Session::counters() const {
+  return protocolCounters();
 }
 
 std::vector<BirdCounters> Session::birdCounters() const {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "core/device/vocabulary.hpp"
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "drivers/flock_of_birds/sample.hpp"
@@ -83,6 +84,7 @@ struct SessionConfig {
 /// Problems with a configuration, before anything is sent.
 [[nodiscard]] Status validate(const SessionConfig& config, std::size_t ports);
 
+/// The session's own states; state() gives the shared device::State.
 enum class SessionState : std::uint8_t {
   Idle,           ///< not started
   Starting,       ///< reset and initialisation in progress
@@ -94,45 +96,38 @@ enum class SessionState : std::uint8_t {
 };
 [[nodiscard]] std::string_view sessionStateName(SessionState s);
 
-struct SessionEvent {
-  enum class Kind : std::uint8_t {
-    State,         ///< the state changed (text: the new state)
-    Identified,    ///< model, firmware, crystal, addressing of the master
-    Reset,         ///< which reset path was taken and why
-    DeviceError,   ///< a §7 error the flock reported (code, text readable)
-    RateMeasured,  ///< the measurement rate read from params 2 and 6
-    Watchdog,      ///< no complete record in time
-    Recovered,     ///< running again after a watchdog, with the time it took
-    StepFailed,    ///< a step failed (no reply, bad reply); the session retries
-    Warning,       ///< something odd that does not stop the session
-  };
-  Kind kind = Kind::State;
-  Instant at{};
-  std::string text;
-  int address = -1;                  ///< the bird concerned, if any
-  std::optional<std::uint8_t> code;  ///< DeviceError: the §7 code
+/// What the session reports (device::Event::code); kinds and severities
+/// are decided once, in eventSpec()'s table.
+enum class EventCode : std::uint16_t {
+  State,         ///< the state changed (text: the new state)
+  Identified,    ///< model, firmware, crystal, addressing of the master
+  Reset,         ///< which reset path was taken and why
+  DeviceError,   ///< a §7 error the flock reported (unit: the bird; count: the §7 code)
+  RateMeasured,  ///< the measurement rate read from params 2 and 6
+  Watchdog,      ///< no complete record in time
+  Recovered,     ///< running again after a watchdog, with the time it took
+  StepFailed,    ///< a step failed (no reply, bad reply); the session retries
+  Warning,       ///< something odd that does not stop the session
 };
-[[nodiscard]] std::string_view eventKindName(SessionEvent::Kind k);
+[[nodiscard]] const device::EventSpec& eventSpec(EventCode code);
+[[nodiscard]] inline bool is(const device::Event& e, EventCode code) {
+  return e.code == static_cast<std::uint16_t>(code);
+}
 
 struct BirdCounters {
   int address = 0;
   std::uint64_t records = 0;
   /// Records the bird should have sent but the host did not get, estimated
-  /// from stream gaps (in record periods) and unanswered POINT requests.
-  std::uint64_t missed = 0;
+  /// from stream gaps (device::StreamLossMeter) and unanswered POINT requests.
+  std::uint64_t recordsLost = 0;
   std::optional<Instant> lastRecord;
 };
 
-struct SessionCounters {
-  std::uint64_t records = 0;
-  std::uint64_t missed = 0;
-  std::uint64_t bytesReceived = 0;
-  std::uint64_t bytesDiscarded = 0;
-  std::uint64_t resyncs = 0;
+/// The shared counters (all birds) and what only the Flock session counts.
+struct ProtocolCounters : device::Counters {
   std::uint64_t truncatedRecords = 0;
   std::uint64_t badTrailers = 0;
-  std::uint64_t recordsIgnored = 0;  ///< arrived while draining or not running
-  std::uint64_t watchdogResets = 0;
+  std::uint64_t recordsIgnored = 0;   ///< arrived while draining or not running
   std::uint64_t initialisations = 0;  ///< completed (first start included)
   std::uint64_t stepFailures = 0;
   std::uint64_t hardwareResets = 0;
@@ -154,28 +149,27 @@ struct FlockInfo {
   std::vector<std::uint8_t> systemStatus;  ///< param 36 after auto-configuration
 };
 
-class Session {
+class Session final : public device::Session {
  public:
   using SampleHandler = std::function<void(const Sample&)>;
-  using EventHandler = std::function<void(const SessionEvent&)>;
 
   /// Standalone or a one-port flock. The ports must outlive the session.
   Session(Executor& executor, link::HostEnd& port, SessionConfig config);
   /// One port per unit, in address order (the ERC's first when there is one).
   Session(Executor& executor, std::vector<link::HostEnd*> ports, SessionConfig config);
-  ~Session();
+  ~Session() override;
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
   void onSample(SampleHandler handler);
-  void onEvent(EventHandler handler);
+  void onEvent(EventHandler handler) override;
 
   /// Resets the flock, initialises it for the configuration and starts the
   /// data mode. Returns an error only for a configuration the ports cannot
   /// carry; device problems are events, and the session keeps retrying.
-  Status start();
+  Status start() override;
   /// Stops streaming or polling and puts the flock to sleep (`?` then `G`).
-  void stop();
+  Status stop() override;
   /// Resets and initialises again now (as the watchdog does).
   void restart(std::string reason);
 
@@ -187,9 +181,12 @@ class Session {
   void setMeasurementRate(double hz);
   void queryMeasurementRate();
 
-  [[nodiscard]] SessionState state() const;
+  [[nodiscard]] device::State state() const override;
+  [[nodiscard]] std::string_view stateText() const override;
+  [[nodiscard]] device::Counters counters() const override;
+  [[nodiscard]] SessionState protocolState() const;
+  [[nodiscard]] ProtocolCounters protocolCounters() const;
   [[nodiscard]] const SessionConfig& config() const;
-  [[nodiscard]] SessionCounters counters() const;
   [[nodiscard]] std::vector<BirdCounters> birdCounters() const;
   [[nodiscard]] const FlockInfo& info() const;
   /// FBB addresses of the sensor birds, ascending.

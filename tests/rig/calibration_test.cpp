@@ -68,8 +68,8 @@ struct ProcedureRun {
     ASSERT_LT(sched.now(), kProcedureStart) << "the drivers took too long to start";
     sched.runUntil(kProcedureStart + fromSeconds(*script.duration()));
     for (const DeviceStatus& d : sim.layer().status()) {
-      EXPECT_EQ(d.resets, 0u) << d.name;
-      EXPECT_EQ(d.lost, 0u) << d.name;
+      EXPECT_EQ(d.counters.reinitialisations, 0u) << d.name;
+      EXPECT_EQ(d.counters.recordsLost, 0u) << d.name;
     }
   }
 

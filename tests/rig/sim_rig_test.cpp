@@ -71,14 +71,14 @@ struct Harness {
     subject.setNoise(noise);
     sim.layer().onDeviceEvent([this](const DeviceEvent& e) {
       events.push_back(e);
-      log += formatInstant(e.at) + " " + std::string(deviceName(e.device)) + " " +
-             std::string(deviceEventKindName(e.kind)) + ": " + e.text + "\n";
+      log += formatInstant(e.at) + " " + e.device + " " +
+             std::string(device::eventKindName(e.kind)) + ": " + e.describe() + "\n";
     });
     EXPECT_TRUE(sim.start().isOk());
   }
-  std::size_t count(DeviceId d, DeviceEvent::Kind k, Instant after = kTimeZero) const {
+  std::size_t count(DeviceId d, device::EventKind k, Instant after = kTimeZero) const {
     std::size_t n = 0;
-    for (const auto& e : events) n += e.device == d && e.kind == k && e.at >= after ? 1 : 0;
+    for (const auto& e : events) n += e.device == deviceName(d) && e.kind == k && e.at >= after ? 1 : 0;
     return n;
   }
 
@@ -98,7 +98,7 @@ TEST(SimRig, ThesisRigRatesAndNoLoss) {
   EmulatedRig& emu = h.sim.emulators();
 
   std::array<std::uint64_t, kDeviceCount> before{};
-  for (const DeviceStatus& s : layer.status()) before[static_cast<std::size_t>(s.id)] = s.records;
+  for (const DeviceStatus& s : layer.status()) before[static_cast<std::size_t>(s.id)] = s.counters.records;
   const std::uint64_t sentFlock = emu.flockRecordsSent();
   const std::uint64_t sentLeft = emu.gloveRecordsSent(body::Side::Left);
   const std::uint64_t sentRight = emu.gloveRecordsSent(body::Side::Right);
@@ -112,7 +112,7 @@ TEST(SimRig, ThesisRigRatesAndNoLoss) {
   h.sched.runFor(10s);
 
   auto delivered = [&](DeviceId id) {
-    return layer.status(id).records - before[static_cast<std::size_t>(id)];
+    return layer.status(id).counters.records - before[static_cast<std::size_t>(id)];
   };
   // Per-device delivered rate within 1 % of the rig's rates.
   EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Flock)) / 4.0 / 10.0, 100.0, 1.0);
@@ -130,9 +130,9 @@ TEST(SimRig, ThesisRigRatesAndNoLoss) {
   EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Eye)),
               static_cast<double>(emu.eyeRecordsSent() - sentEye), 1.0);
   for (const DeviceStatus& s : layer.status()) {
-    EXPECT_EQ(s.lost, 0u) << s.name;
-    EXPECT_EQ(s.resyncs, 0u) << s.name;
-    EXPECT_EQ(s.resets, 0u) << s.name;
+    EXPECT_EQ(s.counters.recordsLost, 0u) << s.name;
+    EXPECT_EQ(s.counters.resyncs, 0u) << s.name;
+    EXPECT_EQ(s.counters.reinitialisations, 0u) << s.name;
     EXPECT_FALSE(s.stale) << s.name;
   }
   // One frame per update cycle, never stale.
@@ -262,7 +262,7 @@ TEST(SimRig, SilentGloveGoesStaleIsResetAndResumes) {
   stall.stall = 2s;
   stall.label = "left glove silent for 2 s";
   h.sim.gloveWire(body::Side::Left)->addFault(stall);
-  const std::uint64_t recordsBefore = layer.status(DeviceId::LeftGlove).records;
+  const std::uint64_t recordsBefore = layer.status(DeviceId::LeftGlove).counters.records;
   h.sched.runFor(1s);
   EXPECT_TRUE(layer.status(DeviceId::LeftGlove).stale);
   const body::BodyFrame* mid = layer.frames().latest();
@@ -270,12 +270,12 @@ TEST(SimRig, SilentGloveGoesStaleIsResetAndResumes) {
   EXPECT_EQ(mid->stale & (body::kMaskLA | body::kMaskLH), body::kMaskLA | body::kMaskLH);
   EXPECT_EQ(mid->stale & ~(body::kMaskLA | body::kMaskLH), 0u);
   h.sched.runFor(6s);
-  EXPECT_GE(h.count(DeviceId::LeftGlove, DeviceEvent::Kind::Stale), 1u) << h.log;
-  EXPECT_GE(h.count(DeviceId::LeftGlove, DeviceEvent::Kind::Watchdog), 1u) << h.log;
-  EXPECT_GE(h.count(DeviceId::LeftGlove, DeviceEvent::Kind::Fresh, faultAt), 1u) << h.log;
-  EXPECT_GE(layer.status(DeviceId::LeftGlove).resets, 1u);
+  EXPECT_GE(h.count(DeviceId::LeftGlove, device::EventKind::Stale), 1u) << h.log;
+  EXPECT_GE(h.count(DeviceId::LeftGlove, device::EventKind::Watchdog), 1u) << h.log;
+  EXPECT_GE(h.count(DeviceId::LeftGlove, device::EventKind::Fresh, faultAt), 1u) << h.log;
+  EXPECT_GE(layer.status(DeviceId::LeftGlove).counters.reinitialisations, 1u);
   EXPECT_FALSE(layer.status(DeviceId::LeftGlove).stale);
-  EXPECT_GT(layer.status(DeviceId::LeftGlove).records, recordsBefore + 100);
+  EXPECT_GT(layer.status(DeviceId::LeftGlove).counters.records, recordsBefore + 100);
   EXPECT_EQ(layer.frames().latest()->stale, 0u);
   EXPECT_EQ(staleDuring & (body::kMaskLA | body::kMaskLH), body::kMaskLA | body::kMaskLH);
   // The other devices never missed a record.
@@ -283,8 +283,8 @@ TEST(SimRig, SilentGloveGoesStaleIsResetAndResumes) {
   EXPECT_EQ(staleOther, 0u);
   for (const DeviceStatus& s : layer.status()) {
     if (s.id == DeviceId::LeftGlove) continue;
-    EXPECT_EQ(s.lost, 0u) << s.name;
-    EXPECT_EQ(s.resets, 0u) << s.name;
+    EXPECT_EQ(s.counters.recordsLost, 0u) << s.name;
+    EXPECT_EQ(s.counters.reinitialisations, 0u) << s.name;
   }
 }
 
@@ -300,10 +300,10 @@ TEST(SimRig, SilentFlockIsResetByItsWatchdog) {
   h.sched.runFor(600ms);
   EXPECT_EQ(layer.frames().latest()->stale, body::kMaskAll & ~0u) << h.log;
   h.sched.runFor(15s);
-  EXPECT_GE(layer.status(DeviceId::Flock).resets, 1u) << h.log;
+  EXPECT_GE(layer.status(DeviceId::Flock).counters.reinitialisations, 1u) << h.log;
   EXPECT_FALSE(layer.status(DeviceId::Flock).stale) << h.log;
   EXPECT_EQ(layer.frames().latest()->stale, 0u) << h.log;
-  EXPECT_EQ(layer.status(DeviceId::Eye).lost, 0u);
+  EXPECT_EQ(layer.status(DeviceId::Eye).counters.recordsLost, 0u);
 }
 
 TEST(SimRig, GarbageBurstIsResynchronised) {
@@ -318,10 +318,10 @@ TEST(SimRig, GarbageBurstIsResynchronised) {
     h.sim.wire(id)->addFault(garbage);
   }
   h.sched.runFor(3s);
-  EXPECT_GE(layer.status(DeviceId::Eye).resyncs + layer.status(DeviceId::Eye).discardedBytes, 1u);
-  EXPECT_GE(layer.status(DeviceId::Flock).resyncs + layer.status(DeviceId::Flock).discardedBytes,
+  EXPECT_GE(layer.status(DeviceId::Eye).counters.resyncs + layer.status(DeviceId::Eye).counters.bytesDiscarded, 1u);
+  EXPECT_GE(layer.status(DeviceId::Flock).counters.resyncs + layer.status(DeviceId::Flock).counters.bytesDiscarded,
             1u);
-  EXPECT_GE(layer.status(DeviceId::RightGlove).discardedBytes, 1u);
+  EXPECT_GE(layer.status(DeviceId::RightGlove).counters.bytesDiscarded, 1u);
   for (const DeviceStatus& s : layer.status()) {
     EXPECT_FALSE(s.stale) << s.name;
     EXPECT_GT(s.rateHz, 50.0) << s.name;

@@ -42,7 +42,7 @@ struct RealGlove {
     SessionConfig sc;
     sc.name = std::string("glove-") + std::string(handName(hand));
     sc.expectedHand = hand;
-    session = std::make_unique<GloveSession>(runner, *host, sc);
+    session = std::make_unique<Session>(runner, *host, sc);
     session->onSample([this](const Sample& s) { samples.push_back(s); });
   }
   ~RealGlove() {
@@ -54,7 +54,7 @@ struct RealGlove {
   std::unique_ptr<io::DeviceLink> device;
   std::unique_ptr<GloveDevice> model;
   std::unique_ptr<link::HostEnd> host;
-  std::unique_ptr<GloveSession> session;
+  std::unique_ptr<Session> session;
   std::vector<Sample> samples;
 };
 
@@ -63,30 +63,30 @@ TEST(GloveRealtime, TwoGlovesAt85HzOverPtysFor10Seconds) {
   RealGlove left(runner, Hand::Left, 18);
   RealGlove right(runner, Hand::Right, 22);
   ASSERT_TRUE(left.device && left.host && right.device && right.host);
-  left.session->start();
-  right.session->start();
+  EXPECT_TRUE(left.session->start());
+  EXPECT_TRUE(right.session->start());
   ASSERT_TRUE(runner.runUntil(
       [&] {
-        return left.session->state() == SessionState::Streaming &&
-               right.session->state() == SessionState::Streaming && !left.samples.empty() &&
+        return left.session->protocolState() == SessionState::Streaming &&
+               right.session->protocolState() == SessionState::Streaming && !left.samples.empty() &&
                !right.samples.empty();
       },
       5s));
   const Instant begin = runner.now();
   runner.runUntil([&] { return runner.now() >= begin + 10s; }, 11s);
-  left.session->stop();
-  right.session->stop();
+  EXPECT_TRUE(left.session->stop());
+  EXPECT_TRUE(right.session->stop());
   ASSERT_TRUE(runner.runUntil(
       [&] {
-        return left.session->state() == SessionState::Ready &&
-               right.session->state() == SessionState::Ready;
+        return left.session->protocolState() == SessionState::Ready &&
+               right.session->protocolState() == SessionState::Ready;
       },
       3s));
   for (RealGlove* g : {&left, &right}) {
     SCOPED_TRACE(g->session->config().name);
     // No record lost: every record the glove sent became a sample.
-    EXPECT_EQ(g->session->counters().samples, g->model->counters().records);
-    EXPECT_EQ(g->session->decoderCounters().bytesDiscarded, 0u);
+    EXPECT_EQ(g->session->counters().records, g->model->counters().records);
+    EXPECT_EQ(g->session->counters().bytesDiscarded, 0u);
     EXPECT_EQ(g->session->counters().reinitialisations, 0u);
     EXPECT_EQ(g->samples.back().hand, g == &left ? Hand::Left : Hand::Right);
     EXPECT_EQ(g->samples.back().raw[0], g == &left ? 60 : 90);
@@ -132,12 +132,12 @@ TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
   ASSERT_TRUE(host) << status.toString();
   SessionConfig sc;
   sc.expectedHand = Hand::Left;
-  GloveSession session(runner, *host, sc);
+  Session session(runner, *host, sc);
   std::vector<Sample> samples;
-  std::vector<SessionEvent> events;
+  std::vector<device::Event> events;
   session.onSample([&](const Sample& s) { samples.push_back(s); });
-  session.onEvent([&](const SessionEvent& e) { events.push_back(e); });
-  session.start();
+  session.onEvent([&](const device::Event& e) { events.push_back(e); });
+  EXPECT_TRUE(session.start());
   ASSERT_TRUE(runner.runUntil([&] { return samples.size() >= 200; }, 8s));
   EXPECT_EQ(session.info().sensors, 22);
   EXPECT_EQ(session.info().hand, Hand::Left);
@@ -154,13 +154,13 @@ TEST(GloveRealtime, DirectorEmulateGloveServesAScriptedGloveUntilSigterm) {
   // its clock before the session's 0.3 s of initialisation).
   ASSERT_TRUE(runner.runUntil(
       [&] {
-        return std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
-          return e.kind == SessionEvent::Kind::GlovePlugged;
+        return std::any_of(events.begin(), events.end(), [](const device::Event& e) {
+          return is(e, EventCode::GlovePlugged);
         });
       },
       5s));
-  EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const SessionEvent& e) {
-    return e.kind == SessionEvent::Kind::GloveUnplugged;
+  EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const device::Event& e) {
+    return is(e, EventCode::GloveUnplugged);
   }));
   EXPECT_EQ(emu.stop(SIGTERM), 0);
   std::filesystem::remove_all(dir);

@@ -21,7 +21,7 @@
 namespace director::glove {
 namespace {
 
-using Kind = SessionEvent::Kind;
+using Kind = EventCode;
 
 /// A value per sensor slot that changes with time, so samples can be
 /// checked against what the glove read.
@@ -54,9 +54,9 @@ struct Glove {
     sc.name = w.name;
     sc.expectedHand = sc.expectedHand.value_or(hand);
     sc.line = link::serial8N1(baud);
-    session = std::make_unique<GloveSession>(sched, wire->host(), sc);
+    session = std::make_unique<Session>(sched, wire->host(), sc);
     session->onSample([this](const Sample& s) { samples.push_back(s); });
-    session->onEvent([this](const SessionEvent& e) { events.push_back(e); });
+    session->onEvent([this](const device::Event& e) { events.push_back(e); });
   }
   ~Glove() {
     session.reset();
@@ -65,11 +65,11 @@ struct Glove {
 
   [[nodiscard]] std::size_t count(Kind k) const {
     return static_cast<std::size_t>(std::count_if(
-        events.begin(), events.end(), [k](const SessionEvent& e) { return e.kind == k; }));
+        events.begin(), events.end(), [k](const device::Event& e) { return is(e, k); }));
   }
   [[nodiscard]] std::optional<Instant> first(Kind k, Instant after = kTimeZero) const {
-    for (const SessionEvent& e : events) {
-      if (e.kind == k && e.at >= after) return e.at;
+    for (const device::Event& e : events) {
+      if (is(e, k) && e.at >= after) return e.at;
     }
     return std::nullopt;
   }
@@ -90,9 +90,9 @@ struct Glove {
   RampSource source;
   std::unique_ptr<link::SimWire> wire;
   std::unique_ptr<GloveDevice> device;
-  std::unique_ptr<GloveSession> session;
+  std::unique_ptr<Session> session;
   std::vector<Sample> samples;
-  std::vector<SessionEvent> events;
+  std::vector<device::Event> events;
 };
 
 class GloveSessionTest : public ::testing::Test {
@@ -105,12 +105,12 @@ class GloveSessionTest : public ::testing::Test {
 TEST_F(GloveSessionTest, BothGlovesIdentifyConfigureAndStream) {
   Glove left(sched, Hand::Left, 18);
   Glove right(sched, Hand::Right, 22);
-  left.session->start();
-  right.session->start();
+  EXPECT_TRUE(left.session->start());
+  EXPECT_TRUE(right.session->start());
   sched.runFor(2s);
   for (Glove* g : {&left, &right}) {
     SCOPED_TRACE(g->session->config().name);
-    EXPECT_EQ(g->session->state(), SessionState::Streaming);
+    EXPECT_EQ(g->session->protocolState(), SessionState::Streaming);
     const GloveInfo& info = g->session->info();
     EXPECT_EQ(info.sensors, g->device->config().sensors);
     EXPECT_EQ(info.hardwareMask, g->device->hardwareMask());
@@ -129,7 +129,7 @@ TEST_F(GloveSessionTest, BothGlovesIdentifyConfigureAndStream) {
     EXPECT_EQ(g->count(Kind::Identified), 1u);
     EXPECT_EQ(g->count(Kind::Configured), 1u);
     EXPECT_EQ(g->count(Kind::AttemptFailed), 0u);
-    EXPECT_EQ(g->session->decoderCounters().bytesDiscarded, 0u);
+    EXPECT_EQ(g->session->counters().bytesDiscarded, 0u);
     ASSERT_GT(g->samples.size(), 100u);
     const Sample& s = g->samples.back();
     EXPECT_EQ(s.hand, g->device->config().hand);
@@ -147,7 +147,7 @@ TEST_F(GloveSessionTest, BothGlovesIdentifyConfigureAndStream) {
 
 TEST_F(GloveSessionTest, SampleValuesAreTheSensorsInGloveOrder) {
   Glove g(sched, Hand::Right, 22);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(1s);
   ASSERT_GT(g.samples.size(), 20u);
   const auto& sampledAt = g.device->sampledAt();
@@ -169,7 +169,7 @@ TEST_F(GloveSessionTest, SampleValuesAreTheSensorsInGloveOrder) {
 
 TEST_F(GloveSessionTest, DeviceTimestampMapsToTheSamplingInstant) {
   Glove g(sched, Hand::Right, 18);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(3s);
   const auto& sampledAt = g.device->sampledAt();
   ASSERT_GT(g.samples.size(), 200u);
@@ -192,20 +192,20 @@ TEST_F(GloveSessionTest, DeviceTimestampMapsToTheSamplingInstant) {
 TEST_F(GloveSessionTest, TenMinutesOfTwoGlovesLoseNothing) {
   Glove left(sched, Hand::Left, 18);
   Glove right(sched, Hand::Right, 22);
-  left.session->start();
-  right.session->start();
+  EXPECT_TRUE(left.session->start());
+  EXPECT_TRUE(right.session->start());
   sched.runFor(600s);
-  left.session->stop();
-  right.session->stop();
+  EXPECT_TRUE(left.session->stop());
+  EXPECT_TRUE(right.session->stop());
   sched.runFor(1s);
   for (Glove* g : {&left, &right}) {
     SCOPED_TRACE(g->session->config().name);
-    EXPECT_EQ(g->session->state(), SessionState::Ready);
+    EXPECT_EQ(g->session->protocolState(), SessionState::Ready);
     EXPECT_EQ(g->count(Kind::StopUnacknowledged), 0u);
     // Every record the glove sent became a sample, in order, none twice.
-    EXPECT_EQ(g->session->counters().samples, g->device->counters().records);
+    EXPECT_EQ(g->session->counters().records, g->device->counters().records);
     EXPECT_EQ(g->session->decoderCounters().records, g->device->counters().records);
-    EXPECT_EQ(g->session->decoderCounters().bytesDiscarded, 0u);
+    EXPECT_EQ(g->session->counters().bytesDiscarded, 0u);
     EXPECT_EQ(g->session->counters().reinitialisations, 0u);
     for (std::size_t i = 0; i < g->samples.size(); ++i) ASSERT_EQ(g->samples[i].sequence, i);
     // T = 1355 counts: one record every 1355 / 115200 s (85.018 Hz), so the
@@ -231,36 +231,36 @@ TEST_F(GloveSessionTest, PollModeAt85Hz) {
   SessionConfig c;
   c.mode = SessionMode::Poll;
   Glove g(sched, Hand::Right, 18, c);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(1s);
-  ASSERT_EQ(g.session->state(), SessionState::Polling);
+  ASSERT_EQ(g.session->protocolState(), SessionState::Polling);
   const std::size_t before = g.samples.size();
   sched.runFor(10s);
   EXPECT_NEAR(static_cast<double>(g.samples.size() - before), 850.0, 1.0);
-  EXPECT_EQ(g.session->counters().pollTimeouts, 0u);
-  EXPECT_EQ(g.session->counters().pollsSkipped, 0u);
+  EXPECT_EQ(g.session->protocolCounters().pollTimeouts, 0u);
+  EXPECT_EQ(g.session->protocolCounters().pollsSkipped, 0u);
   EXPECT_EQ(g.samples.back().kind, RecordKind::Poll);
   EXPECT_FALSE(g.device->streaming());
-  g.session->stop();
+  EXPECT_TRUE(g.session->stop());
   sched.runFor(100ms);
-  EXPECT_EQ(g.session->state(), SessionState::Ready);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Ready);
 }
 
 TEST_F(GloveSessionTest, StopThenStartAgainWithoutReinitialising) {
   Glove g(sched, Hand::Right, 18);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(1s);
-  g.session->stop();
+  EXPECT_TRUE(g.session->stop());
   sched.runFor(100ms);
-  EXPECT_EQ(g.session->state(), SessionState::Ready);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Ready);
   EXPECT_FALSE(g.device->streaming());
   const std::size_t n = g.samples.size();
   sched.runFor(1s);
   EXPECT_EQ(g.samples.size(), n);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(1s);
-  EXPECT_EQ(g.session->state(), SessionState::Streaming);
-  EXPECT_EQ(g.session->counters().attempts, 1u);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Streaming);
+  EXPECT_EQ(g.session->protocolCounters().attempts, 1u);
   EXPECT_GT(g.samples.size(), n + 80);
 }
 
@@ -269,9 +269,9 @@ TEST_F(GloveSessionTest, AsciiPeriodCommand) {
   c.asciiPeriod = true;
   c.rateHz = 60;
   Glove g(sched, Hand::Right, 18, c);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(2s);
-  EXPECT_EQ(g.session->state(), SessionState::Streaming);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Streaming);
   EXPECT_EQ(g.device->state().period, (SamplePeriod{1920, 1}));  // `t 1920 1\r` (§6.1)
   EXPECT_GT(g.samples.size(), 90u);
 }
@@ -284,7 +284,7 @@ TEST_F(GloveSessionTest, SubsetMaskAndCount) {
   c.timestamp = false;
   c.statusByte = false;
   Glove g(sched, Hand::Right, 18, c);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(1s);
   ASSERT_FALSE(g.samples.empty());
   const Sample& s = g.samples.back();
@@ -302,9 +302,9 @@ TEST_F(GloveSessionTest, SwappedPortsAreRefused) {
   SessionConfig c;
   c.expectedHand = Hand::Left;
   Glove g(sched, Hand::Right, 18, c);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(2s);
-  EXPECT_EQ(g.session->state(), SessionState::Failed);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Failed);
   EXPECT_EQ(g.count(Kind::HandMismatch), 1u);
   EXPECT_TRUE(g.samples.empty());
   EXPECT_FALSE(g.device->streaming());
@@ -314,7 +314,7 @@ TEST_F(GloveSessionTest, RateAboveWhatTheLineCarriesIsReportedAndFlagged) {
   // §6.2: at 38400 baud an 18-sensor glove with the filter reaches ≈84 Hz,
   // just below the thesis rig's 85 Hz.
   Glove g(sched, Hand::Right, 18, {}, {}, 38400);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(3s);
   EXPECT_EQ(g.count(Kind::RateAboveAchievable), 1u);
   EXPECT_EQ(g.count(Kind::SamplingTooFast), 1u);
@@ -325,7 +325,7 @@ TEST_F(GloveSessionTest, RateAboveWhatTheLineCarriesIsReportedAndFlagged) {
   SessionConfig c;
   c.filter = false;
   Glove h(sched, Hand::Right, 18, c, {}, 38400);
-  h.session->start();
+  EXPECT_TRUE(h.session->start());
   sched.runFor(3s);
   EXPECT_EQ(h.count(Kind::RateAboveAchievable), 0u);
   EXPECT_EQ(h.count(Kind::SamplingTooFast), 0u);
@@ -339,26 +339,26 @@ class GloveFaultTest : public GloveSessionTest {
   void SetUp() override {
     right = std::make_unique<Glove>(sched, Hand::Right, 18);
     left = std::make_unique<Glove>(sched, Hand::Left, 18);
-    right->session->start();
-    left->session->start();
+    EXPECT_TRUE(right->session->start());
+    EXPECT_TRUE(left->session->start());
     sched.runFor(1s);
-    ASSERT_EQ(right->session->state(), SessionState::Streaming);
+    ASSERT_EQ(right->session->protocolState(), SessionState::Streaming);
   }
   void TearDown() override {
     // The other glove never noticed.
-    left->session->stop();
+    EXPECT_TRUE(left->session->stop());
     sched.runFor(100ms);
     EXPECT_EQ(left->session->counters().reinitialisations, 0u);
-    EXPECT_EQ(left->session->decoderCounters().bytesDiscarded, 0u);
-    EXPECT_EQ(left->session->counters().samples, left->device->counters().records);
+    EXPECT_EQ(left->session->counters().bytesDiscarded, 0u);
+    EXPECT_EQ(left->session->counters().records, left->device->counters().records);
   }
   /// Records the glove sent that did not become samples. Stops the right
   /// glove first so that no record is still on the wire.
   std::uint64_t lost() {
-    right->session->stop();
+    EXPECT_TRUE(right->session->stop());
     sched.runFor(100ms);
-    EXPECT_EQ(right->session->state(), SessionState::Ready);
-    return right->device->counters().records - right->session->counters().samples;
+    EXPECT_EQ(right->session->protocolState(), SessionState::Ready);
+    return right->device->counters().records - right->session->counters().records;
   }
   std::unique_ptr<Glove> right;
   std::unique_ptr<Glove> left;
@@ -397,7 +397,7 @@ TEST_F(GloveFaultTest, GarbageBurstLosesNoRecord) {
     sched.runFor(200ms);
   }
   EXPECT_EQ(lost(), 0u);
-  EXPECT_GE(right->session->decoderCounters().bytesDiscarded, 64u * 20u - 64u);
+  EXPECT_GE(right->session->counters().bytesDiscarded, 64u * 20u - 64u);
   EXPECT_EQ(right->session->counters().reinitialisations, 0u);
 }
 
@@ -433,7 +433,7 @@ TEST_F(GloveFaultTest, SilenceTripsTheWatchdogAndRecoversWithinTheBound) {
   // docs/cyberglove.md: samples return at most drain + reply timeout +
   // retry delay + drain + initialisation after the glove is back.
   EXPECT_LE(*back - end, 1300ms) << formatDuration(*back - end);
-  EXPECT_EQ(right->session->state(), SessionState::Streaming);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Streaming);
   EXPECT_GE(right->session->counters().reinitialisations, 1u);
 }
 
@@ -441,7 +441,7 @@ TEST_F(GloveFaultTest, SpontaneousRestartIsDetectedAndRecovered) {
   const Instant start = sched.now();
   right->device->powerCycle();
   sched.runFor(5s);
-  EXPECT_EQ(right->session->state(), SessionState::Streaming);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Streaming);
   const auto back = right->firstSampleAfter(start + kResetDuration);
   ASSERT_TRUE(back);
   EXPECT_LE(*back - (start + kResetDuration), 1300ms) << formatDuration(*back - start);
@@ -456,7 +456,7 @@ TEST_F(GloveFaultTest, SessionRequestedReset) {
   sched.runFor(4s);
   EXPECT_EQ(right->count(Kind::ResetDone), 1u);
   EXPECT_EQ(right->device->counters().resets, 1u);
-  EXPECT_EQ(right->session->state(), SessionState::Streaming);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Streaming);
   const auto back = right->firstSampleAfter(start);
   ASSERT_TRUE(back);
   // drain 250 ms + restart 1.75 s + identification and configuration.
@@ -505,7 +505,7 @@ TEST_F(GloveFaultTest, WireFaultsLoseAtMostTheRecordTheyHit) {
   // Each fault damages at most the record it lands in; a flip may leave a
   // record valid with a changed value (no checksum in this protocol).
   EXPECT_EQ(right->session->counters().reinitialisations, 0u);
-  EXPECT_EQ(right->session->state(), SessionState::Streaming);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Streaming);
   const std::uint64_t n = lost();
   EXPECT_LE(n, 30u);
   EXPECT_GE(n, 10u);  // every drop costs its record
@@ -518,12 +518,12 @@ TEST_F(GloveFaultTest, RandomLineNoiseKeepsTheStreamGoing) {
   noise.flipProbability = 1e-3;
   noise.insertProbability = 1e-3;
   right->wire->setRandomFaults(noise);
-  const std::uint64_t before = right->session->counters().samples;
+  const std::uint64_t before = right->session->counters().records;
   sched.runFor(60s);
-  const std::uint64_t got = right->session->counters().samples - before;
+  const std::uint64_t got = right->session->counters().records - before;
   // ~3 damaged bytes per thousand, 26-byte records: ~92 % survive.
   EXPECT_GT(got, static_cast<std::uint64_t>(60 * 85 * 0.85));
-  EXPECT_EQ(right->session->state(), SessionState::Streaming);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Streaming);
   EXPECT_EQ(right->session->counters().reinitialisations, 0u);
 }
 
@@ -531,9 +531,9 @@ TEST_F(GloveFaultTest, HangUpIsReported) {
   right->wire->hangUp("cable pulled");
   sched.runFor(100ms);
   EXPECT_EQ(right->count(Kind::LinkHungUp), 1u);
-  EXPECT_EQ(right->session->state(), SessionState::Idle);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Idle);
   sched.runFor(2s);  // and nothing more happens
-  EXPECT_EQ(right->session->state(), SessionState::Idle);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Idle);
 }
 
 // --- start-up conditions ----------------------------------------------------------------------
@@ -541,14 +541,14 @@ TEST_F(GloveFaultTest, HangUpIsReported) {
 TEST_F(GloveSessionTest, WaitsForAnUnpluggedGloveAtStart) {
   Glove g(sched, Hand::Right, 18);
   g.device->unplug();
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(2s);
-  EXPECT_EQ(g.session->state(), SessionState::WaitingForGlove);  // VISTA: ?G must be 3
+  EXPECT_EQ(g.session->protocolState(), SessionState::WaitingForGlove);  // VISTA: ?G must be 3
   EXPECT_EQ(g.count(Kind::GloveUnplugged), 1u);
   EXPECT_TRUE(g.samples.empty());
   g.device->replug();
   sched.runFor(1s);
-  EXPECT_EQ(g.session->state(), SessionState::Streaming);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Streaming);
   EXPECT_EQ(g.count(Kind::GlovePlugged), 1u);
   EXPECT_FALSE(g.samples.empty());
 }
@@ -560,11 +560,11 @@ TEST_F(GloveSessionTest, StartsAGloveLeftStreamingByAnEarlierProgram) {
   g.wire->host().write(Bytes{'S'});
   sched.runFor(500ms);
   ASSERT_TRUE(g.device->streaming());
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(2s);
-  EXPECT_EQ(g.session->state(), SessionState::Streaming);
-  EXPECT_EQ(g.session->counters().attempts, 1u);
-  EXPECT_GT(g.session->counters().bytesDrained, 0u);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Streaming);
+  EXPECT_EQ(g.session->protocolCounters().attempts, 1u);
+  EXPECT_GT(g.session->protocolCounters().bytesDrained, 0u);
 }
 
 TEST_F(GloveSessionTest, RecoversFromAHalfReadCommand) {
@@ -572,20 +572,20 @@ TEST_F(GloveSessionTest, RecoversFromAHalfReadCommand) {
   ASSERT_TRUE(g.wire->host().setLineSettings(link::serial8N1(115200)));
   g.wire->host().write(Bytes{'T', 0x04});  // a T waiting for two more bytes
   sched.runFor(100ms);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(5s);
-  EXPECT_EQ(g.session->state(), SessionState::Streaming);
-  EXPECT_GE(g.session->counters().attempts, 1u);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Streaming);
+  EXPECT_GE(g.session->protocolCounters().attempts, 1u);
 }
 
 TEST_F(GloveSessionTest, ResetOnStart) {
   SessionConfig c;
   c.resetOnStart = true;
   Glove g(sched, Hand::Right, 18, c);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(3s);
   EXPECT_EQ(g.count(Kind::ResetDone), 1u);
-  EXPECT_EQ(g.session->state(), SessionState::Streaming);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Streaming);
 }
 
 // --- every firmware variant the spec lists
@@ -605,21 +605,21 @@ TEST_P(GloveVariantTest, DriverAcceptsTheVariant) {
   SessionConfig sc;
   sc.resetOnStart = true;
   Glove g(sched, Hand::Right, 18, sc, dc);
-  g.session->start();
+  EXPECT_TRUE(g.session->start());
   sched.runFor(4s);
-  ASSERT_EQ(g.session->state(), SessionState::Streaming);
+  ASSERT_EQ(g.session->protocolState(), SessionState::Streaming);
   g.device->unplug();
   sched.runFor(200ms);
   g.device->replug();
   sched.runFor(200ms);
-  g.session->stop();
+  EXPECT_TRUE(g.session->stop());
   sched.runFor(300ms);
-  EXPECT_EQ(g.session->state(), SessionState::Ready);
+  EXPECT_EQ(g.session->protocolState(), SessionState::Ready);
   EXPECT_EQ(g.count(Kind::GloveUnplugged), 1u);
   EXPECT_EQ(g.count(Kind::GlovePlugged), 1u);
-  EXPECT_EQ(g.session->counters().samples, g.device->counters().records);
-  EXPECT_EQ(g.session->decoderCounters().bytesDiscarded, 0u);
-  EXPECT_EQ(g.session->counters().attemptsFailed, 0u);
+  EXPECT_EQ(g.session->counters().records, g.device->counters().records);
+  EXPECT_EQ(g.session->counters().bytesDiscarded, 0u);
+  EXPECT_EQ(g.session->protocolCounters().attemptsFailed, 0u);
   // Timestamps decode the same whatever the flag and stand-in bytes.
   for (std::size_t i = 1; i < g.samples.size(); ++i) {
     if (!g.samples[i].deviceTicks || !g.samples[i - 1].deviceTicks) continue;

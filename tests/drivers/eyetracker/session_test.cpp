@@ -35,10 +35,10 @@ class EyeSessionTest : public ::testing::Test {
     });
   }
 
-  std::unique_ptr<EyeSession> makeSession(EyeSessionConfig config = {}) {
-    auto s = std::make_unique<EyeSession>(sched, wire->host(), std::move(config));
+  std::unique_ptr<Session> makeSession(SessionConfig config = {}) {
+    auto s = std::make_unique<Session>(sched, wire->host(), std::move(config));
     s->onSample([this](const EyeSample& x) { samples.push_back(x); });
-    s->onEvent([this](const EyeEvent& e) { events.push_back(e); });
+    s->onEvent([this](const device::Event& e) { events.push_back(e); });
     return s;
   }
 
@@ -50,14 +50,14 @@ class EyeSessionTest : public ::testing::Test {
     wire->device().write(encodeIscanPacket(p));
   }
 
-  std::size_t countEvents(EyeEventKind kind) const {
+  std::size_t countEvents(EventCode kind) const {
     std::size_t n = 0;
-    for (const auto& e : events) n += e.kind == kind ? 1 : 0;
+    for (const auto& e : events) n += is(e, kind) ? 1 : 0;
     return n;
   }
-  const EyeEvent* firstEvent(EyeEventKind kind) const {
+  const device::Event* firstEvent(EventCode kind) const {
     for (const auto& e : events) {
-      if (e.kind == kind) return &e;
+      if (is(e, kind)) return &e;
     }
     return nullptr;
   }
@@ -67,7 +67,7 @@ class EyeSessionTest : public ::testing::Test {
   Bytes deviceGot;
   std::vector<Instant> deviceGotAt;
   std::vector<EyeSample> samples;
-  std::vector<EyeEvent> events;
+  std::vector<device::Event> events;
 };
 
 TEST_F(EyeSessionTest, StartSetsTheLineThenSendsStopPurgesAndStarts) {
@@ -76,41 +76,41 @@ TEST_F(EyeSessionTest, StartSetsTheLineThenSendsStopPurgesAndStarts) {
   EXPECT_EQ(wire->host().lineSettings(), serial8N1(115200));  // §2.1
   sched.runFor(10ms);
   EXPECT_EQ(bytes::toHex(deviceGot), "88 84");  // §6 pitfall 9, then §2.5 start
-  EXPECT_EQ(s->counters().startsSent, 1u);
-  EXPECT_EQ(s->counters().stopsSent, 1u);
+  EXPECT_EQ(s->protocolCounters().startsSent, 1u);
+  EXPECT_EQ(s->protocolCounters().stopsSent, 1u);
   ASSERT_TRUE(s->stop());
   sched.runFor(10ms);
   EXPECT_EQ(bytes::toHex(deviceGot), "88 84 88");
-  EXPECT_EQ(countEvents(EyeEventKind::Started), 1u);
-  EXPECT_EQ(countEvents(EyeEventKind::Stopped), 1u);
+  EXPECT_EQ(countEvents(EventCode::Started), 1u);
+  EXPECT_EQ(countEvents(EventCode::Stopped), 1u);
 }
 
 TEST_F(EyeSessionTest, CommandBytesAreConfigurableAndPurgeIsOptional) {
   // §6 pitfall 1: 0x80/0x81 on some installations.
   auto s =
-      makeSession(EyeSessionConfig{.commands = kIscanCommandsAlternate, .purgeBeforeStart = false});
+      makeSession(SessionConfig{.commands = kIscanCommandsAlternate, .purgeBeforeStart = false});
   ASSERT_TRUE(s->start());
   ASSERT_TRUE(s->stop());
   sched.runFor(10ms);
   EXPECT_EQ(bytes::toHex(deviceGot), "80 81");
-  EXPECT_FALSE(EyeSession::validate(EyeSessionConfig{.commands = {0x84, 0x84}}));
-  EXPECT_FALSE(EyeSession::validate(EyeSessionConfig{.commands = {0x04, 0x88}}));
+  EXPECT_FALSE(Session::validate(SessionConfig{.commands = {0x84, 0x84}}));
+  EXPECT_FALSE(Session::validate(SessionConfig{.commands = {0x04, 0x88}}));
 }
 
 TEST_F(EyeSessionTest, MarkersAreSentAndChecked) {
-  auto s = makeSession(EyeSessionConfig{.purgeBeforeStart = false});
+  auto s = makeSession(SessionConfig{.purgeBeforeStart = false});
   ASSERT_TRUE(s->start());  // sets the host UART; bytes before that would be garbled
   ASSERT_TRUE(s->sendMarker(0x05));
   ASSERT_TRUE(s->sendMarker(0x7F));
   EXPECT_EQ(s->sendMarker(0x80).code(), Errc::InvalidArgument);  // §2.2: a command
   sched.runFor(10ms);
   EXPECT_EQ(bytes::toHex(deviceGot), "84 05 7F");
-  EXPECT_EQ(s->counters().markersSent, 2u);
+  EXPECT_EQ(s->protocolCounters().markersSent, 2u);
 }
 
 TEST_F(EyeSessionTest, AslSendsNothingAndRefusesMarkers) {
   makeWire(57600);
-  auto s = makeSession(EyeSessionConfig{.protocol = EyeProtocol::Asl});
+  auto s = makeSession(SessionConfig{.protocol = EyeProtocol::Asl});
   ASSERT_TRUE(s->start());
   EXPECT_EQ(wire->host().lineSettings(), serial8N1(57600));  // §3.1
   EXPECT_EQ(s->sendMarker(1).code(), Errc::Unsupported);
@@ -144,7 +144,7 @@ TEST_F(EyeSessionTest, SamplesCarryFirstAndLastByteInstantsAndDecodeTime) {
   for (std::size_t i = 0; i < samples.size(); ++i) EXPECT_EQ(samples[i].index, i);
   ASSERT_TRUE(samples[0].pupilMinusCr);
   EXPECT_NEAR(samples[0].pupilMinusCr->h, 6.3, 1e-9);
-  EXPECT_EQ(countEvents(EyeEventKind::Locked), 1u);
+  EXPECT_EQ(countEvents(EventCode::Locked), 1u);
 }
 
 TEST_F(EyeSessionTest, LossOfTrackIsFlaggedAndItsDurationReported) {
@@ -163,41 +163,41 @@ TEST_F(EyeSessionTest, LossOfTrackIsFlaggedAndItsDurationReported) {
   ASSERT_EQ(samples.size(), 8u);
   for (int k = 0; k < 8; ++k) EXPECT_EQ(samples[k].lossOfTrack, k >= 2 && k < 5) << k;
   EXPECT_FALSE(samples[3].pupilMinusCr);
-  EXPECT_EQ(countEvents(EyeEventKind::TrackLost), 1u);
-  ASSERT_EQ(countEvents(EyeEventKind::TrackRegained), 1u);
-  EXPECT_EQ(firstEvent(EyeEventKind::TrackRegained)->duration, 60ms);
-  EXPECT_EQ(s->counters().lossOfTrackSamples, 3u);
-  EXPECT_EQ(s->counters().trackLosses, 1u);
+  EXPECT_EQ(countEvents(EventCode::TrackLost), 1u);
+  ASSERT_EQ(countEvents(EventCode::TrackRegained), 1u);
+  EXPECT_EQ(firstEvent(EventCode::TrackRegained)->duration, 60ms);
+  EXPECT_EQ(s->protocolCounters().lossOfTrackSamples, 3u);
+  EXPECT_EQ(s->protocolCounters().trackLosses, 1u);
   EXPECT_TRUE(s->tracking());
 }
 
 TEST_F(EyeSessionTest, WatchdogResendsStartWhileSilentAndStopsWhenRecordsFlow) {
-  auto s = makeSession(EyeSessionConfig{.watchdogTimeout = 500ms, .purgeBeforeStart = false});
+  auto s = makeSession(SessionConfig{.watchdogTimeout = 500ms, .purgeBeforeStart = false});
   ASSERT_TRUE(s->start());
   sched.runUntil(kTimeZero + 1200ms);
   // Silent device: fires at 0.5 s and 1.0 s, each re-sending start.
-  EXPECT_EQ(s->counters().watchdogFires, 2u);
+  EXPECT_EQ(s->counters().watchdogExpiries, 2u);
   EXPECT_EQ(bytes::toHex(deviceGot), "84 84 84");
   ASSERT_EQ(deviceGotAt.size(), 3u);
   const link::LineSettings line = serial8N1(115200);
   EXPECT_EQ(deviceGotAt[1], line.charactersEnd(kTimeZero + 500ms, 1));
   EXPECT_EQ(deviceGotAt[2], line.charactersEnd(kTimeZero + 1000ms, 1));
-  ASSERT_EQ(countEvents(EyeEventKind::WatchdogFired), 2u);
-  EXPECT_EQ(firstEvent(EyeEventKind::WatchdogFired)->duration, 500ms);
+  ASSERT_EQ(countEvents(EventCode::WatchdogFired), 2u);
+  EXPECT_EQ(firstEvent(EventCode::WatchdogFired)->duration, 500ms);
 
   // Records every 20 ms from 1.2 s to 3 s: no further fire.
   for (int k = 0; k < 90; ++k) sendIscanAt(kTimeZero + 1200ms + k * 20ms, {1, 2, 3, 4});
   sched.runUntil(kTimeZero + 3100ms);
-  EXPECT_EQ(s->counters().watchdogFires, 2u);
+  EXPECT_EQ(s->counters().watchdogExpiries, 2u);
   // Silent again from ~3 s: the next fire is 500 ms after the last record.
   sched.runUntil(kTimeZero + 3400ms);
-  EXPECT_EQ(s->counters().watchdogFires, 2u);
+  EXPECT_EQ(s->counters().watchdogExpiries, 2u);
   sched.runUntil(kTimeZero + 3600ms);
-  EXPECT_EQ(s->counters().watchdogFires, 3u);
+  EXPECT_EQ(s->counters().watchdogExpiries, 3u);
   // Stopped: never again.
   ASSERT_TRUE(s->stop());
   sched.runUntil(kTimeZero + 10s);
-  EXPECT_EQ(s->counters().watchdogFires, 3u);
+  EXPECT_EQ(s->counters().watchdogExpiries, 3u);
 }
 
 TEST_F(EyeSessionTest, LockLossAndRelockAreEvents) {
@@ -210,11 +210,11 @@ TEST_F(EyeSessionTest, LockLossAndRelockAreEvents) {
   for (int k = 0; k < 3; ++k) sendIscanAt(kTimeZero + 50ms + k * 20ms, {1000, 1001, 1002, 1003});
   sched.runFor(20ms);
   ASSERT_EQ(events.size(), 4u);  // started, locked, lock-lost, locked
-  EXPECT_EQ(events[1].kind, EyeEventKind::Locked);
-  EXPECT_EQ(events[2].kind, EyeEventKind::LockLost);
-  EXPECT_EQ(events[3].kind, EyeEventKind::Locked);
-  EXPECT_EQ(s->counters().decoder.bytesDiscarded, 2u);
-  EXPECT_EQ(s->counters().decoder.records, 5u);
+  EXPECT_TRUE(is(events[1], EventCode::Locked));
+  EXPECT_TRUE(is(events[2], EventCode::LockLost));
+  EXPECT_TRUE(is(events[3], EventCode::Locked));
+  EXPECT_EQ(s->protocolCounters().decoder.bytesDiscarded, 2u);
+  EXPECT_EQ(s->protocolCounters().decoder.records, 5u);
 }
 
 TEST_F(EyeSessionTest, AWrongLayoutIsReportedOnceWithTheChannelCount) {
@@ -228,10 +228,10 @@ TEST_F(EyeSessionTest, AWrongLayoutIsReportedOnceWithTheChannelCount) {
   }
   sched.runFor(20ms);
   EXPECT_TRUE(samples.empty());
-  ASSERT_EQ(countEvents(EyeEventKind::LayoutMismatch), 1u);
-  const EyeEvent* e = firstEvent(EyeEventKind::LayoutMismatch);
+  ASSERT_EQ(countEvents(EventCode::LayoutMismatch), 1u);
+  const device::Event* e = firstEvent(EventCode::LayoutMismatch);
   EXPECT_EQ(e->count, 6u);
-  EXPECT_NE(e->detail.find("pitfall 2"), std::string::npos);
+  EXPECT_NE(e->text.find("pitfall 2"), std::string::npos);
 }
 
 TEST_F(EyeSessionTest, PurgeOnStartDropsAStaleHalfPacket) {
@@ -244,13 +244,13 @@ TEST_F(EyeSessionTest, PurgeOnStartDropsAStaleHalfPacket) {
   for (int k = 0; k < 3; ++k) sendIscanAt(kTimeZero + 10ms + k * 20ms, {2563, 1205, 2500, 1180});
   sched.runFor(20ms);
   EXPECT_EQ(samples.size(), 3u);
-  EXPECT_EQ(s->counters().decoder.bytesDiscarded, 5u);
-  EXPECT_EQ(s->counters().decoder.candidatesRejected, 0u);
+  EXPECT_EQ(s->protocolCounters().decoder.bytesDiscarded, 5u);
+  EXPECT_EQ(s->protocolCounters().decoder.candidatesRejected, 0u);
 }
 
 TEST_F(EyeSessionTest, AslFrameGapsAreCountedAndJumpsAreDiscontinuities) {
   makeWire(57600);
-  auto s = makeSession(EyeSessionConfig{.protocol = EyeProtocol::Asl});
+  auto s = makeSession(SessionConfig{.protocol = EyeProtocol::Asl});
   ASSERT_TRUE(s->start());
   int k = 0;
   for (std::uint16_t frame : {65534, 65535, 0, 1, 4, 5, 30000, 30001}) {  // wrap, gap, jump
@@ -259,10 +259,10 @@ TEST_F(EyeSessionTest, AslFrameGapsAreCountedAndJumpsAreDiscontinuities) {
   }
   sched.runFor(20ms);
   EXPECT_EQ(samples.size(), 8u);
-  EXPECT_EQ(s->counters().framesMissed, 2u);  // 2 and 3
-  EXPECT_EQ(s->counters().frameDiscontinuities, 1u);
-  EXPECT_EQ(countEvents(EyeEventKind::FramesMissed), 1u);
-  EXPECT_EQ(firstEvent(EyeEventKind::FramesMissed)->count, 2u);
+  EXPECT_EQ(s->protocolCounters().framesMissed, 2u);  // 2 and 3
+  EXPECT_EQ(s->protocolCounters().frameDiscontinuities, 1u);
+  EXPECT_EQ(countEvents(EventCode::FramesMissed), 1u);
+  EXPECT_EQ(firstEvent(EventCode::FramesMissed)->count, 2u);
 }
 
 TEST_F(EyeSessionTest, HangUpIsReportedAndStopsTheWatchdog) {
@@ -271,8 +271,8 @@ TEST_F(EyeSessionTest, HangUpIsReportedAndStopsTheWatchdog) {
   sched.runFor(100ms);
   wire->hangUp("cable pulled");
   sched.runFor(2s);
-  EXPECT_EQ(countEvents(EyeEventKind::HungUp), 1u);
-  EXPECT_EQ(s->counters().watchdogFires, 0u);
+  EXPECT_EQ(countEvents(EventCode::HungUp), 1u);
+  EXPECT_EQ(s->counters().watchdogExpiries, 0u);
   EXPECT_FALSE(s->started());
 }
 

@@ -45,7 +45,7 @@ TEST(FobCli, EmulateFlockServesAPtyUntilSigint) {
   ASSERT_TRUE(session.start().isOk());
   ASSERT_TRUE(runner.runUntil([&] { return samples >= 100; }, 10s));
   EXPECT_EQ(session.info().model, "6DFOB");
-  session.stop();
+  EXPECT_TRUE(session.stop());
   runner.runUntil([] { return false; }, 50ms);
   EXPECT_EQ(emulator.stop(SIGINT), 0);
   EXPECT_NE(access(link.c_str(), F_OK), 0) << "the symlink is removed on exit";

@@ -90,7 +90,7 @@ class Pair {
       ++track.count;
       last[s.address] = s;
     });
-    session->onEvent([this](const SessionEvent& e) { events.push_back(e); });
+    session->onEvent([this](const device::Event& e) { events.push_back(e); });
   }
 
   /// Starts and runs until the session is running (or `limit` passes).
@@ -100,19 +100,19 @@ class Pair {
   }
   bool runUntilRunning(Duration limit) {
     const Instant end = sched.now() + limit;
-    while (sched.now() < end && session->state() != SessionState::Running) sched.runFor(10ms);
-    return session->state() == SessionState::Running;
+    while (sched.now() < end && session->protocolState() != SessionState::Running) sched.runFor(10ms);
+    return session->protocolState() == SessionState::Running;
   }
 
-  std::size_t countEvents(SessionEvent::Kind kind) const {
+  std::size_t countEvents(EventCode kind) const {
     std::size_t n = 0;
-    for (const auto& e : events) n += e.kind == kind ? 1 : 0;
+    for (const auto& e : events) n += is(e, kind) ? 1 : 0;
     return n;
   }
   std::string eventLog() const {
     std::string s;
     for (const auto& e : events) {
-      s += formatInstant(e.at) + " " + std::string(eventKindName(e.kind)) + ": " + e.text + "\n";
+      s += formatInstant(e.at) + " " + e.describe() + "\n";
     }
     return s;
   }
@@ -136,7 +136,7 @@ class Pair {
   std::unique_ptr<Session> session;
   std::map<int, Track> tracks;
   std::map<int, Sample> last;
-  std::vector<SessionEvent> events;
+  std::vector<device::Event> events;
 };
 
 }  // namespace director::fob::testing

@@ -57,15 +57,15 @@ TEST(FobRealtime, FourBirdsInGroupModeOverAPtyForTenSeconds) {
     t.last = s.timing.firstByte;
     ++t.count;
   });
-  session.onEvent([&](const SessionEvent& e) {
-    log += std::string(eventKindName(e.kind)) + ": " + e.text + "\n";
+  session.onEvent([&](const device::Event& e) {
+    log += e.describe() + "\n";
   });
   const Instant began = runner.now();
   ASSERT_TRUE(session.start().isOk());
-  ASSERT_TRUE(runner.runUntil([&] { return session.state() == SessionState::Running; }, 15s))
+  ASSERT_TRUE(runner.runUntil([&] { return session.protocolState() == SessionState::Running; }, 15s))
       << log;
   ::testing::Test::RecordProperty("init_ms", static_cast<int>((runner.now() - began) / 1ms));
-  EXPECT_EQ(session.counters().softwareResets, 1u) << "a pty has no RTS: the software path";
+  EXPECT_EQ(session.protocolCounters().softwareResets, 1u) << "a pty has no RTS: the software path";
 
   const Instant start = runner.now();
   runner.runUntil([&] { return runner.now() - start >= 10s; }, 12s);
@@ -92,12 +92,12 @@ TEST(FobRealtime, FourBirdsInGroupModeOverAPtyForTenSeconds) {
     ::testing::Test::RecordProperty("rate_bird" + std::to_string(a) + "_mHz",
                                     static_cast<int>(rate * 1000));
   }
-  const SessionCounters c = session.counters();
-  EXPECT_EQ(c.missed, 0u) << log;
+  const ProtocolCounters c = session.protocolCounters();
+  EXPECT_EQ(c.recordsLost, 0u) << log;
   EXPECT_EQ(c.bytesDiscarded, 0u);
-  EXPECT_EQ(c.watchdogResets, 0u) << log;
+  EXPECT_EQ(c.watchdogExpiries, 0u) << log;
   EXPECT_FALSE(device.status().lineSaturated);
-  session.stop();
+  EXPECT_TRUE(session.stop());
   runner.runUntil([] { return false; }, 100ms);
 }
 

@@ -93,17 +93,17 @@ TEST_P(FobPair, InitialisesAndDeliversEveryBirdsPoseAtTheRate) {
               length);  // 1 ns rounding per character
     EXPECT_EQ(s.timing.decoded, s.timing.lastByte);
   }
-  const SessionCounters c = pair.session->counters();
-  EXPECT_EQ(c.missed, 0u);
+  const ProtocolCounters c = pair.session->protocolCounters();
+  EXPECT_EQ(c.recordsLost, 0u);
   EXPECT_EQ(c.bytesDiscarded, 0u);
   EXPECT_EQ(c.resyncs, 0u);
-  EXPECT_EQ(c.watchdogResets, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
   EXPECT_EQ(c.stepFailures, 0u);
   EXPECT_EQ(c.deviceErrors, 0u) << pair.eventLog();
   EXPECT_EQ(c.initialisations, 1u);
   EXPECT_EQ(GetParam().options.modemLines ? c.hardwareResets : c.softwareResets, 1u);
   EXPECT_EQ(pair.device->counters().errorsRaised, 0u);
-  EXPECT_EQ(pair.countEvents(SessionEvent::Kind::Identified), 1u);
+  EXPECT_EQ(pair.countEvents(EventCode::Identified), 1u);
   EXPECT_NEAR(pair.session->info().measurementRateHz, 100.0, 1e-9);
 }
 
@@ -115,12 +115,12 @@ TEST(FobPairStop, StopLeavesStreamModeAndSleeps) {
   Pair pair(o);
   ASSERT_TRUE(pair.startAndRun());
   pair.sched.runFor(1s);
-  pair.session->stop();
+  EXPECT_TRUE(pair.session->stop());
   pair.sched.runFor(100ms);
   const std::uint64_t n = pair.tracks[0].count;
   pair.sched.runFor(1s);
   EXPECT_EQ(pair.tracks[0].count, n);
-  EXPECT_EQ(pair.session->state(), SessionState::Stopped);
+  EXPECT_EQ(pair.session->protocolState(), SessionState::Stopped);
   EXPECT_TRUE(pair.device->status().sleeping);
 }
 
@@ -131,13 +131,13 @@ TEST(FobPairStop, RestartResetsAndInitialisesAgain) {
   Pair pair(o);
   ASSERT_TRUE(pair.startAndRun());
   pair.session->restart("operator asked");
-  EXPECT_EQ(pair.session->state(), SessionState::Recovering);
+  EXPECT_EQ(pair.session->protocolState(), SessionState::Recovering);
   ASSERT_TRUE(pair.runUntilRunning(10s)) << pair.eventLog();
-  const SessionCounters c = pair.session->counters();
+  const ProtocolCounters c = pair.session->protocolCounters();
   EXPECT_EQ(c.initialisations, 2u);
   EXPECT_EQ(c.hardwareResets, 2u);
-  EXPECT_EQ(c.watchdogResets, 0u);
-  EXPECT_EQ(pair.countEvents(SessionEvent::Kind::Recovered), 1u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
+  EXPECT_EQ(pair.countEvents(EventCode::Recovered), 1u);
 }
 
 TEST(FobPairConfig, AMissingBirdIsReportedAndRetried) {
@@ -147,11 +147,11 @@ TEST(FobPairConfig, AMissingBirdIsReportedAndRetried) {
   o.configureSession = [](SessionConfig& c) { c.birds = 5; };
   Pair pair(o);
   EXPECT_FALSE(pair.startAndRun(8s));
-  EXPECT_EQ(pair.session->state(), SessionState::Recovering);
-  EXPECT_GE(pair.session->counters().stepFailures, 2u);  // it keeps trying
+  EXPECT_EQ(pair.session->protocolState(), SessionState::Recovering);
+  EXPECT_GE(pair.session->protocolCounters().stepFailures, 2u);  // it keeps trying
   bool reported = false;
   for (const auto& e : pair.events) {
-    reported |= e.kind == SessionEvent::Kind::StepFailed &&
+    reported |= is(e, EventCode::StepFailed) &&
                 e.text.find("FBB address 5 is not accessible") != std::string::npos;
   }
   EXPECT_TRUE(reported) << pair.eventLog();
@@ -236,7 +236,7 @@ TEST(FobPairRequests, ReportRateMeasurementRateHemisphere) {
   ASSERT_TRUE(pair.startAndRun());
   pair.session->setReportRate(2);
   pair.sched.runFor(500ms);
-  ASSERT_EQ(pair.session->state(), SessionState::Running);
+  ASSERT_EQ(pair.session->protocolState(), SessionState::Running);
   EXPECT_EQ(pair.session->info().recordPeriod, 20ms);
   std::uint64_t n = pair.tracks[0].count;
   pair.sched.runFor(2s);
@@ -255,13 +255,13 @@ TEST(FobPairRequests, ReportRateMeasurementRateHemisphere) {
   ASSERT_TRUE(pair.last[0].positionIn);
   EXPECT_LT((*pair.last[0].positionIn)[0], 0.0);  // §5.5: mirrored into the aft hemisphere
 
-  const std::size_t rates = pair.countEvents(SessionEvent::Kind::RateMeasured);
+  const std::size_t rates = pair.countEvents(EventCode::RateMeasured);
   pair.session->queryMeasurementRate();
   pair.sched.runFor(500ms);
-  EXPECT_EQ(pair.countEvents(SessionEvent::Kind::RateMeasured), rates + 1);
+  EXPECT_EQ(pair.countEvents(EventCode::RateMeasured), rates + 1);
   // Deliberate pauses are not losses.
-  EXPECT_EQ(pair.session->counters().missed, 0u);
-  EXPECT_EQ(pair.session->counters().watchdogResets, 0u);
+  EXPECT_EQ(pair.session->counters().recordsLost, 0u);
+  EXPECT_EQ(pair.session->counters().watchdogExpiries, 0u);
 }
 
 TEST(FobPairRequests, RequestsBeforeRunningWaitForIt) {
@@ -298,7 +298,7 @@ class FobPairFaults : public ::testing::Test {
   }
   std::uint64_t missed(int address) {
     for (const auto& b : pair->session->birdCounters()) {
-      if (b.address == address) return b.missed;
+      if (b.address == address) return b.recordsLost;
     }
     return ~0ULL;
   }
@@ -315,12 +315,12 @@ TEST_F(FobPairFaults, DropPhasingByteCostsOneRecordAndResyncs) {
   emu::DeviceFault f{emu::DeviceFaultKind::DropPhasingByte};
   f.address = 3;
   inject(f);
-  const SessionCounters c = pair->session->counters();
+  const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_EQ(missed(3), 1u);
-  EXPECT_EQ(c.missed, 1u);
+  EXPECT_EQ(c.recordsLost, 1u);
   EXPECT_EQ(c.bytesDiscarded, 12u);  // the record without its phasing byte
   EXPECT_EQ(c.resyncs, 1u);
-  EXPECT_EQ(c.watchdogResets, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
   expectEveryGapWithin(pair->session->resyncBound());
 }
 
@@ -330,12 +330,12 @@ TEST_F(FobPairFaults, GarbageBurstIsDiscardedWithoutLoss) {
   f.address = 2;
   f.count = 20;
   inject(f);
-  const SessionCounters c = pair->session->counters();
-  EXPECT_EQ(c.missed, 0u);
+  const ProtocolCounters c = pair->session->protocolCounters();
+  EXPECT_EQ(c.recordsLost, 0u);
   EXPECT_GE(c.bytesDiscarded, 1u);
   EXPECT_LE(c.bytesDiscarded, 20u);
   EXPECT_EQ(c.resyncs, 1u);
-  EXPECT_EQ(c.watchdogResets, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
 }
 
 TEST_F(FobPairFaults, TruncatedRecordCostsOneRecord) {
@@ -344,9 +344,9 @@ TEST_F(FobPairFaults, TruncatedRecordCostsOneRecord) {
   f.address = 2;
   f.count = 5;
   inject(f);
-  const SessionCounters c = pair->session->counters();
+  const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_EQ(missed(2), 1u);
-  EXPECT_EQ(c.missed, 1u);
+  EXPECT_EQ(c.recordsLost, 1u);
   EXPECT_EQ(c.truncatedRecords, 1u);
   EXPECT_EQ(c.bytesDiscarded, 5u);
   expectEveryGapWithin(pair->session->resyncBound());
@@ -359,7 +359,7 @@ TEST_F(FobPairFaults, AFlippedPhasingBitCostsOneRecord) {
   f.index = 4;
   f.mask = 0x80;
   inject(f);
-  const SessionCounters c = pair->session->counters();
+  const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_EQ(missed(2), 1u);
   EXPECT_EQ(c.bytesDiscarded, 13u);
   expectEveryGapWithin(pair->session->resyncBound());
@@ -377,7 +377,7 @@ TEST_F(FobPairFaults, AFlippedPayloadBitCannotBeDetected) {
   f.index = 2;  // LS byte of Y
   f.mask = 0x01;
   inject(f);
-  EXPECT_EQ(pair->session->counters().missed, 0u);
+  EXPECT_EQ(pair->session->counters().recordsLost, 0u);
   ASSERT_GT(bird2.size(), 100u);
   const std::int16_t truth = bird2.back().words.w[1];
   int odd = 0;
@@ -400,16 +400,16 @@ TEST_F(FobPairFaults, AWarningIsReportedReadablyOnRequest) {
   pair->sched.runFor(1s);
   bool reported = false;
   for (const auto& e : pair->events) {
-    if (e.kind == SessionEvent::Kind::DeviceError) {
-      EXPECT_EQ(e.code, error::kSensorSaturated);
-      EXPECT_EQ(e.address, 2);
+    if (is(e, EventCode::DeviceError)) {
+      EXPECT_EQ(e.count, error::kSensorSaturated);
+      EXPECT_EQ(e.unit, 2);
       EXPECT_EQ(e.text, "bird 2: error 32: Sensor saturated at power-up (WARNING1)");
       reported = true;
     }
   }
   EXPECT_TRUE(reported) << pair->eventLog();
-  EXPECT_EQ(pair->session->state(), SessionState::Running);
-  EXPECT_EQ(pair->session->counters().missed, 0u);
+  EXPECT_EQ(pair->session->protocolState(), SessionState::Running);
+  EXPECT_EQ(pair->session->counters().recordsLost, 0u);
 }
 
 TEST_F(FobPairFaults, PeriodicErrorChecksFindAWarning) {
@@ -420,8 +420,8 @@ TEST_F(FobPairFaults, PeriodicErrorChecksFindAWarning) {
   f.address = 4;
   f.code = error::kSensorSaturated;
   inject(f);
-  EXPECT_EQ(pair->session->counters().deviceErrors, 1u) << pair->eventLog();
-  EXPECT_EQ(pair->session->state(), SessionState::Running);
+  EXPECT_EQ(pair->session->protocolCounters().deviceErrors, 1u) << pair->eventLog();
+  EXPECT_EQ(pair->session->protocolState(), SessionState::Running);
 }
 
 TEST_F(FobPairFaults, AFatalErrorIsReadThenTheFlockIsResetWithinTheBound) {
@@ -430,14 +430,14 @@ TEST_F(FobPairFaults, AFatalErrorIsReadThenTheFlockIsResetWithinTheBound) {
   f.code = 1;  // System RAM failure: FATAL, the flock stops
   pair->device->injectFault(f);
   pair->sched.runFor(10s);
-  const SessionCounters c = pair->session->counters();
-  EXPECT_EQ(c.watchdogResets, 1u);
+  const ProtocolCounters c = pair->session->protocolCounters();
+  EXPECT_EQ(c.watchdogExpiries, 1u);
   EXPECT_EQ(c.initialisations, 2u);
-  EXPECT_EQ(pair->session->state(), SessionState::Running);
-  EXPECT_EQ(pair->countEvents(SessionEvent::Kind::Recovered), 1u);
+  EXPECT_EQ(pair->session->protocolState(), SessionState::Running);
+  EXPECT_EQ(pair->countEvents(EventCode::Recovered), 1u);
   bool fatalRead = false;
   for (const auto& e : pair->events)
-    fatalRead |= e.kind == SessionEvent::Kind::DeviceError && e.code == 1;
+    fatalRead |= is(e, EventCode::DeviceError) && e.count == 1;
   EXPECT_TRUE(fatalRead) << pair->eventLog();
   expectEveryGapWithin(pair->session->recoveryBound());
   // What was lost is counted: the gap in record periods.
@@ -452,8 +452,8 @@ TEST_F(FobPairFaults, ShortSilenceIsCountedWithoutAReset) {
   emu::DeviceFault f{emu::DeviceFaultKind::Silence};
   f.duration = 100ms;
   inject(f);
-  const SessionCounters c = pair->session->counters();
-  EXPECT_EQ(c.watchdogResets, 0u);
+  const ProtocolCounters c = pair->session->protocolCounters();
+  EXPECT_EQ(c.watchdogExpiries, 0u);
   for (int a : pair->session->sensorAddresses()) {
     EXPECT_GE(missed(a), 9u);
     EXPECT_LE(missed(a), 11u);
@@ -466,10 +466,10 @@ TEST_F(FobPairFaults, LongSilenceTriggersTheWatchdogAndAnRtsReset) {
   f.duration = 5s;
   pair->device->injectFault(f);
   pair->sched.runFor(8s);
-  const SessionCounters c = pair->session->counters();
-  EXPECT_EQ(c.watchdogResets, 1u);
+  const ProtocolCounters c = pair->session->protocolCounters();
+  EXPECT_EQ(c.watchdogExpiries, 1u);
   EXPECT_EQ(c.hardwareResets, 2u);
-  EXPECT_EQ(pair->session->state(), SessionState::Running);
+  EXPECT_EQ(pair->session->protocolState(), SessionState::Running);
   expectEveryGapWithin(pair->session->recoveryBound());
 }
 
@@ -477,8 +477,8 @@ TEST_F(FobPairFaults, ResetMidStreamIsRecovered) {
   startPair(flock4());
   pair->device->injectFault({emu::DeviceFaultKind::ResetMidStream});
   pair->sched.runFor(8s);
-  EXPECT_EQ(pair->session->counters().watchdogResets, 1u);
-  EXPECT_EQ(pair->session->state(), SessionState::Running);
+  EXPECT_EQ(pair->session->counters().watchdogExpiries, 1u);
+  EXPECT_EQ(pair->session->protocolState(), SessionState::Running);
   expectEveryGapWithin(pair->session->recoveryBound());
 }
 
@@ -486,11 +486,11 @@ TEST_F(FobPairFaults, SoftwarePathRecoversFromAResetWithoutRts) {
   startPair(flock4(DataMode::Stream, false));
   pair->device->injectFault({emu::DeviceFaultKind::ResetMidStream});
   pair->sched.runFor(8s);
-  const SessionCounters c = pair->session->counters();
-  EXPECT_EQ(c.watchdogResets, 1u);
+  const ProtocolCounters c = pair->session->protocolCounters();
+  EXPECT_EQ(c.watchdogExpiries, 1u);
   EXPECT_EQ(c.softwareResets, 2u);
   EXPECT_EQ(c.hardwareResets, 0u);
-  EXPECT_EQ(pair->session->state(), SessionState::Running);
+  EXPECT_EQ(pair->session->protocolState(), SessionState::Running);
   expectEveryGapWithin(pair->session->recoveryBound());
 }
 
@@ -502,10 +502,10 @@ TEST_F(FobPairFaults, SoftwarePathRetriesUntilAHungFlockAnswers) {
   f.duration = 4s;
   pair->device->injectFault(f);
   pair->sched.runFor(15s);
-  const SessionCounters c = pair->session->counters();
-  EXPECT_EQ(c.watchdogResets, 1u);
+  const ProtocolCounters c = pair->session->protocolCounters();
+  EXPECT_EQ(c.watchdogExpiries, 1u);
   EXPECT_GE(c.stepFailures, 1u);
-  EXPECT_EQ(pair->session->state(), SessionState::Running) << pair->eventLog();
+  EXPECT_EQ(pair->session->protocolState(), SessionState::Running) << pair->eventLog();
   // Back within one retry cycle of the flock answering again.
   const Duration bound =
       4s + pair->session->recoveryBound() + pair->sessionConfig.timings.retryDelay;
@@ -517,9 +517,9 @@ TEST_F(FobPairFaults, PointModeCountsUnansweredRequests) {
   emu::DeviceFault f{emu::DeviceFaultKind::Silence};
   f.duration = 150ms;
   inject(f);
-  const SessionCounters c = pair->session->counters();
+  const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_GE(c.pointTimeouts, 1u);
-  EXPECT_EQ(c.watchdogResets, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
   for (int a : pair->session->sensorAddresses()) EXPECT_GE(missed(a), 1u);
 }
 
@@ -532,21 +532,21 @@ TEST_F(FobPairFaults, RandomWireFaultsAreResynchronisedAndCounted) {
   r.insertProbability = 5e-4;
   pair->wires[0]->setRandomFaults(r);
   pair->sched.runFor(20s);
-  const SessionCounters c = pair->session->counters();
+  const ProtocolCounters c = pair->session->protocolCounters();
   const link::LineStats line = pair->wires[0]->stats(link::Direction::DeviceToHost);
   const std::uint64_t fired = line.faultDropped + line.faultFlipped + line.faultInserted;
   ASSERT_GT(fired, 20u);
   EXPECT_GT(c.resyncs, 0u);
   EXPECT_GT(c.bytesDiscarded, 0u);
-  EXPECT_GT(c.missed, 0u);
-  EXPECT_LE(c.missed, 2 * fired);  // each fault costs at most the record it hit and one more
-  EXPECT_EQ(c.watchdogResets, 0u);
+  EXPECT_GT(c.recordsLost, 0u);
+  EXPECT_LE(c.recordsLost, 2 * fired);  // each fault costs at most the record it hit and one more
+  EXPECT_EQ(c.watchdogExpiries, 0u);
   // Every record the device sent is either delivered or counted as missed,
   // give or take a few that a flip turned into a plausible record.
   for (int a : pair->session->sensorAddresses()) {
     const BirdCounters b = pair->session->birdCounters()[static_cast<std::size_t>(a - 1)];
     const auto sent = static_cast<double>(pair->device->recordsSent(a));
-    EXPECT_NEAR(static_cast<double>(b.records + b.missed), sent, 3.0) << "bird " << a;
+    EXPECT_NEAR(static_cast<double>(b.records + b.recordsLost), sent, 3.0) << "bird " << a;
   }
 }
 
@@ -558,13 +558,13 @@ TEST_F(FobPairFaults, ALineTooSlowIsSeenAsMissedRecords) {
   startPair(o);
   pair->sched.runFor(10s);
   EXPECT_TRUE(pair->device->status().lineSaturated);
-  const SessionCounters c = pair->session->counters();
+  const ProtocolCounters c = pair->session->protocolCounters();
 
   EXPECT_EQ(c.bytesDiscarded, 0u);  // whole sets only
-  EXPECT_EQ(c.watchdogResets, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
   for (int a : pair->session->sensorAddresses()) {
     const BirdCounters b = pair->session->birdCounters()[static_cast<std::size_t>(a - 1)];
-    EXPECT_NEAR(static_cast<double>(b.records) / static_cast<double>(b.records + b.missed),
+    EXPECT_NEAR(static_cast<double>(b.records) / static_cast<double>(b.records + b.recordsLost),
                 1.0 / 11, 0.01);
   }
 }
@@ -587,10 +587,10 @@ TEST(FobPairLongRun, TenVirtualMinutesDeliverExactlyTheExpectedRecordsPerBird) {
     EXPECT_EQ(pair.tracks[a].count - before[a], 60000u) << "bird " << a;
     EXPECT_EQ(pair.device->recordsSent(a) - sentBefore[a], 60000u) << "bird " << a;
   }
-  const SessionCounters c = pair.session->counters();
-  EXPECT_EQ(c.missed, 0u);
+  const ProtocolCounters c = pair.session->protocolCounters();
+  EXPECT_EQ(c.recordsLost, 0u);
   EXPECT_EQ(c.bytesDiscarded, 0u);
-  EXPECT_EQ(c.watchdogResets, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
 }
 
 }  // namespace

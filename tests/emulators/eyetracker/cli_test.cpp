@@ -38,15 +38,15 @@ TEST(EyeCli, EmulateEyeServesTheDriverAndStopsOnSigterm) {
   auto host = io::openHostLink(runner, *io::LinkSpec::parse(path),
                                defaultLineSettings(EyeProtocol::Iscan), status);
   ASSERT_TRUE(host) << status.toString();
-  EyeSession session(runner, *host, {});
+  Session session(runner, *host, {});
   std::vector<EyeSample> samples;
-  std::vector<EyeEvent> events;
+  std::vector<device::Event> events;
   session.onSample([&](const EyeSample& s) { samples.push_back(s); });
-  session.onEvent([&](const EyeEvent& e) { events.push_back(e); });
+  session.onEvent([&](const device::Event& e) { events.push_back(e); });
   ASSERT_TRUE(session.start());
   ASSERT_TRUE(runner.runUntil([&] { return samples.size() >= 60; }, 5s)) << samples.size();
-  EXPECT_GE(session.counters().trackLosses, 1u);  // the --fault blink
-  EXPECT_EQ(session.counters().decoder.resyncs, 0u);
+  EXPECT_GE(session.protocolCounters().trackLosses, 1u);  // the --fault blink
+  EXPECT_EQ(session.protocolCounters().decoder.resyncs, 0u);
   ASSERT_TRUE(samples.back().gazeSignal() || samples.back().lossOfTrack);
   EXPECT_EQ(d.stop(SIGTERM), 0);
 }
@@ -63,12 +63,12 @@ TEST(EyeCli, AslAtAnotherRateOnASymlinkedPty) {
   auto host = io::openHostLink(runner, *io::LinkSpec::parse("serial:" + link),
                                defaultLineSettings(EyeProtocol::Asl), status);
   ASSERT_TRUE(host) << status.toString();
-  EyeSession session(runner, *host, EyeSessionConfig{.protocol = EyeProtocol::Asl});
+  Session session(runner, *host, SessionConfig{.protocol = EyeProtocol::Asl});
   std::vector<EyeSample> samples;
   session.onSample([&](const EyeSample& s) { samples.push_back(s); });
   ASSERT_TRUE(session.start());
   ASSERT_TRUE(runner.runUntil([&] { return samples.size() >= 120; }, 5s)) << samples.size();
-  EXPECT_EQ(session.counters().framesMissed, 0u);
+  EXPECT_EQ(session.protocolCounters().framesMissed, 0u);
   EXPECT_EQ(d.stop(SIGINT), 0);
 }
 

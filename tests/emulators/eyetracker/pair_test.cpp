@@ -24,14 +24,14 @@ const RawEyeScript& defaultScript() {
 /// One tracker on one wire, with everything each side saw.
 struct Rig {
   explicit Rig(EyeProtocol protocol, EyeDeviceConfig deviceConfig = {},
-               EyeSessionConfig sessionConfig = {})
+               SessionConfig sessionConfig = {})
       : wire(sched, wireConfig(protocol, deviceConfig)),
         source(defaultScript()),
         device(sched, wire.device(), source, withProtocol(deviceConfig, protocol)),
         session(sched, wire.host(), withProtocol(sessionConfig, protocol)) {
     device.onRecordSent([this](const SentRecord& r) { sent.push_back(r); });
     session.onSample([this](const EyeSample& s) { samples.push_back(s); });
-    session.onEvent([this](const EyeEvent& e) { events.push_back(e); });
+    session.onEvent([this](const device::Event& e) { events.push_back(e); });
     EXPECT_TRUE(device.powerOn());
     EXPECT_TRUE(session.start());
   }
@@ -50,9 +50,9 @@ struct Rig {
   }
 
   [[nodiscard]] Duration period() const { return fromSeconds(1.0 / device.config().rateHz); }
-  [[nodiscard]] std::size_t count(EyeEventKind kind) const {
+  [[nodiscard]] std::size_t count(EventCode kind) const {
     std::size_t n = 0;
-    for (const auto& e : events) n += e.kind == kind ? 1 : 0;
+    for (const auto& e : events) n += is(e, kind) ? 1 : 0;
     return n;
   }
   /// Whether a record's last byte is due by now (on an unstalled line).
@@ -92,10 +92,10 @@ struct Rig {
   link::SimWire wire;
   ScriptedEyeSource source;
   EyeDevice device;
-  EyeSession session;
+  Session session;
   std::vector<SentRecord> sent;
   std::vector<EyeSample> samples;
-  std::vector<EyeEvent> events;
+  std::vector<device::Event> events;
 };
 
 class EyePair : public ::testing::TestWithParam<EyeProtocol> {};
@@ -108,7 +108,7 @@ TEST_P(EyePair, TenMinutesAt60HzDeliverEveryRecordExactlyWithItsTiming) {
   Rig rig(GetParam());
   rig.sched.runUntil(kTimeZero + 600s + 5ms);  // the record of the field at 600 s is in
 
-  const EyeSessionCounters c = rig.session.counters();
+  const ProtocolCounters c = rig.session.protocolCounters();
   // ISCAN starts at the first field after the start byte; ASL streams from field 0.
   const std::size_t fields = 36'001;
   EXPECT_EQ(rig.device.counters().fields, fields);
@@ -118,11 +118,11 @@ TEST_P(EyePair, TenMinutesAt60HzDeliverEveryRecordExactlyWithItsTiming) {
   EXPECT_EQ(c.decoder.resyncs, 0u);
   EXPECT_EQ(c.decoder.bytesDiscarded, 0u);
   EXPECT_EQ(c.decoder.locks, 1u);
-  EXPECT_EQ(c.watchdogFires, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
   EXPECT_EQ(c.framesMissed, 0u);
   EXPECT_EQ(c.lossOfTrackSamples, rig.device.counters().lossOfTrackRecords);
   EXPECT_EQ(c.trackLosses, 60u);  // one blink per ten-second loop
-  EXPECT_EQ(rig.count(EyeEventKind::TrackRegained), 60u);
+  EXPECT_EQ(rig.count(EventCode::TrackRegained), 60u);
 
   const link::LineSettings line = rig.device.lineSettings();
   const std::size_t length = rig.device.recordLength();
@@ -155,14 +155,14 @@ TEST_P(EyePair, EveryRateAndTheSlowestPlausibleBaud) {
     d.rateHz = rate;
     // The slowest standard line that carries the rate (§2.6 bandwidth).
     d.line = serial8N1(rate > 120 ? 38400 : rate > 60 ? 19200 : 9600);
-    EyeSessionConfig s;
+    SessionConfig s;
     s.line = d.line;
     Rig rig(GetParam(), d, s);
     rig.sched.runUntil(kTimeZero + 20s);
     SCOPED_TRACE(rate);
     EXPECT_EQ(rig.device.counters().fieldsSkippedLineBusy, 0u);
     EXPECT_EQ(rig.recordsLost(), 0u);
-    EXPECT_EQ(rig.session.counters().decoder.resyncs, 0u);
+    EXPECT_EQ(rig.session.protocolCounters().decoder.resyncs, 0u);
     EXPECT_NEAR(static_cast<double>(rig.samples.size()), rate * 20.0, 1.5);
   }
 }
@@ -176,14 +176,14 @@ TEST_P(EyePair, BlinkIsReportedWithItsDurationAndLosesNoRecord) {
   ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::LossOfTrack, .duration = 300ms}));
   rig.sched.runUntil(kTimeZero + 3s);
   EXPECT_EQ(rig.recordsLost(), 0u);
-  EXPECT_EQ(rig.session.counters().lossOfTrackSamples, 18u);  // 300 ms at 60 Hz
-  ASSERT_EQ(rig.count(EyeEventKind::TrackRegained), 1u);
+  EXPECT_EQ(rig.session.protocolCounters().lossOfTrackSamples, 18u);  // 300 ms at 60 Hz
+  ASSERT_EQ(rig.count(EventCode::TrackRegained), 1u);
   for (const auto& e : rig.events) {
-    if (e.kind == EyeEventKind::TrackRegained) {
+    if (is(e, EventCode::TrackRegained)) {
       EXPECT_EQ(e.duration, 300ms);
     }
   }
-  EXPECT_EQ(rig.session.counters().decoder.resyncs, 0u);
+  EXPECT_EQ(rig.session.protocolCounters().decoder.resyncs, 0u);
 }
 
 TEST_P(EyePair, ALostByteCostsExactlyThatRecordAndRecoversWithinTwoFields) {
@@ -192,10 +192,10 @@ TEST_P(EyePair, ALostByteCostsExactlyThatRecordAndRecoversWithinTwoFields) {
   ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::LostByte, .byteIndex = 4}));
   rig.sched.runUntil(kTimeZero + 4s);
   EXPECT_EQ(rig.recordsLost(), 1u);
-  EXPECT_EQ(rig.session.counters().decoder.resyncs, 1u);
-  EXPECT_EQ(rig.session.counters().decoder.locks, 2u);
+  EXPECT_EQ(rig.session.protocolCounters().decoder.resyncs, 1u);
+  EXPECT_EQ(rig.session.protocolCounters().decoder.locks, 2u);
   if (GetParam() == EyeProtocol::Asl) {
-    EXPECT_EQ(rig.session.counters().framesMissed, 1u);
+    EXPECT_EQ(rig.session.protocolCounters().framesMissed, 1u);
   }
   // The record after the damaged one is hunted and confirmed by the next
   // header: it arrives one field late, two fields after the fault at most.
@@ -210,8 +210,8 @@ TEST_P(EyePair, ATruncatedRecordCostsExactlyThatRecord) {
   ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::TruncatedRecord}));
   rig.sched.runUntil(kTimeZero + 4s);
   EXPECT_EQ(rig.recordsLost(), 1u);
-  EXPECT_EQ(rig.session.counters().decoder.resyncs, 1u);
-  EXPECT_EQ(rig.session.counters().decoder.bytesDiscarded, rig.device.recordLength() / 2);
+  EXPECT_EQ(rig.session.protocolCounters().decoder.resyncs, 1u);
+  EXPECT_EQ(rig.session.protocolCounters().decoder.bytesDiscarded, rig.device.recordLength() / 2);
 }
 
 TEST_P(EyePair, GarbageCostsAtMostTheRecordBehindIt) {
@@ -224,7 +224,7 @@ TEST_P(EyePair, GarbageCostsAtMostTheRecordBehindIt) {
     rig.sched.runUntil(kTimeZero + 4s);
     SCOPED_TRACE(seed);
     EXPECT_LE(rig.recordsLost(), 1u);
-    EXPECT_LE(rig.session.counters().decoder.resyncs, 2u);
+    EXPECT_LE(rig.session.protocolCounters().decoder.resyncs, 2u);
     EXPECT_TRUE(rig.session.locked());
     // Everything from three fields after the fault on arrives.
     const Instant settled = rig.device.fieldInstant(123) + rig.period() / 2;
@@ -237,26 +237,26 @@ TEST_P(EyePair, GarbageCostsAtMostTheRecordBehindIt) {
 }
 
 TEST_P(EyePair, SilenceFiresTheWatchdogAndLosesNothingThatWasSent) {
-  Rig rig(GetParam(), {}, EyeSessionConfig{.watchdogTimeout = 400ms});
+  Rig rig(GetParam(), {}, SessionConfig{.watchdogTimeout = 400ms});
   rig.sched.runUntil(kTimeZero + 2s);
   ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::Silence, .duration = 1s}));
   rig.sched.runUntil(kTimeZero + 4s);
   EXPECT_EQ(rig.recordsLost(), 0u);
   EXPECT_EQ(rig.device.counters().fieldsSilenced, 60u);
   // Last record before the silence at ~2 s; fires at +0.4 and +0.8 s.
-  EXPECT_EQ(rig.session.counters().watchdogFires, 2u);
-  EXPECT_EQ(rig.count(EyeEventKind::WatchdogFired), 2u);
+  EXPECT_EQ(rig.session.counters().watchdogExpiries, 2u);
+  EXPECT_EQ(rig.count(EventCode::WatchdogFired), 2u);
   if (GetParam() == EyeProtocol::Iscan) {
     EXPECT_EQ(rig.device.counters().startCommands, 3u);  // start + two re-sends
   }
 }
 
 TEST(EyePairIscan, TheWatchdogRestartsATrackerWhoseOutputWasSwitchedOff) {
-  Rig rig(EyeProtocol::Iscan, {}, EyeSessionConfig{.watchdogTimeout = 250ms});
+  Rig rig(EyeProtocol::Iscan, {}, SessionConfig{.watchdogTimeout = 250ms});
   rig.sched.runUntil(kTimeZero + 2s);
   ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::Silence, .untilStart = true}));
   rig.sched.runUntil(kTimeZero + 4s);
-  EXPECT_EQ(rig.session.counters().watchdogFires, 1u);
+  EXPECT_EQ(rig.session.counters().watchdogExpiries, 1u);
   EXPECT_TRUE(rig.device.outputOn());
   // Recovery bound: watchdog timeout + one field to the next field + one
   // field for the hunt's confirmation + the record's own line time.
@@ -302,7 +302,7 @@ TEST_P(EyePair, WireFaultsCostAtMostTheRecordsTheyHit) {
     EXPECT_LE(rig.recordsLost(), c.maxLost);
     EXPECT_GE(rig.recordsLost(), 1u);
     EXPECT_TRUE(rig.session.locked());
-    EXPECT_EQ(rig.session.counters().watchdogFires, 0u);
+    EXPECT_EQ(rig.session.counters().watchdogExpiries, 0u);
   }
 }
 
@@ -317,7 +317,7 @@ TEST_P(EyePair, AFlippedDataBitIsDeliveredWrongBecauseNothingCanTell) {
   rig.sched.runUntil(kTimeZero + 2s + 5ms);
   EXPECT_EQ(rig.samples.size(), rig.sent.size());
   EXPECT_EQ(rig.recordsLost(), 1u);  // one record differs from what was sent
-  EXPECT_EQ(rig.session.counters().decoder.resyncs, 0u);
+  EXPECT_EQ(rig.session.protocolCounters().decoder.resyncs, 0u);
 }
 
 TEST_P(EyePair, AStalledLineQueuesBrieflyThenSkipsFieldsAndNeverBursts) {
@@ -342,7 +342,7 @@ TEST_P(EyePair, AStalledLineQueuesBrieflyThenSkipsFieldsAndNeverBursts) {
       EXPECT_NEAR(static_cast<double>(skipped), expected, 2.0);
     }
     if (GetParam() == EyeProtocol::Asl) {
-      EXPECT_EQ(rig.session.counters().framesMissed, skipped);
+      EXPECT_EQ(rig.session.protocolCounters().framesMissed, skipped);
     }
     // Never faster than the wire: consecutive records start at least one
     // record's line time apart, also while the queue drains.
@@ -365,7 +365,7 @@ TEST_P(EyePair, RandomLineNoiseOverAMinuteIsSurvived) {
   noise.insertProbability = 0.001;
   rig.wire.setRandomFaults(noise);
   rig.sched.runUntil(kTimeZero + 60s);
-  const auto c = rig.session.counters();
+  const auto c = rig.session.protocolCounters();
   const link::LineStats line = rig.wire.stats(link::Direction::DeviceToHost);
   const std::size_t hits = line.faultDropped + line.faultFlipped + line.faultInserted;
   SCOPED_TRACE(std::to_string(hits) + " faults");
@@ -378,7 +378,7 @@ TEST_P(EyePair, RandomLineNoiseOverAMinuteIsSurvived) {
       c.decoder.records * rig.device.recordLength() + c.decoder.bytesDiscarded;
   EXPECT_LE(accounted, c.decoder.bytesFed);
   EXPECT_LE(c.decoder.bytesFed - accounted, rig.device.recordLength() + 2);
-  EXPECT_EQ(c.watchdogFires, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
 }
 
 TEST_P(EyePair, AHangUpIsReported) {
@@ -388,15 +388,15 @@ TEST_P(EyePair, AHangUpIsReported) {
   f.atInstant = kTimeZero + 1s;
   rig.wire.addFault(f);
   rig.sched.runUntil(kTimeZero + 3s);
-  EXPECT_EQ(rig.count(EyeEventKind::HungUp), 1u);
+  EXPECT_EQ(rig.count(EventCode::HungUp), 1u);
   EXPECT_FALSE(rig.session.started());
-  EXPECT_EQ(rig.session.counters().watchdogFires, 0u);
+  EXPECT_EQ(rig.session.counters().watchdogExpiries, 0u);
 }
 
 TEST_P(EyePair, ABaudMismatchYieldsNoRecordsUntilTheHostMatches) {
   EyeDeviceConfig d;
   d.line = serial8N1(9600);  // the tracker's DIP switches
-  EyeSessionConfig s;
+  SessionConfig s;
   s.line = serial8N1(GetParam() == EyeProtocol::Iscan ? 115200 : 57600);  // the driver's guess
   Rig rig(GetParam(), d, s);
   rig.sched.runUntil(kTimeZero + 2s);
@@ -405,7 +405,7 @@ TEST_P(EyePair, ABaudMismatchYieldsNoRecordsUntilTheHostMatches) {
     // The start byte is garbled too: the tracker never started, the
     // watchdog keeps trying.
     EXPECT_EQ(rig.device.counters().recordsSent, 0u);
-    EXPECT_GE(rig.session.counters().watchdogFires, 3u);
+    EXPECT_GE(rig.session.counters().watchdogExpiries, 3u);
   } else {
     EXPECT_GT(rig.wire.host().counters().framingErrors, 0u);
   }

@@ -37,9 +37,9 @@ struct PtyRig {
     device = std::make_unique<EyeDevice>(runner, pty->device(), *source, dc);
     device->onRecordSent([this](const SentRecord& r) { sent.push_back(r); });
     EXPECT_TRUE(device->powerOn());
-    EyeSessionConfig sc;
+    SessionConfig sc;
     sc.protocol = protocol;
-    session = std::make_unique<EyeSession>(runner, *host, sc);
+    session = std::make_unique<Session>(runner, *host, sc);
     session->onSample([this](const EyeSample& s) { samples.push_back(s); });
     EXPECT_TRUE(session->start());
   }
@@ -64,7 +64,7 @@ struct PtyRig {
   std::unique_ptr<ScriptedEyeSource> source;
   std::unique_ptr<EyeDevice> device;
   std::unique_ptr<link::HostEnd> host;
-  std::unique_ptr<EyeSession> session;
+  std::unique_ptr<Session> session;
   std::vector<SentRecord> sent;
   std::vector<EyeSample> samples;
 };
@@ -76,10 +76,10 @@ void expectNoLossAndRate(const PtyRig& rig, double rateHz) {
     // Never earlier than its record was measured (real instants, one clock).
     ASSERT_GE(rig.samples[i].timing.firstByte, rig.sent[i].measured) << i;
   }
-  const auto c = rig.session->counters();
+  const auto c = rig.session->protocolCounters();
   EXPECT_EQ(c.decoder.resyncs, 0u);
   EXPECT_EQ(c.decoder.bytesDiscarded, 0u);
-  EXPECT_EQ(c.watchdogFires, 0u);
+  EXPECT_EQ(c.watchdogExpiries, 0u);
   EXPECT_EQ(c.framesMissed, 0u);
   EXPECT_EQ(rig.device->counters().fieldsSkippedLineBusy, 0u);
   // Rate from the hosts's own arrival instants of the first header byte.
@@ -95,7 +95,7 @@ TEST(EyeRealtime, IscanAt60HzForTenSecondsOverAPtyLosesNothing) {
   rig.collect(601, 15s);  // 10 s of records after the first
   expectNoLossAndRate(rig, 60.0);
   // Every blink of the script (4.40 s) came through as loss of track.
-  EXPECT_GE(rig.session->counters().trackLosses, 1u);
+  EXPECT_GE(rig.session->protocolCounters().trackLosses, 1u);
 }
 
 TEST(EyeRealtime, AslAt60HzForFiveSecondsOverAPtyLosesNothing) {
