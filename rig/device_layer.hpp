@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// @brief The Body Model Server's device layer (thesis 3.2.2): every driver
-///        session of a rig running concurrently on its own link, their
-///        samples adapted to the body model's inputs, the update cycle on a
-///        periodic timer, and each frame published to a bms::FrameHub.
+///        session of a rig running concurrently on its own links, their
+///        samples fed to the body model, the update cycle on a periodic
+///        timer, and each frame published to a bms::FrameHub.
 ///
 /// Sans-I/O: it runs on the Executor it is handed and talks to
 /// link::HostEnds, so the same layer runs in virtual time over SimWires
 /// (rig/sim_rig.hpp) and in real time over serial ports and ptys
-/// (rig/live/live_rig.hpp).
+/// (rig/live/live_rig.hpp). It knows devices only through their adapters
+/// (rig/device_adapter.hpp) and the shared vocabulary (core/device/).
 ///
 /// Update cycle (docs/rig.md § The device layer): at `modelUpdateHz` the
 /// body model takes the filtered samples that arrived since the previous
@@ -20,15 +21,15 @@
 /// under a 100 Hz model is not stale between two of its fields, and a
 /// silent or resetting device is. Device faults never throw and never stop
 /// the layer: the driver's watchdog resets the device, the layer reports
-/// what happened as DeviceEvents.
+/// what happened as device::Events.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -39,42 +40,31 @@
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "core/timing.hpp"
+#include "rig/device_adapter.hpp"
 #include "rig/rig_file.hpp"
 
 namespace director::rig {
 
-/// The host ends of a rig's links. `flock` has one end per FlockSpec link
-/// (in the spec's order); absent devices stay empty / nullptr.
-struct HostLinks {
-  std::vector<link::HostEnd*> flock;
-  std::array<link::HostEnd*, body::kSideCount> glove{};  ///< by body::Side
-  link::HostEnd* eye = nullptr;
-};
-
-/// One id per driver session: the whole flock is one device (its birds are
-/// told apart by `unit`, the FBB address, in samples and events).
-enum class DeviceId : std::uint8_t { Flock, LeftGlove, RightGlove, Eye };
-inline constexpr std::size_t kDeviceCount = 4;
-[[nodiscard]] std::string_view deviceName(DeviceId id);  ///< "flock", "glove-left", ...
-[[nodiscard]] constexpr DeviceId gloveDevice(body::Side side) {
-  return side == body::Side::Left ? DeviceId::LeftGlove : DeviceId::RightGlove;
-}
+/// The host ends of a rig's links: one list per device, in adaptersOf()
+/// order, each in the order of that adapter's links(). A device with a
+/// nullptr end (or none) is left out, as start() reports.
+using HostLinks = std::vector<std::vector<link::HostEnd*>>;
 
 /// One device as its status line shows it: the shared vocabulary.
 struct DeviceStatus {
-  DeviceId id = DeviceId::Flock;
-  std::string name;   ///< deviceName(id)
+  std::string name;   ///< the adapter's name: "flock", "glove-left", "eye"
   std::string state;  ///< the driver's own state name ("running", "streaming", ...)
   device::State deviceState = device::State::Idle;
-  double rateHz = 0;  ///< records per second (per bird for the flock) over the last status window
+  double rateHz = 0;  ///< records per second per unit (per bird) over the last second
   device::Counters counters;  ///< the session's, with one meaning for every device
   bool stale = true;          ///< nothing delivered within staleAfter
 };
 
 /// Every driver sample as it is decoded, before filtering.
 struct SampleEvent {
-  DeviceId device = DeviceId::Flock;
-  int unit = 0;                ///< FBB address for the flock; 0 otherwise
+  std::string_view device;  ///< the adapter's name
+  std::size_t index = 0;    ///< the device's place in devices()
+  int unit = 0;             ///< FBB address for the flock; 0 otherwise
   std::uint64_t sequence = 0;  ///< per device (per bird for the flock), from 0
   SampleTiming timing;
 };
@@ -84,13 +74,13 @@ struct SampleEvent {
 /// calibrators (core/body/calibration_procedures.hpp) measure. A glove
 /// record that says the glove is unplugged carries no input.
 struct BodyInput {
-  DeviceId device = DeviceId::Flock;
-  int unit = 0;  ///< the bird's FBB address for the flock; 0 otherwise
+  std::string_view device;  ///< the adapter's name
+  int unit = 0;  ///< the bird's FBB address for a bird; 0 otherwise
   std::variant<body::BirdSample, body::GloveSample, body::EyeSample> sample;
 };
 
-/// A session's event as the layer hands it on (device::Event, with
-/// `device` set to the device's name), plus the layer's own Stale and Fresh.
+/// A session's event as the layer hands it on (`device` set to the
+/// device's name), plus the layer's own Stale and Fresh.
 using DeviceEvent = device::Event;
 
 class DeviceLayer {
@@ -100,8 +90,8 @@ class DeviceLayer {
   using FrameHandler = std::function<void(const body::BodyFrame&)>;
   using InputHandler = std::function<void(const BodyInput&)>;
 
-  /// The links must outlive the layer; a device of the rig whose link is
-  /// nullptr is left out (reported by start()).
+  /// The links must outlive the layer; a device of the rig whose links are
+  /// missing is left out (reported by start()).
   DeviceLayer(Executor& executor, const RigFile& rig, body::SubjectCalibration calibration,
               HostLinks links);
   ~DeviceLayer();
@@ -121,12 +111,18 @@ class DeviceLayer {
   [[nodiscard]] bms::FrameHub& frames();
   [[nodiscard]] const body::BodyModel& model() const;
   [[nodiscard]] body::BodyModel& model();
+  /// Every device the layer runs, in adapter-table order.
   [[nodiscard]] std::vector<DeviceStatus> status() const;
-  [[nodiscard]] DeviceStatus status(DeviceId id) const;
-  /// The devices this rig has, in DeviceId order.
-  [[nodiscard]] std::vector<DeviceId> devices() const;
+  /// One device by name; a default status (stale, no state) if none.
+  [[nodiscard]] DeviceStatus status(std::string_view name) const;
+  /// The names of the devices this layer runs, in adapter-table order.
+  [[nodiscard]] std::vector<std::string> devices() const;
+  /// The adapter of a device of the rig (run or not); nullptr if none.
+  [[nodiscard]] const DeviceAdapter* adapter(std::string_view name) const;
+  /// Every adapter of the rig, in table order.
+  [[nodiscard]] const std::vector<std::unique_ptr<DeviceAdapter>>& adapters() const;
   /// The instant a device's parts go stale after its last sample.
-  [[nodiscard]] Duration staleAfter(DeviceId id) const;
+  [[nodiscard]] Duration staleAfter(std::string_view name) const;
 
   void onSample(SampleHandler handler);
   void onDeviceEvent(EventHandler handler);

@@ -1,80 +1,55 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// @brief Every emulator of a RigFile on link::DeviceEnds, fed by one
-///        motion::ScriptedSubject. Sans-I/O.
+///        motion::ScriptedSubject, through the device adapters. Sans-I/O.
 ///
-/// The device models are exposed for fault injection (the bench injects
-/// device faults through them, line faults through the links), with their
-/// emitted-record counters.
+/// The emulated devices are exposed for device faults (the bench injects
+/// them through EmulatedDevice::inject(), line faults through the links)
+/// and for their emitted-record counters.
 #pragma once
 
-#include <array>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "core/motion/scripted_subject.hpp"
-#include "emulators/cyberglove/device.hpp"
-#include "emulators/eyetracker/device.hpp"
-#include "emulators/flock_of_birds/flock_device.hpp"
+#include "rig/device_adapter.hpp"
 #include "rig/rig_file.hpp"
-#include "rig/subject_sources.hpp"
 
 namespace director::rig {
 
-/// The device ends of the emulated devices. `flock` has one end per
-/// FlockSpec link; nullptr / empty for a device not emulated.
-struct DeviceLinks {
-  std::vector<link::DeviceEnd*> flock;
-  std::array<link::DeviceEnd*, body::kSideCount> glove{};
-  link::DeviceEnd* eye = nullptr;
-};
-
-/// The line settings each emulator's UART starts at (its DIP switches /
-/// power-up baud), for whoever builds the links.
-[[nodiscard]] link::LineSettings flockLine(const FlockSpec& spec);
-[[nodiscard]] link::LineSettings gloveLine(const GloveSpec& spec);
-[[nodiscard]] link::LineSettings eyeLine(const EyeSpec& spec);
-/// The emulator configurations a rig's specs ask for.
-[[nodiscard]] fob::emu::FlockConfig flockConfig(const FlockSpec& spec, std::uint64_t seed);
-[[nodiscard]] glove::DeviceConfig gloveConfig(const GloveSpec& spec, std::uint64_t seed);
-[[nodiscard]] eye::EyeDeviceConfig eyeConfig(const EyeSpec& spec, std::uint64_t seed);
+/// The device ends of the emulated devices: one list per device, in
+/// adaptersOf() order, each in the order of its adapter's links(); a
+/// device whose ends are all missing (or nullptr) is not emulated.
+using DeviceLinks = std::vector<std::vector<link::DeviceEnd*>>;
 
 class EmulatedRig {
  public:
-  /// Emulates every device of `rig` whose end is given in `links` (the
-  /// others are left out). The subject and the ends must outlive the rig.
-  /// Devices power on at once.
+  /// Emulates every device of `rig` with at least one device end in
+  /// `links`. The subject and the ends must outlive the rig. Devices power
+  /// on at once.
   EmulatedRig(Executor& executor, const RigFile& rig, const motion::ScriptedSubject& subject,
               DeviceLinks links, std::uint64_t seed = 1);
   ~EmulatedRig();
   EmulatedRig(const EmulatedRig&) = delete;
   EmulatedRig& operator=(const EmulatedRig&) = delete;
 
-  /// nullptr when not emulated.
-  [[nodiscard]] fob::emu::FlockDevice* flock() { return flock_.get(); }
-  [[nodiscard]] glove::GloveDevice* glove(body::Side side) {
-    return gloves_[static_cast<std::size_t>(side)].get();
-  }
-  [[nodiscard]] eye::EyeDevice* eye() { return eye_.get(); }
-
-  /// Records each emulator has sent (all birds for the flock); 0 if absent.
-  [[nodiscard]] std::uint64_t flockRecordsSent() const;
-  [[nodiscard]] std::uint64_t flockRecordsSent(int fbbAddress) const;
-  [[nodiscard]] std::uint64_t gloveRecordsSent(body::Side side) const;
-  [[nodiscard]] std::uint64_t eyeRecordsSent() const;
+  /// The emulated device of that name; nullptr when not emulated.
+  [[nodiscard]] EmulatedDevice* device(std::string_view name);
+  /// Records it has sent (all units); 0 if not emulated.
+  [[nodiscard]] std::uint64_t recordsSent(std::string_view name) const;
+  /// The names of the emulated devices, in adapter-table order.
+  [[nodiscard]] std::vector<std::string> devices() const;
 
   /// Problems met while building (an attach refused, a bad eye config).
   [[nodiscard]] const Status& status() const { return status_; }
 
  private:
-  SubjectBirdSource birdSource_;
-  std::array<std::unique_ptr<SubjectGloveSource>, body::kSideCount> gloveSources_;
-  SubjectEyeSource eyeSource_;
-  std::unique_ptr<fob::emu::FlockDevice> flock_;
-  std::array<std::unique_ptr<glove::GloveDevice>, body::kSideCount> gloves_;
-  std::unique_ptr<eye::EyeDevice> eye_;
+  std::vector<std::unique_ptr<DeviceAdapter>> adapters_;
+  std::vector<std::unique_ptr<EmulatedDevice>> devices_;  ///< parallel to adapters_
   Status status_;
 };
 

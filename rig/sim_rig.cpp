@@ -1,17 +1,45 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief SimRig: one SimWire per link of every adapter, the emulators on
+///        their device ends, the device layer on their host ends.
 #include "rig/sim_rig.hpp"
+
+#include "core/bms/session.hpp"
 
 namespace director::rig {
 namespace {
 
-std::unique_ptr<link::SimWire> makeWire(VirtualScheduler& scheduler, std::string name,
-                                        const link::LineSettings& device) {
-  link::SimWireConfig c;
-  c.name = std::move(name);
-  c.device = device;
-  c.host = link::serial8N1(9600);  // until the driver sets its line
-  return std::make_unique<link::SimWire>(scheduler, c);
-}
+// A BMS client of the layer's frames over an in-memory byte path: the
+// client decodes the same DATA records a TCP client would.
+class InMemoryBms final : public BmsConnection {
+ public:
+  InMemoryBms(VirtualScheduler& scheduler, bms::FrameSource& frames,
+              const bms::SessionConfig& config, bms::ClientSession::Handlers handlers)
+      : scheduler_(scheduler), client_(config, std::move(handlers)) {
+    server_ = std::make_unique<bms::ServerSession>(scheduler, frames, bms::SessionLimits{}, 1,
+                                                   [this] { wake(); });
+    server_->onBytes(client_.hello());
+  }
+  void close() override { closed_ = true; }
+
+ private:
+  void wake() {
+    if (wakePosted_) return;
+    wakePosted_ = true;
+    scheduler_.post([this] {
+      wakePosted_ = false;
+      if (closed_) return;
+      for (const auto& bytes : server_->takeOutput(scheduler_.now(), 64))
+        client_.onBytes(bytes, scheduler_.now());
+    });
+  }
+
+  VirtualScheduler& scheduler_;
+  bms::ClientSession client_;
+  std::unique_ptr<bms::ServerSession> server_;
+  bool wakePosted_ = false;
+  bool closed_ = false;
+};
 
 }  // namespace
 
@@ -21,25 +49,18 @@ SimRig::SimRig(VirtualScheduler& scheduler, const RigFile& rig,
     : scheduler_(scheduler), rig_(rig) {
   HostLinks hosts;
   DeviceLinks devices;
-  if (rig_.flock) {
-    for (std::size_t i = 0; i < rig_.flock->links.size(); ++i) {
-      flockWires_.push_back(
-          makeWire(scheduler, "flock" + std::to_string(i + 1), flockLine(*rig_.flock)));
-      hosts.flock.push_back(&flockWires_.back()->host());
-      devices.flock.push_back(&flockWires_.back()->device());
+  for (const auto& adapter : adaptersOf(rig_)) {
+    hosts.emplace_back();
+    devices.emplace_back();
+    for (const LinkPlan& plan : adapter->links()) {
+      link::SimWireConfig c;
+      c.name = plan.name;
+      c.device = plan.line;
+      c.host = link::serial8N1(9600);  // until the driver sets its line
+      wires_.push_back({plan.name, adapter->name(), std::make_unique<link::SimWire>(scheduler, c)});
+      hosts.back().push_back(&wires_.back().wire->host());
+      devices.back().push_back(&wires_.back().wire->device());
     }
-  }
-  for (const GloveSpec& g : rig_.gloves) {
-    const auto i = static_cast<std::size_t>(g.side);
-    gloveWires_[i] =
-        makeWire(scheduler, std::string(deviceName(gloveDevice(g.side))), gloveLine(g));
-    hosts.glove[i] = &gloveWires_[i]->host();
-    devices.glove[i] = &gloveWires_[i]->device();
-  }
-  if (rig_.eye) {
-    eyeWire_ = makeWire(scheduler, "eye", eyeLine(*rig_.eye));
-    hosts.eye = &eyeWire_->host();
-    devices.eye = &eyeWire_->device();
   }
   emulated_ = std::make_unique<EmulatedRig>(scheduler, rig_, subject, devices, seed);
   layer_ = std::make_unique<DeviceLayer>(scheduler, rig_, std::move(calibration), hosts);
@@ -56,9 +77,7 @@ Status SimRig::start() {
   return layer_->start();
 }
 
-void SimRig::stop() {
-  layer_->stop();
-}
+void SimRig::stop() { layer_->stop(); }
 
 bool SimRig::runUntilStreaming(Duration limit) {
   const Instant end = scheduler_.now() + limit;
@@ -74,26 +93,25 @@ bool SimRig::runUntilStreaming(Duration limit) {
   return false;
 }
 
-link::SimWire* SimRig::flockWire(std::size_t i) {
-  return i < flockWires_.size() ? flockWires_[i].get() : nullptr;
-}
-link::SimWire* SimRig::gloveWire(body::Side side) {
-  return gloveWires_[static_cast<std::size_t>(side)].get();
-}
-link::SimWire* SimRig::eyeWire() {
-  return eyeWire_.get();
+bool SimRig::runUntil(const std::function<bool()>& done, Duration limit) {
+  const Instant end = scheduler_.now() + limit;
+  while (!done() && scheduler_.now() < end) scheduler_.runFor(std::chrono::milliseconds(10));
+  return done();
 }
 
-link::SimWire* SimRig::wire(DeviceId id) {
-  switch (id) {
-    case DeviceId::Flock:
-      return flockWire(0);
-    case DeviceId::LeftGlove:
-      return gloveWire(body::Side::Left);
-    case DeviceId::RightGlove:
-      return gloveWire(body::Side::Right);
-    case DeviceId::Eye:
-      return eyeWire();
+void SimRig::runUntil(Instant end) { scheduler_.runUntil(end); }
+
+std::unique_ptr<BmsConnection> SimRig::connect(const bms::SessionConfig& config,
+                                               bms::ClientSession::Handlers handlers, Status&) {
+  return std::make_unique<InMemoryBms>(scheduler_, layer_->frames(), config, std::move(handlers));
+}
+
+link::SimWire* SimRig::wire(std::string_view name) {
+  for (const Wire& w : wires_) {
+    if (w.link == name) return w.wire.get();
+  }
+  for (const Wire& w : wires_) {
+    if (w.device == name) return w.wire.get();
   }
   return nullptr;
 }

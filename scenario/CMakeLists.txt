@@ -4,7 +4,7 @@
 # controller and bee. Assertions here gate CI; benchmarks in bench/ never do.
 director_add_library(scenario
   SOURCES scenario_file.cpp run_result.cpp report.cpp report_html.cpp assertions.cpp
-          scenario_load.cpp runner.cpp
+          scenario_load.cpp observer.cpp director_wiring.cpp runner.cpp
   DEPENDS director::rig director::rig_live director::server director::io director::controller
           director::body director::motion director::link director::core
           nlohmann_json::nlohmann_json yaml-cpp)

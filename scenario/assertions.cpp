@@ -76,10 +76,8 @@ void loss(const Scenario& sc, const CheckSpec& spec, RunResult& r, const JudgeOp
       anyFault = true;
       canCost += lossBound(sc.faults[i], d->recordBytes, d->nominalHz,
                            r.faults[i].recoverySeconds.value_or(sc.durationSeconds));
-      const auto& k = sc.faults[i].kind;
-      if (k == "drop" || k == "truncate" || k == "lost-byte" || k == "silence" || k == "unplug" ||
-          k == "hang-up")
-        mustCost += 1;
+      const device::FaultKindInfo* info = sc.faults[i].kindInfo();
+      if (info && info->mustCost) mustCost += 1;
     }
     // Emitted whole but not decoded; one record may still be on the line at the end.
     const std::uint64_t missingRecords = d->emitted > d->received ? d->emitted - d->received : 0;
@@ -261,17 +259,8 @@ void budget(const CheckSpec& spec, RunResult& r) {
 
 std::uint64_t lossBound(const FaultSpec& f, double recordBytes, double rateHz,
                         double recoverySeconds) {
-  const double rec = std::max(1.0, recordBytes);
-  const auto records = [&](double n) { return static_cast<std::uint64_t>(std::ceil(n)); };
-  const auto& k = f.kind;
-  // A byte fault damages the records it touches and may cost the next while
-  // the decoder resynchronises; a fault that stops the stream costs what
-  // would have been sent until the device delivers again.
-  if (k == "drop" || k == "garbage" || k == "lost-byte" || k == "flip")
-    return records(f.count / rec) + 2;
-  if (k == "truncate") return 2;
-  if (k == "stall") return records((f.forSeconds) * rateHz) + 2;
-  return records((std::max(f.forSeconds, 0.0) + recoverySeconds) * rateHz) + 2;
+  const device::FaultKindInfo* info = f.kindInfo();
+  return info ? device::lossBound(f.fault, *info, recordBytes, rateHz, recoverySeconds) : 0;
 }
 
 void judge(const Scenario& sc, RunResult& r, const JudgeOptions& o) {

@@ -34,7 +34,8 @@ struct JudgeOptions {
 void judge(const Scenario& scenario, RunResult& result, const JudgeOptions& options = {});
 
 /// The most records `fault` can cost a device of `recordBytes` bytes per
-/// record at `rateHz`, recovering within `recoverySeconds`.
+/// record at `rateHz`, recovering within `recoverySeconds`: its row's
+/// LossRule in the one fault table (core/device/faults.hpp).
 [[nodiscard]] std::uint64_t lossBound(const FaultSpec& fault, double recordBytes, double rateHz,
                                       double recoverySeconds);
 

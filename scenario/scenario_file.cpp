@@ -8,6 +8,7 @@
 #include "core/body/skeleton.hpp"
 #include "core/body/text.hpp"
 #include "core/body/yaml_read.hpp"
+#include "rig/device_adapter.hpp"
 
 namespace director::scenario {
 namespace {
@@ -18,10 +19,6 @@ using yaml::Reader;
 constexpr std::array<std::string_view, 9> kCheckNames{
     "rate", "loss", "latency", "recovery", "angles", "segment", "command", "commands", "line-budget"};
 
-constexpr std::array<std::string_view, 6> kLineFaults{"drop",     "flip",  "garbage",
-                                                      "truncate", "stall", "hang-up"};
-constexpr std::array<std::string_view, 8> kDeviceFaults{
-    "silence", "garbage", "lost-byte", "truncate", "unplug", "reset", "blink", "flip"};
 
 std::vector<std::string_view> lines(std::string_view text) {
   std::vector<std::string_view> out;
@@ -72,9 +69,8 @@ bool readTextRef(Reader& r, std::string_view text, const YAML::Node& node, std::
   return r.fail(node, field, "expected a file name or an inline map");
 }
 
-template <std::size_t N>
 bool oneOf(Reader& r, const YAML::Node& node, std::string_view field,
-           const std::array<std::string_view, N>& names, std::string* out) {
+           std::span<const std::string_view> names, std::string* out) {
   if (!r.string(node, field, out)) return false;
   if (std::find(names.begin(), names.end(), *out) != names.end()) return true;
   std::string list;
@@ -120,27 +116,36 @@ bool readUtterance(Reader& r, const YAML::Node& node, const std::string& field,
   return true;
 }
 
+// A fault: its kind from the one fault table (core/device/faults.hpp plus
+// every device's own rows), its parameters checked against the kind's row.
 bool readFault(Reader& r, const YAML::Node& node, const std::string& field, FaultSpec* f) {
   if (!r.onlyKeys(node, field,
-                  {"at", "link", "device", "kind", "direction", "count", "for", "bird", "label"}))
+                  {"at", "link", "device", "kind", "direction", "count", "index", "mask", "for",
+                   "bird", "code", "label"}))
     return false;
   f->line = node.Mark().line + 1;
   YAML::Node n;
-  if (!r.require(node, "at", field, &n) || !r.numberIn(n, field + ".at", 0.0, 1e6, &f->atSeconds))
+  double at = 0.0;
+  if (!r.require(node, "at", field, &n) || !r.numberIn(n, field + ".at", 0.0, 1e6, &at))
     return false;
+  f->fault.at = fromSeconds(at);
   const auto linkNode = Reader::get(node, "link");
   const auto deviceNode = Reader::get(node, "device");
   if (linkNode.has_value() == deviceNode.has_value())
     return r.fail(node, field, "name exactly one of 'link' (a line fault) or 'device' (a device fault)");
   if (linkNode && !r.string(*linkNode, field + ".link", &f->link)) return false;
   if (deviceNode && !r.string(*deviceNode, field + ".device", &f->device)) return false;
-  if (!r.require(node, "kind", field, &n)) return false;
-  if (linkNode ? !oneOf(r, n, field + ".kind", kLineFaults, &f->kind)
-               : !oneOf(r, n, field + ".kind", kDeviceFaults, &f->kind))
+  const device::FaultTarget target =
+      linkNode ? device::FaultTarget::Line : device::FaultTarget::Device;
+  const std::vector<device::FaultKindInfo> own = rig::deviceFaultKinds();
+  const std::vector<std::string_view> kinds = device::faultKindNames(target, own);
+  if (!r.require(node, "kind", field, &n) || !oneOf(r, n, field + ".kind", kinds, &f->fault.kind))
     return false;
+  const device::FaultKindInfo* info = device::findFaultKind(f->fault.kind, target, own);
   if (const auto d = Reader::get(node, "direction")) {
     std::string dir;
     if (!r.string(*d, field + ".direction", &dir)) return false;
+    if (!linkNode) return r.fail(*d, field + ".direction", "only a line fault has a direction");
     if (dir == "device-to-host")
       f->direction = link::Direction::DeviceToHost;
     else if (dir == "host-to-device")
@@ -148,23 +153,35 @@ bool readFault(Reader& r, const YAML::Node& node, const std::string& field, Faul
     else
       return r.fail(*d, field + ".direction", "expected device-to-host or host-to-device");
   }
-  if (const auto c = Reader::get(node, "count")) {
-    long long count = 0;
-    if (!r.integer(*c, field + ".count", &count)) return false;
-    if (count < 0 || count > 100000) return r.fail(*c, field + ".count", "expected 0..100000");
-    f->count = static_cast<std::uint32_t>(count);
+  auto whole = [&](std::string_view key, long long max, std::optional<std::uint32_t>* out) {
+    const auto v = Reader::get(node, key);
+    if (!v) return true;
+    long long value = 0;
+    const std::string k = field + "." + std::string(key);
+    if (!r.integer(*v, k, &value)) return false;
+    if (value < 0 || value > max) return r.fail(*v, k, "expected 0.." + std::to_string(max));
+    *out = static_cast<std::uint32_t>(value);
+    return true;
+  };
+  std::optional<std::uint32_t> mask, bird;
+  if (!whole("count", 100000, &f->fault.count) || !whole("index", 100000, &f->fault.index) ||
+      !whole("mask", 255, &mask) || !whole("bird", 30, &bird) ||
+      !whole("code", 255, &f->fault.code))
+    return false;
+  if (mask) f->fault.mask = static_cast<std::uint8_t>(*mask);
+  if (bird) f->fault.bird = static_cast<int>(*bird);
+  if (Reader::get(node, "for")) {
+    double seconds = 0.0;
+    if (!r.optNumberIn(node, "for", field, 0.0, 3600.0, &seconds)) return false;
+    f->fault.duration = fromSeconds(seconds);
+  } else if (info->params & device::kParamFor) {
+    f->fault.duration = std::chrono::seconds(1);
   }
-  if (!r.optNumberIn(node, "for", field, 0.0, 3600.0, &f->forSeconds)) return false;
-  if (const auto b = Reader::get(node, "bird")) {
-    long long bird = 0;
-    if (!r.integer(*b, field + ".bird", &bird)) return false;
-    if (bird < 0 || bird > 30) return r.fail(*b, field + ".bird", "expected an FBB address 0..30");
-    f->bird = static_cast<int>(bird);
-  }
+  if (Status s = device::checkFault(f->fault, *info); !s) return r.fail(node, field, s.reason());
   if (!r.optString(node, "label", field, &f->label)) return false;
   if (f->label.empty())
-    f->label = body::text::printf("%s on %s at %g s", f->kind.c_str(),
-                                  (f->link.empty() ? f->device : f->link).c_str(), f->atSeconds);
+    f->label = body::text::printf("%s on %s at %g s", f->fault.kind.c_str(),
+                                  (f->link.empty() ? f->device : f->link).c_str(), at);
   return true;
 }
 
@@ -289,6 +306,12 @@ std::string_view checkKindName(CheckKind kind) {
   return kCheckNames[static_cast<std::size_t>(kind)];
 }
 
+const device::FaultKindInfo* FaultSpec::kindInfo() const {
+  static const std::vector<device::FaultKindInfo> own = rig::deviceFaultKinds();
+  return device::findFaultKind(
+      fault.kind, isLineFault() ? device::FaultTarget::Line : device::FaultTarget::Device, own);
+}
+
 Status parseScenario(std::string_view text, std::string_view fileName, Scenario* out) {
   const std::string prefix = std::string(fileName) + ": ";
   YAML::Node root;
@@ -366,7 +389,7 @@ Status parseScenario(std::string_view text, std::string_view fileName, Scenario*
     for (std::size_t i = 0; i < f->size() && r.ok(); ++i) {
       FaultSpec fault;
       if (readFault(r, (*f)[i], yaml::at("faults", i), &fault)) {
-        if (fault.atSeconds > sc.durationSeconds)
+        if (toSeconds(fault.fault.at) > sc.durationSeconds)
           r.fail((*f)[i], yaml::at("faults", i), "fires after the end of the run (duration_s)");
         sc.faults.push_back(std::move(fault));
       }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/director/utterance.hpp"
+#include "core/device/faults.hpp"
 #include "core/link/faults.hpp"
 #include "core/segment/attention.hpp"
 #include "core/status.hpp"
@@ -44,23 +45,23 @@ struct MotionSpec {
   TextRef script;
 };
 
-/// One fault, fired at `atSeconds` from the start of the run.
+/// One fault, fired at `fault.at` from the start of the run: a device
+/// fault (device::Fault, core/device/faults.hpp) on a device, or a line
+/// fault on a link.
 struct FaultSpec {
-  double atSeconds = 0.0;
-  /// Line fault: the rig file's link name. Device fault: the device name.
+  /// What and when: the kind is a row of the one fault table (shared,
+  /// line, or a device's own); `for` defaults to 1 s for the kinds that
+  /// take it.
+  device::Fault fault;
+  /// Line fault: the rig's link name. Device fault: the device name.
   std::string link;
   std::string device;
-  /// Line faults: drop, flip, garbage, truncate, stall, hang-up
-  /// (core/link/faults.hpp). Device faults: silence, garbage, lost-byte,
-  /// truncate, unplug, reset, blink (the emulators' own).
-  std::string kind;
-  link::Direction direction = link::Direction::DeviceToHost;
-  std::uint32_t count = 1;
-  double forSeconds = 1.0;  ///< stall, silence, unplug, blink
-  int bird = 0;             ///< FBB address for a flock device fault; 0 = first/master
-  std::string label;        ///< for the report; default "<kind> on <target> at <t> s"
-  int line = 0;             ///< where it was written, for messages
+  link::Direction direction = link::Direction::DeviceToHost;  ///< line faults
+  std::string label;  ///< for the report; default "<kind> on <target> at <t> s"
+  int line = 0;       ///< where it was written, for messages
   [[nodiscard]] bool isLineFault() const { return !link.empty(); }
+  /// Its row in the fault table (nullptr for an unknown kind).
+  [[nodiscard]] const device::FaultKindInfo* kindInfo() const;
 };
 
 enum class CheckKind : std::uint8_t {

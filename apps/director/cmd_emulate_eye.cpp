@@ -13,7 +13,9 @@
 #include "apps/director/commands.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/motion/scripted_subject.hpp"
-#include "rig/subject_sources.hpp"
+#include "core/device/fault_schedule.hpp"
+#include "emulators/eyetracker/faults.hpp"
+#include "rig/devices/eye.hpp"
 #include "core/bytes.hpp"
 #include "emulators/eyetracker/device.hpp"
 #include "emulators/eyetracker/raw_script.hpp"
@@ -100,17 +102,20 @@ int runEmulateEye(const EmulateEyeOptions& o) {
   if (!spec) return usage("--link: " + specError);
 
   io::RealtimeRunner runner;
-  auto device = io::openDeviceLink(runner, *spec, line, status);
-  if (!device) {
+  auto deviceLink = io::openDeviceLink(runner, *spec, line, status);
+  if (!deviceLink) {
     spdlog::error("{}", status.reason());
     return kExitCheckFailed;
   }
 
   const Instant origin = runner.now();
-  std::vector<eye::EyeDeviceFault> faults;
+  std::vector<device::Fault> faults;
   for (const std::string& text : o.faults) {
-    const auto fault = eye::parseEyeDeviceFault(text, origin, &status);
-    if (!fault) return usage("--fault: " + status.reason());
+    std::string error;
+    const auto fault = device::parseFault(text, eye::faultKinds(), &error);
+    if (!fault) return usage("--fault: " + error);
+    if (fault->is(eye::kSilenceUntilStart) && *protocol != eye::EyeProtocol::Iscan)
+      return usage("--fault: silence until start needs ISCAN (an ASL tracker takes no commands)");
     faults.push_back(*fault);
   }
 
@@ -122,19 +127,23 @@ int runEmulateEye(const EmulateEyeOptions& o) {
   }
   eye::EyeSensorSource& source =
       bodySource ? static_cast<eye::EyeSensorSource&>(*bodySource) : rawSource;
-  eye::EyeDevice tracker(runner, device->device(), source, config);
+  eye::EyeDevice tracker(runner, deviceLink->device(), source, config);
   tracker.onOutputChanged([](bool on, std::optional<std::uint8_t> hostByte, Instant) {
     const std::string cause =
         hostByte ? " (host sent " + bytes::toHex(bytes::ByteSpan(&*hostByte, 1)) + ")" : "";
     spdlog::info("eye: output {}{}", on ? "on" : "off", cause);
   });
+  device::FaultSchedule schedule(runner, [&](const device::Fault& f) { return tracker.inject(f); });
+  schedule.onFired([](const device::Fault& f, const Status& s) {
+    if (!s) spdlog::error("eye: device fault {}: {}", f.describe(), s.reason());
+  });
   for (const auto& fault : faults) {
-    if (Status s = tracker.inject(fault); !s) return usage("--fault: " + s.reason());
-    spdlog::info("eye: fault scheduled: {} s after start", fault.describe(origin));
+    schedule.add(fault, origin);
+    spdlog::info("eye: fault scheduled: {}", fault.describe());
   }
   if (Status s = tracker.powerOn(); !s) return usage(s.reason());
 
-  std::cout << "link eye " << device->path() << std::endl;
+  std::cout << "link eye " << deviceLink->path() << std::endl;
   spdlog::info(
       "eye: {} at {} Hz, {}{}{}", eye::eyeProtocolName(*protocol), config.rateHz, line.toString(),
       *protocol == eye::EyeProtocol::Iscan
@@ -183,9 +192,9 @@ void registerEmulateEyeCommand(CLI::App& emulate, Action& action) {
                   "pcr_h, pcr_v, serin0")
       ->capture_default_str();
   eye->add_option("--fault", o->faults,
-                  "Device fault, repeatable: blink:DUR, garbage:N, lost-byte[:I], truncate[:N], "
-                  "silence:DUR or silence:until-start, each optionally @T after start "
-                  "(e.g. blink:200ms@5s)");
+                  "Device fault KIND@WHEN[:key=value,...], repeatable (docs/scenarios.md, "
+                  "Faults): blink@5s:for=200ms, garbage@3:count=8, lost-byte@4[:index=I], "
+                  "truncate@4[:count=N], silence@6:for=2s, silence-until-start@6");
   eye->add_option("--asl-counts-per-pixel", o->aslCountsPerPixel,
                   "ASL horz/vert and pupil units per eye-image pixel")
       ->capture_default_str();

@@ -15,7 +15,9 @@
 #include "emulators/flock_of_birds/flock_device.hpp"
 #include "io/link_spec.hpp"
 #include "io/signals.hpp"
-#include "rig/subject_sources.hpp"
+#include "core/device/fault_schedule.hpp"
+#include "emulators/flock_of_birds/faults.hpp"
+#include "rig/devices/flock.hpp"
 
 namespace director::app {
 namespace {
@@ -34,23 +36,6 @@ struct FlockOptions {
   double statusSeconds = 0.0;
   std::string motion = "idle";
 };
-
-/// The body rig the emulated subject wears: the default rig's sites (neck
-/// base, left cuff, right cuff, head band, Figure 3.3) bound to the sensor
-/// birds in address order; further birds are unbound and lie still.
-body::Rig subjectRig(const fob::emu::FlockConfig& config) {
-  body::Rig rig = body::defaultRig();
-  std::vector<body::BirdBinding> bound;
-  std::size_t next = 0;
-  for (const auto& u : config.units) {
-    if (u.kind != fob::emu::UnitKind::Bird || !u.sensor || next >= rig.birds.size()) continue;
-    body::BirdBinding b = rig.birds[next++];
-    b.unit = u.address;
-    bound.push_back(b);
-  }
-  rig.birds = bound;
-  return rig;
-}
 
 /// The link of the unit on the `index`th port: pty:PATH and tcp:HOST:PORT
 /// are numbered per port when there is more than one (PATH1, PATH2, ...;
@@ -114,9 +99,9 @@ int runEmulateFlock(const FlockOptions& o) {
                   o.addressing);
     return kExitUsage;
   }
-  std::vector<emu::ScheduledDeviceFault> faults;
+  std::vector<device::Fault> faults;
   for (const std::string& text : o.faults) {
-    const auto f = emu::parseScheduledDeviceFault(text, &error);
+    const auto f = device::parseFault(text, emu::faultKinds(), &error);
     if (!f) {
       spdlog::error("--fault: {}", error);
       return kExitUsage;
@@ -137,20 +122,19 @@ int runEmulateFlock(const FlockOptions& o) {
   motion::MotionScript script;
   std::string motionName;
   if (!loadMotionScript(o.motion, &script, &motionName)) return kExitUsage;
+  // The default rig's sites (neck base, left cuff, right cuff, head band,
+  // Figure 3.3) on the sensor birds in address order.
   const motion::ScriptedSubject subject =
-      motion::ScriptedSubject::nominal(subjectRig(config), script);
+      motion::ScriptedSubject::nominal(rig::bindBirdsInAddressOrder(body::defaultRig(), config),
+                                       script);
 
   io::RealtimeRunner runner;
   std::vector<std::unique_ptr<io::DeviceLink>> links;  // outlive the device (declared first)
   rig::SubjectBirdSource motion(subject);  // the forward model of the scripted subject
-  emu::FlockDevice device(runner, config, motion);
+  emu::FlockDevice flock(runner, config, motion);
 
-  std::vector<int> portUnits;
-  if (perBird) {
-    for (const auto& u : config.units) portUnits.push_back(u.address);
-  } else {
-    portUnits.push_back(config.units.front().address);
-  }
+  const std::vector<int> portUnits = rig::portAddresses(config);
+  std::vector<link::DeviceEnd*> ends;
   for (std::size_t i = 0; i < portUnits.size(); ++i) {
     Status status;
     const io::LinkSpec s =
@@ -160,14 +144,13 @@ int runEmulateFlock(const FlockOptions& o) {
       spdlog::error("{}: {}", s.toString(), status.reason());
       return kExitCheckFailed;
     }
-    const Status attached =
-        perBird ? device.attach(portUnits[i], link->device()) : device.attach(link->device());
-    if (!attached) {
-      spdlog::error("{}", attached.reason());
-      return kExitCheckFailed;
-    }
     std::cout << "link " << portUnits[i] << " " << link->path() << "\n";
+    ends.push_back(&link->device());
     links.push_back(std::move(link));
+  }
+  if (const Status attached = rig::attachPorts(flock, ends); !attached) {
+    spdlog::error("{}", attached.reason());
+    return kExitCheckFailed;
   }
   std::cout.flush();
   spdlog::info("Flock of Birds: {} at {} 8N1, {} Hz, {} addressing; motion: {}",
@@ -175,18 +158,22 @@ int runEmulateFlock(const FlockOptions& o) {
                             : std::to_string(o.birds) + " birds" + (o.ert ? " + ERC" : "") +
                                   (perBird ? ", one port per unit" : ", one port on the master"),
                o.baud, o.rateHz, o.addressing, motionName);
+  device::FaultSchedule schedule(runner, [&](const device::Fault& f) { return flock.inject(f); });
+  schedule.onFired([](const device::Fault& f, const Status& s) {
+    if (!s) spdlog::error("device fault {}: {}", f.describe(), s.reason());
+  });
   for (const auto& f : faults) {
-    device.scheduleFault(f.fault, f.after);
-    spdlog::info("device fault at {:.3f} s: {}", toSeconds(f.after), f.fault.describe());
+    schedule.add(f, runner.now());
+    spdlog::info("device fault scheduled: {}", f.describe());
   }
   PeriodicTimer statusTimer(runner);
   if (o.statusSeconds > 0) {
     statusTimer.startHz(
         runner.now() + fromSeconds(o.statusSeconds), 1.0 / o.statusSeconds,
-        [&](std::int64_t, Instant) { spdlog::info("{}", statusLine(device.status())); });
+        [&](std::int64_t, Instant) { spdlog::info("{}", statusLine(flock.status())); });
   }
   const int rc = io::runUntilSignal(runner);
-  spdlog::info("{}", statusLine(device.status()));
+  spdlog::info("{}", statusLine(flock.status()));
   return rc;
 }
 
@@ -233,8 +220,9 @@ void registerEmulateFlockCommand(CLI::App& emulate, Action& action) {
       ->capture_default_str();
   flock->add_option(
       "--fault", o->faults,
-      "Device fault KIND@SECONDS[:key=value,...]; kinds drop-phase, garbage, truncate, flip, "
-      "error, silence, reset; keys bird, count, index, mask, code, for. Repeatable.");
+      "Device fault KIND@WHEN[:key=value,...] (docs/scenarios.md, Faults); kinds lost-byte, "
+      "garbage, truncate, flip, silence, reset, error; keys bird, count, index, mask, code, for. "
+      "Repeatable.");
   flock
       ->add_option("--motion", o->motion,
                     "What the subject does: a built-in motion (`director motion list`) or a "

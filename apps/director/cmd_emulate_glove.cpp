@@ -12,9 +12,10 @@
 #include "apps/director/commands.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/motion/scripted_subject.hpp"
-#include "rig/subject_sources.hpp"
+#include "core/device/fault_schedule.hpp"
+#include "emulators/cyberglove/faults.hpp"
+#include "rig/devices/glove.hpp"
 #include "emulators/cyberglove/device.hpp"
-#include "emulators/cyberglove/fault_plan.hpp"
 #include "emulators/cyberglove/raw_script.hpp"
 #include "io/file.hpp"
 #include "io/link_spec.hpp"
@@ -43,9 +44,9 @@ int runEmulateGlove(const GloveOptions& o) {
     spdlog::error("--link {}: {}", o.link, error);
     return kExitUsage;
   }
-  std::vector<glove::DeviceFault> faults;
+  std::vector<device::Fault> faults;
   for (const std::string& text : o.faults) {
-    const auto f = glove::parseDeviceFault(text, &error);
+    const auto f = device::parseFault(text, glove::faultKinds(), &error);
     if (!f) {
       spdlog::error("--fault: {}", error);
       return kExitUsage;
@@ -107,9 +108,12 @@ int runEmulateGlove(const GloveOptions& o) {
   config.sensors = static_cast<std::uint8_t>(o.sensors);
   config.hand = hand;
   config.baud = o.baud;
-  glove::GloveDevice device(runner, deviceLink->device(), *source, config);
-  glove::DeviceFaultPlan plan(runner, device);
-  for (const auto& f : faults) plan.schedule(f, start);
+  glove::GloveDevice cgiu(runner, deviceLink->device(), *source, config);
+  device::FaultSchedule schedule(runner, [&](const device::Fault& f) { return cgiu.inject(f); });
+  schedule.onFired([](const device::Fault& f, const Status& s) {
+    if (!s) spdlog::error("device fault {}: {}", f.describe(), s.reason());
+  });
+  for (const auto& f : faults) schedule.add(f, start);
 
   std::cout << "link glove-" << glove::handName(hand) << " " << deviceLink->path() << std::endl;
   spdlog::info(
@@ -121,7 +125,7 @@ int runEmulateGlove(const GloveOptions& o) {
   for (const auto& f : faults) spdlog::info("device fault scheduled: {}", f.describe());
 
   const int rc = io::runUntilSignal(runner);
-  const auto& c = device.counters();
+  const auto& c = cgiu.counters();
   spdlog::info(
       "served {} commands, {} records ({} with e s, {} with e g), {} unknown, {} bad numbers, "
       "{} resets",
@@ -168,8 +172,9 @@ void registerEmulateGloveCommand(CLI::App& emulate, Action& action) {
       ->check(CLI::Range(1, 254))
       ->capture_default_str();
   glove->add_option("--fault", o->faults,
-                    "Device fault KIND@SECONDS[:ARG], repeatable: unplug@5, replug@6, "
-                    "garbage@10:32, lose-byte@3:5, truncate@4:10, silence@20:1.5, reset@30");
+                    "Device fault KIND@WHEN[:key=value,...], repeatable (docs/scenarios.md, "
+                    "Faults): unplug@5:for=1.5, replug@6, garbage@10:count=32, "
+                    "lost-byte@3:index=5, truncate@4:count=10, silence@20:for=1.5, reset@30");
   onChosen(glove, action, [o] { return runEmulateGlove(*o); });
 }
 

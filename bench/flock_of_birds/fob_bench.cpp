@@ -13,7 +13,7 @@
 #include "core/scheduler.hpp"
 #include "drivers/flock_of_birds/session.hpp"
 #include "emulators/flock_of_birds/flock_device.hpp"
-#include "rig/subject_sources.hpp"
+#include "rig/devices/flock.hpp"
 
 namespace director::fob {
 namespace {

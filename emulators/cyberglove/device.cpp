@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "emulators/cyberglove/device.hpp"
 
+#include "emulators/cyberglove/faults.hpp"
+
 #include <algorithm>
 
 namespace director::glove {
@@ -28,7 +30,8 @@ GloveDevice::GloveDevice(Executor& executor, link::DeviceEnd& device, SensorSour
       sendTimer_(executor),
       pollTimer_(executor),
       restartTimer_(executor),
-      baudTimer_(executor) {
+      baudTimer_(executor),
+      replugTimer_(executor) {
   if (!hardwareMaskFor(config_.sensors)) config_.sensors = 18;  // only 18 and 22 exist (§5)
   hardwareMask_ = *hardwareMaskFor(config_.sensors);
   decoder_.setSensorCount(config_.sensors);
@@ -739,6 +742,30 @@ void GloveDevice::restart(std::uint8_t replyLetter, bool caret, bool announce) {
     device_.setLineSettings(link::serial8N1(config_.baud));
     if (announce) send(caret ? encodeCaretReply(replyLetter) : encodeControlReply(kReset));
   });
+}
+
+Status GloveDevice::inject(const device::Fault& f) {
+  namespace k = device::fault;
+  if (f.is(k::kUnplug)) {
+    unplug();
+    if (f.duration) replugTimer_.armAfter(*f.duration, [this] { replug(); });
+  } else if (f.is(kReplug)) {
+    replugTimer_.cancel();
+    replug();
+  } else if (f.is(k::kGarbage)) {
+    emitGarbage(f.count.value_or(8));
+  } else if (f.is(k::kLoseByte)) {
+    loseByteOfNextRecord(f.index.value_or(1));
+  } else if (f.is(k::kTruncate)) {
+    truncateNextRecord(f.count.value_or(4));
+  } else if (f.is(k::kSilence)) {
+    silence(f.duration.value_or(std::chrono::seconds(1)));
+  } else if (f.is(k::kReset)) {
+    powerCycle();
+  } else {
+    return device::unsupportedFault("a glove", f.kind, supportedFaults());
+  }
+  return Status::ok();
 }
 
 void GloveDevice::unplug() {

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/device/faults.hpp"
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "core/random.hpp"
@@ -112,6 +113,10 @@ class GloveDevice {
   void setSource(SensorSource& source) { source_ = &source; }
 
   // --- faults only the device can make ---------------------------------------------------
+  /// A device fault, now (emulators/cyberglove/faults.hpp lists the kinds
+  /// and their defaults): one of the calls below. An unplug with `for` is
+  /// plugged back after it. InvalidArgument for a kind the glove does not make.
+  Status inject(const device::Fault& fault);
   /// The glove's cable comes out of the CGIU: records carry `e g`, status
   /// bit0 = 0, `?G` = 1 (§4.5, §9.10). The source's own `plugged` also counts.
   void unplug();
@@ -214,6 +219,7 @@ class GloveDevice {
   std::deque<PendingRecord> pollQueue_;  ///< poll records being digitised
   Timer restartTimer_;
   Timer baudTimer_;
+  Timer replugTimer_;  ///< an unplug fault with `for`
   Instant silentUntil_{};
 
   std::optional<std::size_t> loseByte_;

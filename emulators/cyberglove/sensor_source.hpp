@@ -7,7 +7,7 @@
 /// each record's digitising, §6.2). A source can be a raw-value script
 /// (raw_script.hpp, `director emulate glove --raw-motion`), a constant, or
 /// the body model's forward model (posture → ideal sensor readings:
-/// rig::SubjectGloveSource in rig/subject_sources.hpp, `--motion`).
+/// rig::SubjectGloveSource in rig/devices/glove.hpp, `--motion`).
 #pragma once
 
 #include <array>

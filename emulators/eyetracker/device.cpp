@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "emulators/eyetracker/device.hpp"
 
+#include "emulators/eyetracker/faults.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,12 +12,6 @@
 
 namespace director::eye {
 namespace {
-
-using text::parseDuration;
-
-std::optional<std::uint32_t> parseCount(std::string_view word) {
-  return text::parseInteger<std::uint32_t>(word);
-}
 
 std::int16_t clampInt16(double value) {
   if (std::isnan(value)) return 0;
@@ -33,105 +29,6 @@ std::string formatHz(double hz) {
   return text;
 }
 
-std::string_view eyeFaultKindName(EyeFaultKind kind) {
-  switch (kind) {
-    case EyeFaultKind::LossOfTrack:
-      return "loss-of-track";
-    case EyeFaultKind::Garbage:
-      return "garbage";
-    case EyeFaultKind::LostByte:
-      return "lost-byte";
-    case EyeFaultKind::TruncatedRecord:
-      return "truncate";
-    case EyeFaultKind::Silence:
-      return "silence";
-  }
-  return "?";
-}
-
-std::string EyeDeviceFault::describe(Instant origin) const {
-  std::string text(eyeFaultKindName(kind));
-  switch (kind) {
-    case EyeFaultKind::LossOfTrack:
-      text += " for " + formatDuration(duration);
-      break;
-    case EyeFaultKind::Garbage:
-      text += " " + std::to_string(count) + " bytes";
-      break;
-    case EyeFaultKind::LostByte:
-      text += " at byte " + std::to_string(byteIndex);
-      break;
-    case EyeFaultKind::TruncatedRecord:
-      text += keepBytes == 0 ? " to half" : " to " + std::to_string(keepBytes) + " bytes";
-      break;
-    case EyeFaultKind::Silence:
-      text += untilStart ? " until start" : " for " + formatDuration(duration);
-      break;
-  }
-  if (at) text += " at " + formatInstant(kTimeZero + (*at - origin));
-  return text;
-}
-
-std::optional<EyeDeviceFault> parseEyeDeviceFault(std::string_view text, Instant origin,
-                                                  Status* error) {
-  const std::string original(text);
-  auto fail = [&](const std::string& why) -> std::optional<EyeDeviceFault> {
-    if (error) *error = Status(Errc::InvalidArgument, "fault '" + original + "': " + why);
-    return std::nullopt;
-  };
-  EyeDeviceFault fault;
-  if (const std::size_t atSign = text.find('@'); atSign != std::string_view::npos) {
-    const auto when = parseDuration(text.substr(atSign + 1));
-    if (!when) return fail("expected a time after '@' (e.g. @5s, @1500ms)");
-    fault.at = origin + *when;
-    text = text.substr(0, atSign);
-  }
-  std::string_view kind = text;
-  std::string_view arg;
-  if (const std::size_t colon = text.find(':'); colon != std::string_view::npos) {
-    kind = text.substr(0, colon);
-    arg = text.substr(colon + 1);
-  }
-  if (kind == "blink" || kind == "loss-of-track") {
-    fault.kind = EyeFaultKind::LossOfTrack;
-    const auto d = parseDuration(arg.empty() ? "150ms" : arg);
-    if (!d || *d <= Duration::zero()) return fail("expected a duration (e.g. blink:200ms)");
-    fault.duration = *d;
-  } else if (kind == "garbage") {
-    fault.kind = EyeFaultKind::Garbage;
-    const auto n = parseCount(arg.empty() ? "8" : arg);
-    if (!n || *n == 0 || *n > 4096) return fail("expected a byte count 1..4096 (e.g. garbage:8)");
-    fault.count = *n;
-  } else if (kind == "lost-byte") {
-    fault.kind = EyeFaultKind::LostByte;
-    if (!arg.empty()) {
-      const auto n = parseCount(arg);
-      if (!n) return fail("expected a byte index (e.g. lost-byte:3)");
-      fault.byteIndex = *n;
-    }
-  } else if (kind == "truncate") {
-    fault.kind = EyeFaultKind::TruncatedRecord;
-    if (!arg.empty()) {
-      const auto n = parseCount(arg);
-      if (!n || *n == 0) return fail("expected how many bytes to keep, at least 1 (truncate:4)");
-      fault.keepBytes = *n;
-    }
-  } else if (kind == "silence") {
-    fault.kind = EyeFaultKind::Silence;
-    if (arg == "until-start") {
-      fault.untilStart = true;
-    } else {
-      const auto d = parseDuration(arg);
-      if (!d || *d <= Duration::zero()) {
-        return fail("expected a duration or 'until-start' (e.g. silence:2s)");
-      }
-      fault.duration = *d;
-    }
-  } else {
-    return fail("unknown kind (blink, loss-of-track, garbage, lost-byte, truncate, silence)");
-  }
-  return fault;
-}
 
 // --- the device ------------------------------------------------------------------
 
@@ -196,44 +93,62 @@ void EyeDevice::setOutput(bool on, std::optional<std::uint8_t> hostByte) {
   if (changed && outputHandler_) outputHandler_(on, hostByte, executor_.now());
 }
 
-Status EyeDevice::inject(const EyeDeviceFault& fault) {
-  if (fault.kind == EyeFaultKind::Silence && fault.untilStart &&
-      config_.protocol != EyeProtocol::Iscan) {
-    return {Errc::InvalidArgument,
-            "silence until start needs ISCAN: an ASL tracker takes no start command (spec §3.1)"};
+Status EyeDevice::inject(const device::Fault& f) {
+  namespace k = device::fault;
+  PendingFault p;
+  p.at = executor_.now();
+  if (f.is(kBlink)) {
+    p.kind = FaultKind::Blink;
+    if (!f.duration || *f.duration <= Duration::zero())
+      return {Errc::InvalidArgument, "a blink needs a positive 'for' (blink@5:for=200ms)"};
+    p.duration = *f.duration;
+  } else if (f.is(k::kGarbage)) {
+    p.kind = FaultKind::Garbage;
+    p.count = f.count.value_or(1);
+    if (p.count == 0 || p.count > 4096)
+      return {Errc::InvalidArgument, "garbage count must be 1..4096"};
+  } else if (f.is(k::kLoseByte)) {
+    p.kind = FaultKind::LostByte;
+    p.byteIndex = f.index.value_or(2);
+  } else if (f.is(k::kTruncate)) {
+    p.kind = FaultKind::Truncate;
+    p.keepBytes = f.count.value_or(0);
+  } else if (f.is(k::kSilence)) {
+    p.kind = FaultKind::Silence;
+    p.duration = f.duration.value_or(std::chrono::seconds(1));
+    if (p.duration <= Duration::zero())
+      return {Errc::InvalidArgument, "silence needs a positive 'for'"};
+  } else if (f.is(kSilenceUntilStart)) {
+    if (config_.protocol != EyeProtocol::Iscan) {
+      return {Errc::InvalidArgument,
+              "silence until start needs ISCAN: an ASL tracker takes no start command (spec §3.1)"};
+    }
+    p.kind = FaultKind::UntilStart;
+  } else {
+    return device::unsupportedFault("the eye tracker", f.kind, supportedFaults());
   }
-  if ((fault.kind == EyeFaultKind::LossOfTrack ||
-       (fault.kind == EyeFaultKind::Silence && !fault.untilStart)) &&
-      fault.duration <= Duration::zero()) {
-    return {Errc::InvalidArgument, fault.describe() + ": needs a positive duration"};
-  }
-  EyeDeviceFault due = fault;
-  if (!due.at) due.at = executor_.now();
-  const auto pos = std::upper_bound(pendingFaults_.begin(), pendingFaults_.end(), *due.at,
-                                    [](Instant t, const EyeDeviceFault& f) { return t < *f.at; });
-  pendingFaults_.insert(pos, due);
+  pendingFaults_.push_back(p);
   return Status::ok();
 }
 
 void EyeDevice::startDueFaults(Instant scheduled) {
-  while (!pendingFaults_.empty() && *pendingFaults_.front().at <= scheduled) {
-    const EyeDeviceFault f = pendingFaults_.front();
+  while (!pendingFaults_.empty() && pendingFaults_.front().at <= scheduled) {
+    const PendingFault f = pendingFaults_.front();
     pendingFaults_.pop_front();
     ++counters_.faultsApplied;
     switch (f.kind) {
-      case EyeFaultKind::LossOfTrack:
+      case FaultKind::Blink:
         blinkUntil_ = std::max(blinkUntil_.value_or(scheduled), scheduled + f.duration);
         break;
-      case EyeFaultKind::Silence:
-        if (f.untilStart) {
-          setOutput(false, std::nullopt);  // as if Track Active were switched off at the tracker
-        } else {
-          silentUntil_ = std::max(silentUntil_.value_or(scheduled), scheduled + f.duration);
-        }
+      case FaultKind::Silence:
+        silentUntil_ = std::max(silentUntil_.value_or(scheduled), scheduled + f.duration);
         break;
-      case EyeFaultKind::Garbage:
-      case EyeFaultKind::LostByte:
-      case EyeFaultKind::TruncatedRecord:
+      case FaultKind::UntilStart:
+        setOutput(false, std::nullopt);  // as if Track Active were switched off at the tracker
+        break;
+      case FaultKind::Garbage:
+      case FaultKind::LostByte:
+      case FaultKind::Truncate:
         recordFaults_.push_back(f);
         break;
     }
@@ -331,22 +246,22 @@ void EyeDevice::field(std::int64_t k, Instant scheduled) {
     encodeAslRecord(std::get<AslRecord>(sent.record), sent.bytes);
   }
   while (!recordFaults_.empty()) {
-    const EyeDeviceFault f = recordFaults_.front();
+    const PendingFault f = recordFaults_.front();
     recordFaults_.pop_front();
     sent.damaged = true;
     switch (f.kind) {
-      case EyeFaultKind::Garbage: {
+      case FaultKind::Garbage: {
         bytes::Bytes garbage(f.count);
         for (auto& b : garbage) b = rng_.byte();
         sent.bytes.insert(sent.bytes.begin(), garbage.begin(), garbage.end());
         break;
       }
-      case EyeFaultKind::LostByte: {
+      case FaultKind::LostByte: {
         const std::size_t i = std::min<std::size_t>(f.byteIndex, sent.bytes.size() - 1);
         sent.bytes.erase(sent.bytes.begin() + static_cast<std::ptrdiff_t>(i));
         break;
       }
-      case EyeFaultKind::TruncatedRecord: {
+      case FaultKind::Truncate: {
         const std::size_t keep = f.keepBytes == 0 ? sent.bytes.size() / 2 : f.keepBytes;
         if (keep < sent.bytes.size()) sent.bytes.resize(keep);
         break;

@@ -22,10 +22,11 @@
 /// counted. Loss of track sends every word as zero. ASL (§3, §4): streams
 /// from power-on (no host commands exist), frame number +1 per field.
 ///
-/// Faults the device itself makes (`inject`): loss of track for a while,
-/// garbage bytes, a lost byte, a truncated record, silence. Faults of the
-/// line (drop, flip, stall, hang-up, ...) belong to the link
-/// (core/link/faults.hpp) and are not duplicated here.
+/// Faults the device itself makes (`inject`, emulators/eyetracker/faults.hpp):
+/// a blink, garbage bytes, a lost byte, a truncated record, silence (for a
+/// while, or until the next start byte). Faults of the line (drop, flip,
+/// stall, hang-up, ...) belong to the link (core/link/faults.hpp) and are
+/// not duplicated here.
 #pragma once
 
 #include <array>
@@ -37,6 +38,7 @@
 #include <string_view>
 #include <variant>
 
+#include "core/device/faults.hpp"
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "core/random.hpp"
@@ -70,38 +72,6 @@ struct EyeDeviceConfig {
   double aslCountsPerPixel = 10.0;
   std::uint64_t seed = 1;  ///< garbage bytes
 };
-
-enum class EyeFaultKind : std::uint8_t {
-  LossOfTrack,      ///< a blink: no pupil lock for `duration`
-  Garbage,          ///< `count` random bytes go out just before the next record
-  LostByte,         ///< the next record goes out without its byte `byteIndex`
-  TruncatedRecord,  ///< the next record goes out cut to its first `keepBytes` bytes
-  Silence,          ///< nothing goes out for `duration`, or (untilStart) until a start byte
-};
-
-[[nodiscard]] std::string_view eyeFaultKindName(EyeFaultKind kind);
-
-struct EyeDeviceFault {
-  EyeFaultKind kind = EyeFaultKind::LossOfTrack;
-  /// Takes effect at the first field at or after this instant; nullopt:
-  /// the next field. Record faults (Garbage, LostByte, TruncatedRecord)
-  /// hit the first record sent from then on.
-  std::optional<Instant> at;
-  Duration duration{};          ///< LossOfTrack, Silence
-  std::uint32_t count = 1;      ///< Garbage
-  std::uint32_t byteIndex = 2;  ///< LostByte (clamped to the record); 2 = first data byte
-  std::uint32_t keepBytes = 0;  ///< TruncatedRecord; 0 = half the record
-  bool untilStart = false;      ///< Silence (ISCAN): output off until a start byte
-
-  /// "blink for 200.000 ms at 5.000000000" with `at` relative to `origin`.
-  [[nodiscard]] std::string describe(Instant origin = kTimeZero) const;
-};
-
-/// Parses the CLI form: "blink:200ms", "loss-of-track:1s", "garbage:5",
-/// "lost-byte[:INDEX]", "truncate[:KEEP]", "silence:2s", "silence:until-start";
-/// an optional "@T" (seconds, or with ms/s suffix) sets `at` to `origin + T`.
-[[nodiscard]] std::optional<EyeDeviceFault> parseEyeDeviceFault(std::string_view text,
-                                                                Instant origin, Status* error);
 
 struct EyeDeviceCounters {
   std::uint64_t fields = 0;       ///< field clock ticks since power-on
@@ -152,9 +122,10 @@ class EyeDevice {
   Status powerOn();
   void powerOff();
 
-  /// Schedules a device fault (see EyeDeviceFault). InvalidArgument for a
-  /// fault the protocol cannot have (Silence until start on ASL).
-  Status inject(const EyeDeviceFault& fault);
+  /// A device fault, from the next field on (a record fault hits the next
+  /// record sent). InvalidArgument for a kind the tracker does not make, a
+  /// blink without `for`, or silence until start on ASL.
+  Status inject(const device::Fault& fault);
 
   void onRecordSent(SentHandler handler) { sentHandler_ = std::move(handler); }
   void onOutputChanged(OutputHandler handler) { outputHandler_ = std::move(handler); }
@@ -176,6 +147,16 @@ class EyeDevice {
   void field(std::int64_t k, Instant scheduled);
   void receive(bytes::ByteSpan bytes);
   void setOutput(bool on, std::optional<std::uint8_t> hostByte);
+  // A fault as the field clock applies it.
+  enum class FaultKind : std::uint8_t { Blink, Garbage, LostByte, Truncate, Silence, UntilStart };
+  struct PendingFault {
+    FaultKind kind = FaultKind::Blink;
+    Instant at{};                 ///< takes effect at the first field at or after it
+    Duration duration{};          ///< Blink, Silence
+    std::uint32_t count = 1;      ///< Garbage
+    std::uint32_t byteIndex = 2;  ///< LostByte (clamped to the record); 2 = first data byte
+    std::uint32_t keepBytes = 0;  ///< Truncate; 0 = half the record
+  };
   void startDueFaults(Instant scheduled);
   [[nodiscard]] std::variant<IscanPacket, AslRecord> encodeReading(const EyeReading& reading,
                                                                    std::int64_t k) const;
@@ -191,8 +172,8 @@ class EyeDevice {
   Rng rng_;
   bool outputOn_ = false;
   std::uint8_t lastMarker_ = 0;
-  std::deque<EyeDeviceFault> pendingFaults_;  ///< sorted by `at`
-  std::deque<EyeDeviceFault> recordFaults_;   ///< due; wait for the next record
+  std::deque<PendingFault> pendingFaults_;  ///< in the order injected (`at` ascending)
+  std::deque<PendingFault> recordFaults_;   ///< due; wait for the next record
   std::optional<Instant> blinkUntil_;
   std::optional<Instant> silentUntil_;
   /// When the line would be free had every field run on time.

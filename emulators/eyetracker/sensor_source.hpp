@@ -6,7 +6,7 @@
 /// The device model asks its source once per video field. Sources:
 /// `ScriptedEyeSource` (raw_script.hpp: timed raw values from a text
 /// script, for tests and `director emulate eye --raw-motion`), and
-/// `rig::SubjectEyeSource` (rig/subject_sources.hpp: the body model's gaze,
+/// `rig::SubjectEyeSource` (rig/devices/eye.hpp: the body model's gaze,
 /// turned into raw offsets by the inverse of the nine-point calibration,
 /// spec §5; `director emulate eye --motion`).
 #pragma once

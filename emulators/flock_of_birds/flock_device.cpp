@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "emulators/flock_of_birds/flock_device.hpp"
 
+#include "emulators/flock_of_birds/faults.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -201,8 +203,7 @@ struct FlockDevice::Impl {
 
   std::optional<Instant> silentUntil;
   Timer silenceTimer;
-  std::vector<DeviceFault> recordFaults;
-  std::vector<std::unique_ptr<Timer>> scheduled;
+  std::vector<device::Fault> recordFaults;
 
   DeviceCounters counters;
   bool lineSaturated = false;
@@ -470,29 +471,24 @@ struct FlockDevice::Impl {
   }
 
   void applyRecordFaults(int address, bytes::Bytes& rec) {
+    namespace k = device::fault;
     for (auto it = recordFaults.begin(); it != recordFaults.end(); ++it) {
-      if (it->address != 0 && it->address != address) continue;
-      const DeviceFault f = *it;
+      if (it->bird != 0 && it->bird != address) continue;
+      const device::Fault f = *it;
       recordFaults.erase(it);
       ++counters.faultsFired;
-      switch (f.kind) {
-        case DeviceFaultKind::DropPhasingByte:
-          rec.erase(rec.begin());
-          break;
-        case DeviceFaultKind::TruncateRecord:
-          rec.resize(std::min<std::size_t>(f.count, rec.size() - 1));
-          break;
-        case DeviceFaultKind::FlipBits:
-          rec[f.index % rec.size()] ^= f.mask;
-          break;
-        case DeviceFaultKind::GarbageBurst: {
-          bytes::Bytes garbage(f.count);
-          for (auto& b : garbage) b = rng.byte();
-          rec.insert(rec.begin(), garbage.begin(), garbage.end());
-          break;
-        }
-        default:
-          break;
+      if (f.is(k::kLoseByte)) {
+        // Default: the phasing byte, the one the host frames records by (§4.1).
+        const std::size_t i = std::min<std::size_t>(f.index.value_or(0), rec.size() - 1);
+        rec.erase(rec.begin() + static_cast<std::ptrdiff_t>(i));
+      } else if (f.is(k::kTruncate)) {
+        rec.resize(std::min<std::size_t>(f.count.value_or(8), rec.size() - 1));
+      } else if (f.is(k::kFlip)) {
+        rec[f.index.value_or(0) % rec.size()] ^= f.mask.value_or(0x01);
+      } else if (f.is(k::kGarbage)) {
+        bytes::Bytes garbage(f.count.value_or(8));
+        for (auto& b : garbage) b = rng.byte();
+        rec.insert(rec.begin(), garbage.begin(), garbage.end());
       }
       return;
     }
@@ -1224,43 +1220,48 @@ struct FlockDevice::Impl {
     restartMeasurement(busyUntil);
   }
 
-  // --- faults ---
-  void inject(const DeviceFault& f) {
-    switch (f.kind) {
-      case DeviceFaultKind::DropPhasingByte:
-      case DeviceFaultKind::GarbageBurst:
-      case DeviceFaultKind::TruncateRecord:
-      case DeviceFaultKind::FlipBits:
-        recordFaults.push_back(f);
-        return;
-      case DeviceFaultKind::BirdError: {
-        ++counters.faultsFired;
-        Unit* u = f.address != 0 ? unitAt(f.address) : master();
-        if (u) raise(*u, f.code);
-        return;
-      }
-      case DeviceFaultKind::Silence:
-        ++counters.faultsFired;
-        silentUntil = ex.now() + f.duration;
-        for (auto& p : ports) {
-          p->queue.clear();
-          p->txTimer.cancel();
-        }
-        silenceTimer.armAt(*silentUntil, [this] {
-          silentUntil.reset();
-          for (auto& p : ports) pump(*p);
-        });
-        return;
-      case DeviceFaultKind::ResetMidStream: {
-        ++counters.faultsFired;
-        Unit* u = f.address != 0 ? unitAt(f.address) : master();
-        if (!u) return;
-        endSilence();
-        holdReset(*u);
-        startBoot(*u);
-        return;
-      }
+  // --- faults (faults.hpp) ---
+  Status inject(const device::Fault& f) {
+    namespace k = device::fault;
+    if (f.bird != 0 && !unitAt(f.bird))
+      return {Errc::InvalidArgument, "no unit at FBB address " + std::to_string(f.bird)};
+    if (f.is(k::kLoseByte) || f.is(k::kGarbage) || f.is(k::kTruncate) || f.is(k::kFlip)) {
+      recordFaults.push_back(f);
+      return Status::ok();
     }
+    if (f.is(kBirdError)) {
+      const std::uint32_t raw = f.code.value_or(error::kSensorSaturated);
+      const auto code = static_cast<std::uint8_t>(raw);
+      if (raw == 0 || raw > 0xFF || !errorInfo(code))
+        return {Errc::InvalidArgument, "error code must be 1..35 (§7)"};
+      ++counters.faultsFired;
+      Unit* u = f.bird != 0 ? unitAt(f.bird) : master();
+      if (u) raise(*u, code);
+      return Status::ok();
+    }
+    if (f.is(k::kSilence)) {
+      ++counters.faultsFired;
+      silentUntil = ex.now() + f.duration.value_or(1s);
+      for (auto& p : ports) {
+        p->queue.clear();
+        p->txTimer.cancel();
+      }
+      silenceTimer.armAt(*silentUntil, [this] {
+        silentUntil.reset();
+        for (auto& p : ports) pump(*p);
+      });
+      return Status::ok();
+    }
+    if (f.is(k::kReset)) {
+      ++counters.faultsFired;
+      Unit* u = f.bird != 0 ? unitAt(f.bird) : master();
+      if (!u) return Status::ok();
+      endSilence();
+      holdReset(*u);
+      startBoot(*u);
+      return Status::ok();
+    }
+    return device::unsupportedFault("the flock", f.kind, supportedFaults());
   }
 };
 
@@ -1341,16 +1342,7 @@ Status FlockDevice::attach(int fbbAddress, link::DeviceEnd& end) {
   return Status::ok();
 }
 
-void FlockDevice::injectFault(const DeviceFault& fault) {
-  impl_->inject(fault);
-}
-
-void FlockDevice::scheduleFault(const DeviceFault& fault, Duration after) {
-  Impl& s = *impl_;
-  auto timer = std::make_unique<Timer>(s.ex);
-  timer->armAfter(after, [&s, fault] { s.inject(fault); });
-  s.scheduled.push_back(std::move(timer));
-}
+Status FlockDevice::inject(const device::Fault& fault) { return impl_->inject(fault); }
 
 DeviceStatus FlockDevice::status() const {
   Impl& s = *impl_;

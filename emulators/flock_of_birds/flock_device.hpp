@@ -26,7 +26,7 @@
 #include "core/link/link.hpp"
 #include "core/random.hpp"
 #include "drivers/flock_of_birds/codec.hpp"
-#include "emulators/flock_of_birds/device_faults.hpp"
+#include "core/device/faults.hpp"
 #include "emulators/flock_of_birds/sensor_source.hpp"
 
 namespace director::fob::emu {
@@ -151,9 +151,11 @@ class FlockDevice {
   /// PortLayout::PortPerBird: the cable of the unit at `fbbAddress`.
   Status attach(int fbbAddress, link::DeviceEnd& end);
 
-  /// Device faults on demand (device_faults.hpp): now, or after a delay.
-  void injectFault(const DeviceFault& fault);
-  void scheduleFault(const DeviceFault& fault, Duration after);
+  /// A device fault, now (emulators/flock_of_birds/faults.hpp lists the
+  /// kinds and their defaults; `fault.at` is the caller's business, e.g.
+  /// device::FaultSchedule). InvalidArgument for a kind the flock does not
+  /// make, or a bad bird or error code.
+  Status inject(const device::Fault& fault);
 
   [[nodiscard]] DeviceStatus status() const;
   [[nodiscard]] const DeviceCounters& counters() const;

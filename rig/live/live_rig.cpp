@@ -1,9 +1,28 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief LiveRig: every adapter's links opened in real time (an emulator
+///        on a pty, or the device itself), the device layer and the BMS
+///        server on top.
 #include "rig/live/live_rig.hpp"
 
+#include <algorithm>
+
 #include "io/link_spec.hpp"
+#include "server/bms_client.hpp"
 
 namespace director::rig {
+namespace {
+
+class TcpBms final : public BmsConnection {
+ public:
+  explicit TcpBms(std::unique_ptr<server::BodyModelClient> client) : client_(std::move(client)) {}
+  void close() override { client_->close(); }
+
+ private:
+  std::unique_ptr<server::BodyModelClient> client_;
+};
+
+}  // namespace
 
 LiveRig::LiveRig(io::RealtimeRunner& runner, RigFile rig, const motion::ScriptedSubject& subject,
                  body::SubjectCalibration calibration, LiveRigOptions options)
@@ -22,69 +41,50 @@ LiveRig::~LiveRig() {
   deviceLinks_.clear();
 }
 
+Status LiveRig::openLink(const LinkPlan& plan, link::HostEnd** host, link::DeviceEnd** device) {
+  LiveLink ll{plan.name, plan.spec, {}, isEmulator(plan.spec)};
+  io::LinkSpec hostSpec;
+  if (ll.emulated) {
+    // An emulator on a pty: the driver opens its slave like any serial port.
+    Status s;
+    io::LinkSpec pty;
+    pty.kind = io::LinkSpec::Kind::Pty;
+    auto dl = io::openDeviceLink(runner_, pty, plan.line, s);
+    if (!dl) return {s.code(), plan.name + ": emulator pty: " + s.reason()};
+    *device = &dl->device();
+    ll.path = dl->path();
+    hostSpec.kind = io::LinkSpec::Kind::Serial;
+    hostSpec.path = ll.path;
+    deviceLinks_.push_back(std::move(dl));
+  } else {
+    std::string error;
+    const auto parsed = io::LinkSpec::parse(plan.spec, &error);
+    if (!parsed) return {Errc::InvalidArgument, plan.name + ": link '" + plan.spec + "': " + error};
+    hostSpec = *parsed;
+    ll.path = hostSpec.toString();
+  }
+  Status s;
+  auto he = io::openHostLink(runner_, hostSpec, plan.line, s);
+  if (!he) return {s.code(), plan.name + ": " + ll.path + ": " + s.reason()};
+  *host = he.get();
+  hostLinks_.push_back(std::move(he));
+  links_.push_back(std::move(ll));
+  return Status::ok();
+}
+
 Status LiveRig::openLinks() {
   HostLinks hosts;
   DeviceLinks devices;
-  // One link: an emulator on a pty (the driver opens its slave) or a
-  // device the driver opens directly.
-  auto open = [&](const std::string& device, const std::string& spec,
-                  const link::LineSettings& line, link::HostEnd** host,
-                  link::DeviceEnd** deviceEnd) -> Status {
-    LiveLink ll{device, spec, {}, isEmulator(spec)};
-    io::LinkSpec hostSpec;
-    if (ll.emulated) {
-      Status s;
-      io::LinkSpec pty;
-      pty.kind = io::LinkSpec::Kind::Pty;
-      auto dl = io::openDeviceLink(runner_, pty, line, s);
-      if (!dl) return {s.code(), device + ": emulator pty: " + s.reason()};
-      *deviceEnd = &dl->device();
-      ll.path = dl->path();
-      hostSpec.kind = io::LinkSpec::Kind::Serial;
-      hostSpec.path = ll.path;
-      deviceLinks_.push_back(std::move(dl));
-    } else {
-      std::string error;
-      const auto parsed = io::LinkSpec::parse(spec, &error);
-      if (!parsed) return {Errc::InvalidArgument, device + ": link '" + spec + "': " + error};
-      hostSpec = *parsed;
-      ll.path = hostSpec.toString();
-    }
-    Status s;
-    auto he = io::openHostLink(runner_, hostSpec, line, s);
-    if (!he) return {s.code(), device + ": " + ll.path + ": " + s.reason()};
-    *host = he.get();
-    hostLinks_.push_back(std::move(he));
-    links_.push_back(std::move(ll));
-    return Status::ok();
-  };
-
-  if (rig_.flock) {
-    const auto names = rig_.links();
-    for (std::size_t i = 0; i < rig_.flock->links.size(); ++i) {
+  for (const auto& adapter : adaptersOf(rig_)) {
+    hosts.emplace_back();
+    devices.emplace_back();
+    for (const LinkPlan& plan : adapter->links()) {
       link::HostEnd* h = nullptr;
       link::DeviceEnd* d = nullptr;
-      if (Status s = open(names[i].first, rig_.flock->links[i], flockLine(*rig_.flock), &h, &d); !s)
-        return s;
-      hosts.flock.push_back(h);
-      devices.flock.push_back(d);
+      if (Status s = openLink(plan, &h, &d); !s) return s;
+      hosts.back().push_back(h);
+      devices.back().push_back(d);
     }
-    // A flock partly emulated is not a flock: the emulator serves every
-    // port or none.
-    bool any = false;
-    for (auto* d : devices.flock) any = any || d != nullptr;
-    if (!any) devices.flock.clear();
-  }
-  for (const GloveSpec& g : rig_.gloves) {
-    const auto i = static_cast<std::size_t>(g.side);
-    if (Status s = open(std::string(deviceName(gloveDevice(g.side))), g.link, gloveLine(g),
-                        &hosts.glove[i], &devices.glove[i]);
-        !s)
-      return s;
-  }
-  if (rig_.eye) {
-    if (Status s = open("eye", rig_.eye->link, eyeLine(*rig_.eye), &hosts.eye, &devices.eye); !s)
-      return s;
   }
   emulated_ = std::make_unique<EmulatedRig>(runner_, rig_, subject_, devices, options_.seed);
   if (!emulated_->status()) return emulated_->status();
@@ -123,6 +123,32 @@ void LiveRig::stop(std::string reason, std::function<void()> done) {
   } else if (done) {
     done();
   }
+}
+
+bool LiveRig::runUntil(const std::function<bool()>& done, Duration limit) {
+  return runner_.runUntil(done, limit);
+}
+
+void LiveRig::runUntil(Instant end) {
+  runner_.runUntil([&] { return runner_.now() >= end; }, (end - runner_.now()) + 10s);
+}
+
+std::vector<std::string> LiveRig::notes() const {
+  std::vector<std::string> out;
+  for (const LiveLink& l : links_)
+    out.push_back("link " + l.device + " " + l.path + (l.emulated ? " (emulated)" : ""));
+  return out;
+}
+
+std::unique_ptr<BmsConnection> LiveRig::connect(const bms::SessionConfig& config,
+                                                bms::ClientSession::Handlers handlers,
+                                                Status& status) {
+  server::ClientOptions co;
+  co.connect = endpoint();
+  co.config = config;
+  auto client = server::BodyModelClient::open(runner_, co, std::move(handlers), status);
+  if (!client) return nullptr;
+  return std::make_unique<TcpBms>(std::move(client));
 }
 
 std::string LiveRig::endpoint() const { return server_ ? server_->endpoint() : std::string(); }

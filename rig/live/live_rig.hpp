@@ -21,6 +21,7 @@
 #include "io/runner.hpp"
 #include "rig/device_layer.hpp"
 #include "rig/emulated_rig.hpp"
+#include "rig/rig_facade.hpp"
 #include "server/bms_server.hpp"
 
 namespace director::rig {
@@ -34,40 +35,56 @@ struct LiveRigOptions {
 
 /// One device link as opened: for printing `link <device> <path>`.
 struct LiveLink {
-  std::string device;  ///< "flock", "flock-2" (port per bird), "glove-left", ...
+  std::string device;  ///< the link's name: "flock", "flock-2" (port per bird), "glove-left", ...
   std::string spec;    ///< as in the rig file
   std::string path;    ///< what the driver opened (the pty slave for an emulator)
   bool emulated = false;
 };
 
-class LiveRig {
+class LiveRig final : public RigFacade {
  public:
   /// `subject` drives the emulated devices (unused when none is emulated)
   /// and must outlive the rig.
   LiveRig(io::RealtimeRunner& runner, RigFile rig, const motion::ScriptedSubject& subject,
           body::SubjectCalibration calibration, LiveRigOptions options = {});
-  ~LiveRig();
+  ~LiveRig() override;
   LiveRig(const LiveRig&) = delete;
   LiveRig& operator=(const LiveRig&) = delete;
 
   /// Opens the links, powers the emulators, starts the device layer and
   /// the server. On failure nothing keeps running and the reason names the
   /// device and link.
-  Status start();
+  Status start() override;
   /// Stops the device layer and shuts the server down (telling every
   /// client why); `done` runs once the connections are closed (at once
   /// without a server).
-  void stop(std::string reason = "server stopping", std::function<void()> done = {});
+  void stop(std::string reason, std::function<void()> done);
+  void stop() override { stop("server stopping", {}); }
 
   [[nodiscard]] const std::vector<LiveLink>& links() const { return links_; }
   [[nodiscard]] std::string endpoint() const;  ///< "127.0.0.1:7700" once started
-  [[nodiscard]] DeviceLayer& layer() { return *layer_; }
-  [[nodiscard]] EmulatedRig* emulators() { return emulated_.get(); }
+  /// After a successful start().
+  [[nodiscard]] DeviceLayer& layer() override { return *layer_; }
+  [[nodiscard]] EmulatedRig& emulators() override { return *emulated_; }
   [[nodiscard]] server::BodyModelServer* server() { return server_.get(); }
   [[nodiscard]] const RigFile& rigFile() const { return rig_; }
 
+  // RigFacade: real time; no line faults (the lines are real); the BMS
+  // client is a TCP client of the rig's server.
+  [[nodiscard]] Executor& executor() override { return runner_; }
+  [[nodiscard]] link::SimWire* wire(std::string_view) override { return nullptr; }
+  bool runUntil(const std::function<bool()>& done, Duration limit) override;
+  void runUntil(Instant end) override;
+  [[nodiscard]] std::string_view timeBase() const override { return "real time"; }
+  /// "link <device> <path> [(emulated)]" for every link opened.
+  [[nodiscard]] std::vector<std::string> notes() const override;
+  [[nodiscard]] std::unique_ptr<BmsConnection> connect(const bms::SessionConfig& config,
+                                                       bms::ClientSession::Handlers handlers,
+                                                       Status& status) override;
+
  private:
   Status openLinks();
+  Status openLink(const LinkPlan& plan, link::HostEnd** host, link::DeviceEnd** device);
 
   io::RealtimeRunner& runner_;
   RigFile rig_;

@@ -88,7 +88,7 @@ TEST(CalibrationThroughTheRig, GlovesRecoverEachSensorsOffsetAndGain) {
   body::GloveCalibrator right(Side::Right, sensors, kProcedureStart);
   p.run([&](const BodyInput& in) {
     if (const auto* g = std::get_if<body::GloveSample>(&in.sample)) {
-      (in.device == DeviceId::LeftGlove ? left : right).add(*g);
+      (in.device == "glove-left" ? left : right).add(*g);
     }
   });
   for (Side side : {Side::Left, Side::Right}) {

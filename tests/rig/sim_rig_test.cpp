@@ -76,9 +76,9 @@ struct Harness {
     });
     EXPECT_TRUE(sim.start().isOk());
   }
-  std::size_t count(DeviceId d, device::EventKind k, Instant after = kTimeZero) const {
+  std::size_t count(std::string_view d, device::EventKind k, Instant after = kTimeZero) const {
     std::size_t n = 0;
-    for (const auto& e : events) n += e.device == deviceName(d) && e.kind == k && e.at >= after ? 1 : 0;
+    for (const auto& e : events) n += e.device == d && e.kind == k && e.at >= after ? 1 : 0;
     return n;
   }
 
@@ -97,12 +97,11 @@ TEST(SimRig, ThesisRigRatesAndNoLoss) {
   DeviceLayer& layer = h.sim.layer();
   EmulatedRig& emu = h.sim.emulators();
 
-  std::array<std::uint64_t, kDeviceCount> before{};
-  for (const DeviceStatus& s : layer.status()) before[static_cast<std::size_t>(s.id)] = s.counters.records;
-  const std::uint64_t sentFlock = emu.flockRecordsSent();
-  const std::uint64_t sentLeft = emu.gloveRecordsSent(body::Side::Left);
-  const std::uint64_t sentRight = emu.gloveRecordsSent(body::Side::Right);
-  const std::uint64_t sentEye = emu.eyeRecordsSent();
+  std::map<std::string, std::uint64_t> before, sentBefore;
+  for (const DeviceStatus& s : layer.status()) {
+    before[s.name] = s.counters.records;
+    sentBefore[s.name] = emu.recordsSent(s.name);
+  }
   std::uint64_t frames = 0;
   body::PartMask staleSeen = 0;
   layer.onFrame([&](const body::BodyFrame& f) {
@@ -111,24 +110,25 @@ TEST(SimRig, ThesisRigRatesAndNoLoss) {
   });
   h.sched.runFor(10s);
 
-  auto delivered = [&](DeviceId id) {
-    return layer.status(id).counters.records - before[static_cast<std::size_t>(id)];
+  auto delivered = [&](const std::string& name) {
+    return layer.status(name).counters.records - before[name];
   };
+  auto sent = [&](const std::string& name) { return emu.recordsSent(name) - sentBefore[name]; };
   // Per-device delivered rate within 1 % of the rig's rates.
-  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Flock)) / 4.0 / 10.0, 100.0, 1.0);
-  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::LeftGlove)) / 10.0, 85.0, 0.85);
-  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::RightGlove)) / 10.0, 85.0, 0.85);
-  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Eye)) / 10.0, 60.0, 0.6);
+  EXPECT_NEAR(static_cast<double>(delivered("flock")) / 4.0 / 10.0, 100.0, 1.0);
+  EXPECT_NEAR(static_cast<double>(delivered("glove-left")) / 10.0, 85.0, 0.85);
+  EXPECT_NEAR(static_cast<double>(delivered("glove-right")) / 10.0, 85.0, 0.85);
+  EXPECT_NEAR(static_cast<double>(delivered("eye")) / 10.0, 60.0, 0.6);
   // Zero loss: what the emulators sent in the window was delivered (give or
   // take the record on the line at either end of the window).
-  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Flock)),
-              static_cast<double>(emu.flockRecordsSent() - sentFlock), 4.0);
-  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::LeftGlove)),
-              static_cast<double>(emu.gloveRecordsSent(body::Side::Left) - sentLeft), 1.0);
-  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::RightGlove)),
-              static_cast<double>(emu.gloveRecordsSent(body::Side::Right) - sentRight), 1.0);
-  EXPECT_NEAR(static_cast<double>(delivered(DeviceId::Eye)),
-              static_cast<double>(emu.eyeRecordsSent() - sentEye), 1.0);
+  EXPECT_NEAR(static_cast<double>(delivered("flock")),
+              static_cast<double>(sent("flock")), 4.0);
+  EXPECT_NEAR(static_cast<double>(delivered("glove-left")),
+              static_cast<double>(sent("glove-left")), 1.0);
+  EXPECT_NEAR(static_cast<double>(delivered("glove-right")),
+              static_cast<double>(sent("glove-right")), 1.0);
+  EXPECT_NEAR(static_cast<double>(delivered("eye")),
+              static_cast<double>(sent("eye")), 1.0);
   for (const DeviceStatus& s : layer.status()) {
     EXPECT_EQ(s.counters.recordsLost, 0u) << s.name;
     EXPECT_EQ(s.counters.resyncs, 0u) << s.name;
@@ -138,7 +138,7 @@ TEST(SimRig, ThesisRigRatesAndNoLoss) {
   // One frame per update cycle, never stale.
   EXPECT_NEAR(static_cast<double>(frames), 1000.0, 1.0);
   EXPECT_EQ(staleSeen, 0u);
-  EXPECT_EQ(layer.status(DeviceId::Flock).state, "running");
+  EXPECT_EQ(layer.status("flock").state, "running");
 }
 
 // The frame the body model makes from exact (unquantised) device readings
@@ -149,19 +149,14 @@ struct Reference {
     h.sim.layer().onSample([this](const SampleEvent& e) {
       const Instant t = e.timing.measured.value_or(e.timing.firstByte);
       const motion::ScriptedSubject& s = harness.subject;
-      switch (e.device) {
-        case DeviceId::Flock:
-          if (auto b = s.bird(e.unit, t)) model.addBird(e.unit, *b);
-          break;
-        case DeviceId::LeftGlove:
-          if (auto g = s.glove(body::Side::Left, t)) model.addGlove(body::Side::Left, *g);
-          break;
-        case DeviceId::RightGlove:
-          if (auto g = s.glove(body::Side::Right, t)) model.addGlove(body::Side::Right, *g);
-          break;
-        case DeviceId::Eye:
-          if (auto ey = s.eye(t)) model.addEye(*ey);
-          break;
+      if (e.device == "flock") {
+        if (auto b = s.bird(e.unit, t)) model.addBird(e.unit, *b);
+      } else if (e.device == "glove-left") {
+        if (auto g = s.glove(body::Side::Left, t)) model.addGlove(body::Side::Left, *g);
+      } else if (e.device == "glove-right") {
+        if (auto g = s.glove(body::Side::Right, t)) model.addGlove(body::Side::Right, *g);
+      } else if (e.device == "eye") {
+        if (auto ey = s.eye(t)) model.addEye(*ey);
       }
     });
   }
@@ -242,8 +237,8 @@ TEST(SimRig, SilentGloveGoesStaleIsResetAndResumes) {
   std::map<std::pair<int, int>, std::uint64_t> lastSeq;  // (device, unit) → sequence
   std::uint64_t otherGaps = 0;
   layer.onSample([&](const SampleEvent& e) {
-    if (e.device == DeviceId::LeftGlove) return;
-    const auto key = std::make_pair(static_cast<int>(e.device), e.unit);
+    if (e.device == "glove-left") return;
+    const auto key = std::make_pair(static_cast<int>(e.index), e.unit);
     auto it = lastSeq.find(key);
     if (it != lastSeq.end() && e.sequence != it->second + 1) ++otherGaps;
     lastSeq[key] = e.sequence;
@@ -261,28 +256,28 @@ TEST(SimRig, SilentGloveGoesStaleIsResetAndResumes) {
   stall.atInstant = faultAt;
   stall.stall = 2s;
   stall.label = "left glove silent for 2 s";
-  h.sim.gloveWire(body::Side::Left)->addFault(stall);
-  const std::uint64_t recordsBefore = layer.status(DeviceId::LeftGlove).counters.records;
+  h.sim.wire("glove-left")->addFault(stall);
+  const std::uint64_t recordsBefore = layer.status("glove-left").counters.records;
   h.sched.runFor(1s);
-  EXPECT_TRUE(layer.status(DeviceId::LeftGlove).stale);
+  EXPECT_TRUE(layer.status("glove-left").stale);
   const body::BodyFrame* mid = layer.frames().latest();
   ASSERT_NE(mid, nullptr);
   EXPECT_EQ(mid->stale & (body::kMaskLA | body::kMaskLH), body::kMaskLA | body::kMaskLH);
   EXPECT_EQ(mid->stale & ~(body::kMaskLA | body::kMaskLH), 0u);
   h.sched.runFor(6s);
-  EXPECT_GE(h.count(DeviceId::LeftGlove, device::EventKind::Stale), 1u) << h.log;
-  EXPECT_GE(h.count(DeviceId::LeftGlove, device::EventKind::Watchdog), 1u) << h.log;
-  EXPECT_GE(h.count(DeviceId::LeftGlove, device::EventKind::Fresh, faultAt), 1u) << h.log;
-  EXPECT_GE(layer.status(DeviceId::LeftGlove).counters.reinitialisations, 1u);
-  EXPECT_FALSE(layer.status(DeviceId::LeftGlove).stale);
-  EXPECT_GT(layer.status(DeviceId::LeftGlove).counters.records, recordsBefore + 100);
+  EXPECT_GE(h.count("glove-left", device::EventKind::Stale), 1u) << h.log;
+  EXPECT_GE(h.count("glove-left", device::EventKind::Watchdog), 1u) << h.log;
+  EXPECT_GE(h.count("glove-left", device::EventKind::Fresh, faultAt), 1u) << h.log;
+  EXPECT_GE(layer.status("glove-left").counters.reinitialisations, 1u);
+  EXPECT_FALSE(layer.status("glove-left").stale);
+  EXPECT_GT(layer.status("glove-left").counters.records, recordsBefore + 100);
   EXPECT_EQ(layer.frames().latest()->stale, 0u);
   EXPECT_EQ(staleDuring & (body::kMaskLA | body::kMaskLH), body::kMaskLA | body::kMaskLH);
   // The other devices never missed a record.
   EXPECT_EQ(otherGaps, 0u);
   EXPECT_EQ(staleOther, 0u);
   for (const DeviceStatus& s : layer.status()) {
-    if (s.id == DeviceId::LeftGlove) continue;
+    if (s.name == "glove-left") continue;
     EXPECT_EQ(s.counters.recordsLost, 0u) << s.name;
     EXPECT_EQ(s.counters.reinitialisations, 0u) << s.name;
   }
@@ -296,21 +291,21 @@ TEST(SimRig, SilentFlockIsResetByItsWatchdog) {
   stall.kind = link::FaultKind::Stall;
   stall.atInstant = h.sched.now() + 50ms;
   stall.stall = 1s;
-  h.sim.flockWire()->addFault(stall);
+  h.sim.wire("flock")->addFault(stall);
   h.sched.runFor(600ms);
   EXPECT_EQ(layer.frames().latest()->stale, body::kMaskAll & ~0u) << h.log;
   h.sched.runFor(15s);
-  EXPECT_GE(layer.status(DeviceId::Flock).counters.reinitialisations, 1u) << h.log;
-  EXPECT_FALSE(layer.status(DeviceId::Flock).stale) << h.log;
+  EXPECT_GE(layer.status("flock").counters.reinitialisations, 1u) << h.log;
+  EXPECT_FALSE(layer.status("flock").stale) << h.log;
   EXPECT_EQ(layer.frames().latest()->stale, 0u) << h.log;
-  EXPECT_EQ(layer.status(DeviceId::Eye).counters.recordsLost, 0u);
+  EXPECT_EQ(layer.status("eye").counters.recordsLost, 0u);
 }
 
 TEST(SimRig, GarbageBurstIsResynchronised) {
   Harness h(kHeldPose);
   ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
   DeviceLayer& layer = h.sim.layer();
-  for (DeviceId id : {DeviceId::Flock, DeviceId::RightGlove, DeviceId::Eye}) {
+  for (std::string id : {"flock", "glove-right", "eye"}) {
     link::Fault garbage;
     garbage.kind = link::FaultKind::InsertGarbage;
     garbage.atInstant = h.sched.now() + 100ms;
@@ -318,10 +313,10 @@ TEST(SimRig, GarbageBurstIsResynchronised) {
     h.sim.wire(id)->addFault(garbage);
   }
   h.sched.runFor(3s);
-  EXPECT_GE(layer.status(DeviceId::Eye).counters.resyncs + layer.status(DeviceId::Eye).counters.bytesDiscarded, 1u);
-  EXPECT_GE(layer.status(DeviceId::Flock).counters.resyncs + layer.status(DeviceId::Flock).counters.bytesDiscarded,
+  EXPECT_GE(layer.status("eye").counters.resyncs + layer.status("eye").counters.bytesDiscarded, 1u);
+  EXPECT_GE(layer.status("flock").counters.resyncs + layer.status("flock").counters.bytesDiscarded,
             1u);
-  EXPECT_GE(layer.status(DeviceId::RightGlove).counters.bytesDiscarded, 1u);
+  EXPECT_GE(layer.status("glove-right").counters.bytesDiscarded, 1u);
   for (const DeviceStatus& s : layer.status()) {
     EXPECT_FALSE(s.stale) << s.name;
     EXPECT_GT(s.rateHz, 50.0) << s.name;
@@ -349,8 +344,8 @@ TEST(SimRig, APartialRigStreamsToo) {
   SimRig sim(sched, eyeOnly, subject, subject.model().subject(), 3);
   ASSERT_TRUE(sim.start().isOk());
   ASSERT_TRUE(sim.runUntilStreaming(5s));
-  ASSERT_EQ(sim.layer().devices(), std::vector<DeviceId>{DeviceId::Eye});
-  EXPECT_FALSE(sim.layer().status(DeviceId::Eye).stale);
+  ASSERT_EQ(sim.layer().devices(), std::vector<std::string>{"eye"});
+  EXPECT_FALSE(sim.layer().status("eye").stale);
   EXPECT_NE(sim.layer().frames().latest()->stale, 0u);
 }
 

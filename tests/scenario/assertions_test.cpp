@@ -103,13 +103,20 @@ TEST(Judge, LossWithFaultsMustBeExplained) {
 
 TEST(Judge, LossBoundGrowsWithTheFault) {
   FaultSpec drop;
-  drop.kind = "drop";
-  drop.count = 40;
+  drop.link = "glove-left";
+  drop.fault.kind = "drop";
+  drop.fault.count = 40;
   EXPECT_EQ(lossBound(drop, 20, 85, 0.1), 4u);
   FaultSpec silence;
-  silence.kind = "silence";
-  silence.forSeconds = 1.0;
+  silence.device = "glove-left";
+  silence.fault.kind = "silence";
+  silence.fault.duration = 1s;
   EXPECT_EQ(lossBound(silence, 20, 85, 0.5), 130u);
+  FaultSpec blink;  // a device's own kind, from its own row
+  blink.device = "eye";
+  blink.fault.kind = "blink";
+  blink.fault.duration = 250ms;
+  EXPECT_EQ(lossBound(blink, 10, 60, 0.25), 32u);  // ⌈(0.25 + 0.25) × 60⌉ + 2
 }
 
 TEST(Judge, LatencyPercentile) {

@@ -50,9 +50,9 @@ assertions:
   EXPECT_EQ(s.utterances[1].start, kTimeZero + fromSeconds(2.0));
   ASSERT_EQ(s.faults.size(), 2u);
   EXPECT_TRUE(s.faults[0].isLineFault());
-  EXPECT_EQ(s.faults[0].count, 3u);
+  EXPECT_EQ(s.faults[0].fault.count, 3u);
   EXPECT_EQ(s.faults[1].device, "left-glove");
-  EXPECT_EQ(s.faults[1].forSeconds, 1.5);
+  EXPECT_EQ(s.faults[1].fault.duration, 1500ms);
   EXPECT_EQ(s.durationSeconds, 30.0);
   EXPECT_EQ(s.seed, 7u);
   ASSERT_EQ(s.checks.size(), 7u);

@@ -11,7 +11,7 @@
 #include "io/pty.hpp"
 #include "io/runner.hpp"
 #include "io/serial_port.hpp"
-#include "rig/subject_sources.hpp"
+#include "rig/devices/flock.hpp"
 
 namespace director::fob {
 namespace {

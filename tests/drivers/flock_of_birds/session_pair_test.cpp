@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "tests/drivers/flock_of_birds/pair_support.hpp"
+#include "emulators/flock_of_birds/faults.hpp"
 
 namespace director::fob {
 namespace {
@@ -292,8 +293,8 @@ class FobPairFaults : public ::testing::Test {
     pair->sched.runFor(1s);
     pair->resetTracks();
   }
-  void inject(emu::DeviceFault f) {
-    pair->device->injectFault(f);
+  void inject(const device::Fault& f) {
+    ASSERT_TRUE(pair->device->inject(f));
     pair->sched.runFor(2s);
   }
   std::uint64_t missed(int address) {
@@ -312,8 +313,8 @@ class FobPairFaults : public ::testing::Test {
 
 TEST_F(FobPairFaults, DropPhasingByteCostsOneRecordAndResyncs) {
   startPair(flock4());
-  emu::DeviceFault f{emu::DeviceFaultKind::DropPhasingByte};
-  f.address = 3;
+  device::Fault f = device::Fault::of(device::fault::kLoseByte);
+  f.bird = 3;
   inject(f);
   const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_EQ(missed(3), 1u);
@@ -326,8 +327,8 @@ TEST_F(FobPairFaults, DropPhasingByteCostsOneRecordAndResyncs) {
 
 TEST_F(FobPairFaults, GarbageBurstIsDiscardedWithoutLoss) {
   startPair(flock4());
-  emu::DeviceFault f{emu::DeviceFaultKind::GarbageBurst};
-  f.address = 2;
+  device::Fault f = device::Fault::of(device::fault::kGarbage);
+  f.bird = 2;
   f.count = 20;
   inject(f);
   const ProtocolCounters c = pair->session->protocolCounters();
@@ -340,8 +341,8 @@ TEST_F(FobPairFaults, GarbageBurstIsDiscardedWithoutLoss) {
 
 TEST_F(FobPairFaults, TruncatedRecordCostsOneRecord) {
   startPair(flock4());
-  emu::DeviceFault f{emu::DeviceFaultKind::TruncateRecord};
-  f.address = 2;
+  device::Fault f = device::Fault::of(device::fault::kTruncate);
+  f.bird = 2;
   f.count = 5;
   inject(f);
   const ProtocolCounters c = pair->session->protocolCounters();
@@ -354,8 +355,8 @@ TEST_F(FobPairFaults, TruncatedRecordCostsOneRecord) {
 
 TEST_F(FobPairFaults, AFlippedPhasingBitCostsOneRecord) {
   startPair(flock4());
-  emu::DeviceFault f{emu::DeviceFaultKind::FlipBits};
-  f.address = 2;
+  device::Fault f = device::Fault::of(device::fault::kFlip);
+  f.bird = 2;
   f.index = 4;
   f.mask = 0x80;
   inject(f);
@@ -372,8 +373,8 @@ TEST_F(FobPairFaults, AFlippedPayloadBitCannotBeDetected) {
   pair->session->onSample([&](const Sample& s) {
     if (s.address == 2) bird2.push_back(s);
   });
-  emu::DeviceFault f{emu::DeviceFaultKind::FlipBits};
-  f.address = 2;
+  device::Fault f = device::Fault::of(device::fault::kFlip);
+  f.bird = 2;
   f.index = 2;  // LS byte of Y
   f.mask = 0x01;
   inject(f);
@@ -392,10 +393,10 @@ TEST_F(FobPairFaults, AFlippedPayloadBitCannotBeDetected) {
 
 TEST_F(FobPairFaults, AWarningIsReportedReadablyOnRequest) {
   startPair(flock4());
-  emu::DeviceFault f{emu::DeviceFaultKind::BirdError};
-  f.address = 2;
+  device::Fault f = device::Fault::of(emu::kBirdError);
+  f.bird = 2;
   f.code = error::kSensorSaturated;
-  pair->device->injectFault(f);
+  ASSERT_TRUE(pair->device->inject(f));
   pair->session->checkErrors();
   pair->sched.runFor(1s);
   bool reported = false;
@@ -416,8 +417,8 @@ TEST_F(FobPairFaults, PeriodicErrorChecksFindAWarning) {
   PairOptions o = flock4();
   o.configureSession = [](SessionConfig& c) { c.errorCheckInterval = 1s; };
   startPair(o);
-  emu::DeviceFault f{emu::DeviceFaultKind::BirdError};
-  f.address = 4;
+  device::Fault f = device::Fault::of(emu::kBirdError);
+  f.bird = 4;
   f.code = error::kSensorSaturated;
   inject(f);
   EXPECT_EQ(pair->session->protocolCounters().deviceErrors, 1u) << pair->eventLog();
@@ -426,9 +427,9 @@ TEST_F(FobPairFaults, PeriodicErrorChecksFindAWarning) {
 
 TEST_F(FobPairFaults, AFatalErrorIsReadThenTheFlockIsResetWithinTheBound) {
   startPair(flock4());
-  emu::DeviceFault f{emu::DeviceFaultKind::BirdError};
+  device::Fault f = device::Fault::of(emu::kBirdError);
   f.code = 1;  // System RAM failure: FATAL, the flock stops
-  pair->device->injectFault(f);
+  ASSERT_TRUE(pair->device->inject(f));
   pair->sched.runFor(10s);
   const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_EQ(c.watchdogExpiries, 1u);
@@ -449,7 +450,7 @@ TEST_F(FobPairFaults, AFatalErrorIsReadThenTheFlockIsResetWithinTheBound) {
 
 TEST_F(FobPairFaults, ShortSilenceIsCountedWithoutAReset) {
   startPair(flock4());
-  emu::DeviceFault f{emu::DeviceFaultKind::Silence};
+  device::Fault f = device::Fault::of(device::fault::kSilence);
   f.duration = 100ms;
   inject(f);
   const ProtocolCounters c = pair->session->protocolCounters();
@@ -462,9 +463,9 @@ TEST_F(FobPairFaults, ShortSilenceIsCountedWithoutAReset) {
 
 TEST_F(FobPairFaults, LongSilenceTriggersTheWatchdogAndAnRtsReset) {
   startPair(flock4());
-  emu::DeviceFault f{emu::DeviceFaultKind::Silence};
+  device::Fault f = device::Fault::of(device::fault::kSilence);
   f.duration = 5s;
-  pair->device->injectFault(f);
+  ASSERT_TRUE(pair->device->inject(f));
   pair->sched.runFor(8s);
   const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_EQ(c.watchdogExpiries, 1u);
@@ -475,7 +476,7 @@ TEST_F(FobPairFaults, LongSilenceTriggersTheWatchdogAndAnRtsReset) {
 
 TEST_F(FobPairFaults, ResetMidStreamIsRecovered) {
   startPair(flock4());
-  pair->device->injectFault({emu::DeviceFaultKind::ResetMidStream});
+  ASSERT_TRUE(pair->device->inject(device::Fault::of(device::fault::kReset)));
   pair->sched.runFor(8s);
   EXPECT_EQ(pair->session->counters().watchdogExpiries, 1u);
   EXPECT_EQ(pair->session->protocolState(), SessionState::Running);
@@ -484,7 +485,7 @@ TEST_F(FobPairFaults, ResetMidStreamIsRecovered) {
 
 TEST_F(FobPairFaults, SoftwarePathRecoversFromAResetWithoutRts) {
   startPair(flock4(DataMode::Stream, false));
-  pair->device->injectFault({emu::DeviceFaultKind::ResetMidStream});
+  ASSERT_TRUE(pair->device->inject(device::Fault::of(device::fault::kReset)));
   pair->sched.runFor(8s);
   const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_EQ(c.watchdogExpiries, 1u);
@@ -498,9 +499,9 @@ TEST_F(FobPairFaults, SoftwarePathRetriesUntilAHungFlockAnswers) {
   // Without RTS nothing can end a hang; the session keeps trying and is
   // running again as soon as the flock answers.
   startPair(flock4(DataMode::Stream, false));
-  emu::DeviceFault f{emu::DeviceFaultKind::Silence};
+  device::Fault f = device::Fault::of(device::fault::kSilence);
   f.duration = 4s;
-  pair->device->injectFault(f);
+  ASSERT_TRUE(pair->device->inject(f));
   pair->sched.runFor(15s);
   const ProtocolCounters c = pair->session->protocolCounters();
   EXPECT_EQ(c.watchdogExpiries, 1u);
@@ -514,7 +515,7 @@ TEST_F(FobPairFaults, SoftwarePathRetriesUntilAHungFlockAnswers) {
 
 TEST_F(FobPairFaults, PointModeCountsUnansweredRequests) {
   startPair(flock4(DataMode::Point));
-  emu::DeviceFault f{emu::DeviceFaultKind::Silence};
+  device::Fault f = device::Fault::of(device::fault::kSilence);
   f.duration = 150ms;
   inject(f);
   const ProtocolCounters c = pair->session->protocolCounters();

@@ -12,7 +12,8 @@
 
 #include "core/link/sim_wire.hpp"
 #include "core/scheduler.hpp"
-#include "emulators/cyberglove/fault_plan.hpp"
+#include "core/device/fault_schedule.hpp"
+#include "emulators/cyberglove/faults.hpp"
 
 namespace director::glove {
 namespace {
@@ -507,24 +508,24 @@ TEST_F(GloveDeviceTest, PowerCycleStopsTheStreamAndAnnouncesItself) {
   EXPECT_FALSE(device->state().statusByte);
 }
 
-TEST_F(GloveDeviceTest, FaultPlanParsesAndFires) {
+TEST_F(GloveDeviceTest, FaultsParseAndFireOnSchedule) {
   std::string error;
-  const auto f = parseDeviceFault("garbage@0.5:12", &error);
+  const auto f = device::parseFault("garbage@0.5:count=12", faultKinds(), &error);
   ASSERT_TRUE(f) << error;
-  EXPECT_EQ(f->kind, DeviceFault::Kind::Garbage);
+  EXPECT_EQ(f->kind, device::fault::kGarbage);
   EXPECT_EQ(f->at, 500ms);
   EXPECT_EQ(f->count, 12u);
-  EXPECT_EQ(f->describe(), "garbage@0.5:12");
-  EXPECT_EQ(parseDeviceFault("silence@1:0.25", &error)->duration, 250ms);
-  EXPECT_EQ(parseDeviceFault("unplug@3", &error)->kind, DeviceFault::Kind::Unplug);
-  for (const char* bad : {"unplug", "unplug@x", "unplug@1:3", "garbage@1", "garbage@1:0",
-                          "explode@1", "silence@1:0", "lose-byte@-1:2"}) {
-    EXPECT_FALSE(parseDeviceFault(bad, &error)) << bad;
+  EXPECT_EQ(f->describe(), "garbage@0.5:count=12");
+  EXPECT_EQ(device::parseFault("silence@1:for=0.25", faultKinds(), &error)->duration, 250ms);
+  EXPECT_EQ(device::parseFault("unplug@3", faultKinds(), &error)->kind, device::fault::kUnplug);
+  for (const char* bad : {"unplug", "unplug@x", "unplug@1:3", "garbage@1:count", "explode@1",
+                          "silence@1:for=x", "lost-byte@-1:index=2", "reset@1:count=1"}) {
+    EXPECT_FALSE(device::parseFault(bad, faultKinds(), &error)) << bad;
     EXPECT_FALSE(error.empty());
   }
-  DeviceFaultPlan plan(sched, *device);
-  plan.schedule(*parseDeviceFault("unplug@0.1", nullptr), sched.now());
-  plan.schedule(*parseDeviceFault("replug@0.2", nullptr), sched.now());
+  device::FaultSchedule plan(sched, [this](const device::Fault& x) { return device->inject(x); });
+  plan.add(*device::parseFault("unplug@0.1", faultKinds(), nullptr), sched.now());
+  plan.add(*device::parseFault("replug@0.2", faultKinds(), nullptr), sched.now());
   sched.runFor(150ms);
   EXPECT_FALSE(device->plugged());
   sched.runFor(100ms);

@@ -27,7 +27,7 @@ using Director = testing::DirectorProcess;
 
 TEST(EyeCli, EmulateEyeServesTheDriverAndStopsOnSigterm) {
   Director d(
-      {"--log-level", "warn", "emulate", "eye", "--link", "pty", "--fault", "blink:200ms@300ms"});
+      {"--log-level", "warn", "emulate", "eye", "--link", "pty", "--fault", "blink@300ms:for=200ms"});
   const auto line = d.readLine(std::chrono::seconds(5));
   ASSERT_TRUE(line);
   ASSERT_EQ(line->rfind("link eye /dev/pts/", 0), 0u) << *line;

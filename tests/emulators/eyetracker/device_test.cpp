@@ -5,6 +5,8 @@
 // (§2.2), the line never overrun, ASL streaming (§3, §4), and each device
 // fault.
 #include "emulators/eyetracker/device.hpp"
+#include "core/device/fault_schedule.hpp"
+#include "emulators/eyetracker/faults.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +17,18 @@
 
 namespace director::eye {
 namespace {
+
+device::Fault timed(std::string_view kind, Duration d) {
+  device::Fault f = device::Fault::of(kind);
+  f.duration = d;
+  return f;
+}
+
+device::Fault counted(std::string_view kind, std::uint32_t n) {
+  device::Fault f = device::Fault::of(kind);
+  f.count = n;
+  return f;
+}
 
 using bytes::Bytes;
 using link::serial8N1;
@@ -243,7 +257,7 @@ TEST_F(EyeDeviceTest, LossOfTrackSendsAllZeroWordsForItsDuration) {
   build({});
   hostWrites({0x84});
   sched.runUntil(kTimeZero + 100ms);
-  ASSERT_TRUE(device->inject(EyeDeviceFault{.kind = EyeFaultKind::LossOfTrack, .duration = 200ms}));
+  ASSERT_TRUE(device->inject(timed(kBlink, 200ms)));
   sched.runUntil(kTimeZero + 600ms);
   int lost = 0;
   for (const auto& r : sent) {
@@ -260,7 +274,7 @@ TEST_F(EyeDeviceTest, RecordFaultsDamageExactlyTheNextRecord) {
   build({});
   hostWrites({0x84});
   sched.runUntil(kTimeZero + 50ms);
-  auto sendWith = [&](EyeDeviceFault f) -> SentRecord {
+  auto sendWith = [&](const device::Fault& f) -> SentRecord {
     EXPECT_TRUE(device->inject(f));
     const std::size_t before = sent.size();
     sched.runFor(20ms);
@@ -270,21 +284,23 @@ TEST_F(EyeDeviceTest, RecordFaultsDamageExactlyTheNextRecord) {
     }
     return sent[before];
   };
-  const SentRecord garbage = sendWith({.kind = EyeFaultKind::Garbage, .count = 5});
+  const SentRecord garbage = sendWith(counted(device::fault::kGarbage, 5));
   EXPECT_TRUE(garbage.damaged);
   ASSERT_EQ(garbage.bytes.size(), 15u);
   EXPECT_EQ(Bytes(garbage.bytes.begin() + 5, garbage.bytes.end()),
             encodeIscanPacket(std::get<IscanPacket>(garbage.record)));
 
-  const SentRecord lost = sendWith({.kind = EyeFaultKind::LostByte, .byteIndex = 3});
+  device::Fault lose = device::Fault::of(device::fault::kLoseByte);
+  lose.index = 3;
+  const SentRecord lost = sendWith(lose);
   Bytes clean = encodeIscanPacket(std::get<IscanPacket>(lost.record));
   clean.erase(clean.begin() + 3);
   EXPECT_EQ(lost.bytes, clean);
 
-  const SentRecord cut = sendWith({.kind = EyeFaultKind::TruncatedRecord, .keepBytes = 4});
+  const SentRecord cut = sendWith(counted(device::fault::kTruncate, 4));
   const Bytes whole = encodeIscanPacket(std::get<IscanPacket>(cut.record));
   EXPECT_EQ(cut.bytes, Bytes(whole.begin(), whole.begin() + 4));
-  const SentRecord half = sendWith({.kind = EyeFaultKind::TruncatedRecord});
+  const SentRecord half = sendWith(device::Fault::of(device::fault::kTruncate));
   EXPECT_EQ(half.bytes.size(), 5u);
 
   const std::size_t before = sent.size();
@@ -297,7 +313,7 @@ TEST_F(EyeDeviceTest, SilenceForADurationAndUntilStart) {
   build({});
   hostWrites({0x84});
   sched.runUntil(kTimeZero + 100ms);
-  ASSERT_TRUE(device->inject({.kind = EyeFaultKind::Silence, .duration = 500ms}));
+  ASSERT_TRUE(device->inject(timed(device::fault::kSilence, 500ms)));
   const std::size_t before = sent.size();
   sched.runUntil(kTimeZero + 600ms);
   EXPECT_EQ(sent.size(), before);
@@ -305,7 +321,7 @@ TEST_F(EyeDeviceTest, SilenceForADurationAndUntilStart) {
   EXPECT_EQ(device->counters().fieldsSilenced, 30u);  // fields 7..36: 116.7 .. 600 ms
   EXPECT_GT(sent.size(), before);
 
-  ASSERT_TRUE(device->inject({.kind = EyeFaultKind::Silence, .untilStart = true}));
+  ASSERT_TRUE(device->inject(device::Fault::of(kSilenceUntilStart)));
   sched.runUntil(kTimeZero + 710ms);
   const std::size_t silent = sent.size();
   sched.runUntil(kTimeZero + 2s);
@@ -319,9 +335,13 @@ TEST_F(EyeDeviceTest, SilenceForADurationAndUntilStart) {
 TEST_F(EyeDeviceTest, FaultsAtAFutureInstantWaitForIt) {
   build({});
   hostWrites({0x84});
-  ASSERT_TRUE(device->inject(
-      {.kind = EyeFaultKind::LossOfTrack, .at = kTimeZero + 500ms, .duration = 100ms}));
+  device::FaultSchedule schedule(sched, [&](const device::Fault& f) { return device->inject(f); });
+  device::Fault blink = timed(kBlink, 100ms);
+  blink.at = 500ms;
+  schedule.add(blink, kTimeZero);
   sched.runUntil(kTimeZero + 1s);
+  EXPECT_EQ(schedule.fired(), 1u);
+  EXPECT_TRUE(schedule.status());
   for (const auto& r : sent) {
     const bool inBlink = r.measured >= kTimeZero + 500ms && r.measured < kTimeZero + 600ms;
     EXPECT_EQ(r.reading.tracking, !inBlink) << formatInstant(r.measured);
@@ -332,9 +352,9 @@ TEST_F(EyeDeviceTest, FaultsTheProtocolCannotHaveAreRefused) {
   EyeDeviceConfig config;
   config.protocol = EyeProtocol::Asl;
   build(config);
-  EXPECT_EQ(device->inject({.kind = EyeFaultKind::Silence, .untilStart = true}).code(),
-            Errc::InvalidArgument);
-  EXPECT_FALSE(device->inject({.kind = EyeFaultKind::LossOfTrack}));  // no duration
+  EXPECT_EQ(device->inject(device::Fault::of(kSilenceUntilStart)).code(), Errc::InvalidArgument);
+  EXPECT_FALSE(device->inject(device::Fault::of(kBlink)));  // no duration
+  EXPECT_FALSE(device->inject(device::Fault::of(device::fault::kReset)));  // not an eye fault
 }
 
 TEST(EyeDeviceConfigTest, ValidationNamesTheProblem) {
@@ -351,33 +371,30 @@ TEST(EyeDeviceConfigTest, ValidationNamesTheProblem) {
 }
 
 TEST(EyeDeviceFaultParse, TheCommandLineForms) {
-  Status error;
-  auto f = parseEyeDeviceFault("blink:200ms@5s", kTimeZero + 1s, &error);
-  ASSERT_TRUE(f) << error.toString();
-  EXPECT_EQ(f->kind, EyeFaultKind::LossOfTrack);
+  std::string error;
+  auto f = device::parseFault("blink@5s:for=200ms", faultKinds(), &error);
+  ASSERT_TRUE(f) << error;
+  EXPECT_EQ(f->kind, kBlink);
   EXPECT_EQ(f->duration, 200ms);
-  EXPECT_EQ(f->at, kTimeZero + 6s);
-  f = parseEyeDeviceFault("loss-of-track:1.5s", kTimeZero, &error);
-  ASSERT_TRUE(f);
-  EXPECT_EQ(f->duration, 1500ms);
-  EXPECT_FALSE(f->at);
-  f = parseEyeDeviceFault("garbage:12@250ms", kTimeZero, &error);
-  ASSERT_TRUE(f);
+  EXPECT_EQ(f->at, 5s);
+  f = device::parseFault("garbage@250ms:count=12", faultKinds(), &error);
+  ASSERT_TRUE(f) << error;
   EXPECT_EQ(f->count, 12u);
-  EXPECT_EQ(f->at, kTimeZero + 250ms);
-  EXPECT_EQ(parseEyeDeviceFault("lost-byte:7", kTimeZero, &error)->byteIndex, 7u);
-  EXPECT_EQ(parseEyeDeviceFault("lost-byte", kTimeZero, &error)->byteIndex, 2u);
-  EXPECT_EQ(parseEyeDeviceFault("truncate:3", kTimeZero, &error)->keepBytes, 3u);
-  EXPECT_TRUE(parseEyeDeviceFault("silence:until-start", kTimeZero, &error)->untilStart);
-  EXPECT_EQ(parseEyeDeviceFault("silence:2s", kTimeZero, &error)->duration, 2s);
+  EXPECT_EQ(f->at, 250ms);
+  EXPECT_EQ(device::parseFault("lost-byte@1:index=7", faultKinds(), &error)->index, 7u);
+  EXPECT_FALSE(device::parseFault("lost-byte@1", faultKinds(), &error)->index);
+  EXPECT_EQ(device::parseFault("truncate@1:count=3", faultKinds(), &error)->count, 3u);
+  EXPECT_TRUE(device::parseFault("silence-until-start@2", faultKinds(), &error));
+  EXPECT_EQ(device::parseFault("silence@0:for=2s", faultKinds(), &error)->duration, 2s);
 
-  EXPECT_FALSE(parseEyeDeviceFault("sneeze", kTimeZero, &error));
-  EXPECT_NE(error.reason().find("unknown kind"), std::string::npos);
-  EXPECT_FALSE(parseEyeDeviceFault("silence", kTimeZero, &error));
-  EXPECT_FALSE(parseEyeDeviceFault("garbage:0", kTimeZero, &error));
-  EXPECT_FALSE(parseEyeDeviceFault("blink:soon", kTimeZero, &error));
-  EXPECT_FALSE(parseEyeDeviceFault("blink@later", kTimeZero, &error));
-  EXPECT_NE(error.reason().find("blink@later"), std::string::npos);
+  EXPECT_FALSE(device::parseFault("sneeze@1", faultKinds(), &error));
+  EXPECT_NE(error.find("unknown kind"), std::string::npos);
+  EXPECT_FALSE(device::parseFault("silence", faultKinds(), &error));
+  EXPECT_FALSE(device::parseFault("blink@1:for=soon", faultKinds(), &error));
+  EXPECT_FALSE(device::parseFault("blink@later", faultKinds(), &error));
+  EXPECT_NE(error.find("blink@later"), std::string::npos);
+  EXPECT_FALSE(device::parseFault("blink@1:count=3", faultKinds(), &error));
+  EXPECT_NE(error.find("takes no count"), std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "core/link/sim_wire.hpp"
 #include "core/scheduler.hpp"
 #include "drivers/eyetracker/session.hpp"
+#include "emulators/eyetracker/faults.hpp"
 #include "emulators/eyetracker/device.hpp"
 #include "emulators/eyetracker/raw_script.hpp"
 
@@ -173,7 +174,9 @@ TEST_P(EyePair, BlinkIsReportedWithItsDurationAndLosesNoRecord) {
   Rig rig(GetParam());
   rig.sched.runUntil(kTimeZero + 2s);
   // The script's own blink is at 4.40 s; this one is earlier.
-  ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::LossOfTrack, .duration = 300ms}));
+  device::Fault blink = device::Fault::of(kBlink);
+  blink.duration = 300ms;
+  ASSERT_TRUE(rig.device.inject(blink));
   rig.sched.runUntil(kTimeZero + 3s);
   EXPECT_EQ(rig.recordsLost(), 0u);
   EXPECT_EQ(rig.session.protocolCounters().lossOfTrackSamples, 18u);  // 300 ms at 60 Hz
@@ -189,7 +192,9 @@ TEST_P(EyePair, BlinkIsReportedWithItsDurationAndLosesNoRecord) {
 TEST_P(EyePair, ALostByteCostsExactlyThatRecordAndRecoversWithinTwoFields) {
   Rig rig(GetParam());
   rig.sched.runUntil(kTimeZero + 2s);
-  ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::LostByte, .byteIndex = 4}));
+  device::Fault lose = device::Fault::of(device::fault::kLoseByte);
+  lose.index = 4;
+  ASSERT_TRUE(rig.device.inject(lose));
   rig.sched.runUntil(kTimeZero + 4s);
   EXPECT_EQ(rig.recordsLost(), 1u);
   EXPECT_EQ(rig.session.protocolCounters().decoder.resyncs, 1u);
@@ -207,7 +212,7 @@ TEST_P(EyePair, ALostByteCostsExactlyThatRecordAndRecoversWithinTwoFields) {
 TEST_P(EyePair, ATruncatedRecordCostsExactlyThatRecord) {
   Rig rig(GetParam());
   rig.sched.runUntil(kTimeZero + 2s);
-  ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::TruncatedRecord}));
+  ASSERT_TRUE(rig.device.inject(device::Fault::of(device::fault::kTruncate)));
   rig.sched.runUntil(kTimeZero + 4s);
   EXPECT_EQ(rig.recordsLost(), 1u);
   EXPECT_EQ(rig.session.protocolCounters().decoder.resyncs, 1u);
@@ -220,7 +225,9 @@ TEST_P(EyePair, GarbageCostsAtMostTheRecordBehindIt) {
     d.seed = seed;
     Rig rig(GetParam(), d);
     rig.sched.runUntil(kTimeZero + 2s);
-    ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::Garbage, .count = 16}));
+    device::Fault garbage = device::Fault::of(device::fault::kGarbage);
+    garbage.count = 16;
+    ASSERT_TRUE(rig.device.inject(garbage));
     rig.sched.runUntil(kTimeZero + 4s);
     SCOPED_TRACE(seed);
     EXPECT_LE(rig.recordsLost(), 1u);
@@ -239,7 +246,9 @@ TEST_P(EyePair, GarbageCostsAtMostTheRecordBehindIt) {
 TEST_P(EyePair, SilenceFiresTheWatchdogAndLosesNothingThatWasSent) {
   Rig rig(GetParam(), {}, SessionConfig{.watchdogTimeout = 400ms});
   rig.sched.runUntil(kTimeZero + 2s);
-  ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::Silence, .duration = 1s}));
+  device::Fault silence = device::Fault::of(device::fault::kSilence);
+  silence.duration = 1s;
+  ASSERT_TRUE(rig.device.inject(silence));
   rig.sched.runUntil(kTimeZero + 4s);
   EXPECT_EQ(rig.recordsLost(), 0u);
   EXPECT_EQ(rig.device.counters().fieldsSilenced, 60u);
@@ -254,7 +263,7 @@ TEST_P(EyePair, SilenceFiresTheWatchdogAndLosesNothingThatWasSent) {
 TEST(EyePairIscan, TheWatchdogRestartsATrackerWhoseOutputWasSwitchedOff) {
   Rig rig(EyeProtocol::Iscan, {}, SessionConfig{.watchdogTimeout = 250ms});
   rig.sched.runUntil(kTimeZero + 2s);
-  ASSERT_TRUE(rig.device.inject({.kind = EyeFaultKind::Silence, .untilStart = true}));
+  ASSERT_TRUE(rig.device.inject(device::Fault::of(kSilenceUntilStart)));
   rig.sched.runUntil(kTimeZero + 4s);
   EXPECT_EQ(rig.session.counters().watchdogExpiries, 1u);
   EXPECT_TRUE(rig.device.outputOn());

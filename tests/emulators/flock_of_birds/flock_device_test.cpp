@@ -11,6 +11,7 @@
 
 #include "core/link/sim_wire.hpp"
 #include "core/scheduler.hpp"
+#include "emulators/flock_of_birds/faults.hpp"
 
 namespace director::fob::emu {
 namespace {
@@ -556,7 +557,7 @@ class FobDeviceFaults : public ::testing::Test {
 };
 
 TEST_F(FobDeviceFaults, DropPhasingByte) {
-  rig.device.injectFault({DeviceFaultKind::DropPhasingByte});
+  ASSERT_TRUE(rig.device.inject(device::Fault::of(device::fault::kLoseByte)));
   const Bytes b = nextRecords(20ms);  // two cycles
   ASSERT_EQ(b.size(), 11u + 12u);
   EXPECT_EQ(b[0] & 0x80, 0);
@@ -564,18 +565,18 @@ TEST_F(FobDeviceFaults, DropPhasingByte) {
 }
 
 TEST_F(FobDeviceFaults, GarbageBurstTruncateAndFlip) {
-  DeviceFault g{DeviceFaultKind::GarbageBurst};
+  device::Fault g = device::Fault::of(device::fault::kGarbage);
   g.count = 20;
-  rig.device.injectFault(g);
+  ASSERT_TRUE(rig.device.inject(g));
   EXPECT_EQ(nextRecords(10ms).size(), 32u);
-  DeviceFault t{DeviceFaultKind::TruncateRecord};
+  device::Fault t = device::Fault::of(device::fault::kTruncate);
   t.count = 5;
-  rig.device.injectFault(t);
+  ASSERT_TRUE(rig.device.inject(t));
   EXPECT_EQ(nextRecords(10ms).size(), 5u);
-  DeviceFault f{DeviceFaultKind::FlipBits};
+  device::Fault f = device::Fault::of(device::fault::kFlip);
   f.index = 3;
   f.mask = 0x40;
-  rig.device.injectFault(f);
+  ASSERT_TRUE(rig.device.inject(f));
   const Bytes flipped = nextRecords(10ms);
   ASSERT_EQ(flipped.size(), 12u);
   EXPECT_EQ(flipped[3], 0x77 ^ 0x40);
@@ -583,12 +584,12 @@ TEST_F(FobDeviceFaults, GarbageBurstTruncateAndFlip) {
 }
 
 TEST_F(FobDeviceFaults, BirdErrorWarningContinuesFatalStops) {
-  DeviceFault e{DeviceFaultKind::BirdError};
+  device::Fault e = device::Fault::of(kBirdError);
   e.code = error::kSensorSaturated;
-  rig.device.injectFault(e);
+  ASSERT_TRUE(rig.device.inject(e));
   EXPECT_EQ(nextRecords(100ms).size(), 120u);  // WARNING1: operation continues
-  e.code = 1;                                  // System RAM failure: FATAL
-  rig.device.injectFault(e);
+  e.code = 1;  // System RAM failure: FATAL
+  ASSERT_TRUE(rig.device.inject(e));
   EXPECT_LE(nextRecords(100ms).size(), 12u);
   EXPECT_TRUE(nextRecords(100ms).empty());
   // It still answers EXAMINE so the host can read why (our choice).
@@ -597,16 +598,16 @@ TEST_F(FobDeviceFaults, BirdErrorWarningContinuesFatalStops) {
 }
 
 TEST_F(FobDeviceFaults, SilenceHangsTheDeviceForItsDuration) {
-  DeviceFault s{DeviceFaultKind::Silence};
+  device::Fault s = device::Fault::of(device::fault::kSilence);
   s.duration = 300ms;
-  rig.device.injectFault(s);
+  ASSERT_TRUE(rig.device.inject(s));
   EXPECT_TRUE(rig.exchange(hex("4F 01"), 250ms).empty());  // no output, input ignored
   EXPECT_EQ(nextRecords(100ms).size() % 12, 0u);
   EXPECT_GT(nextRecords(100ms).size(), 0u);  // streaming again
 }
 
 TEST_F(FobDeviceFaults, ResetMidStreamReturnsToPowerUpState) {
-  rig.device.injectFault({DeviceFaultKind::ResetMidStream});
+  ASSERT_TRUE(rig.device.inject(device::Fault::of(device::fault::kReset)));
   EXPECT_LE(nextRecords(500ms).size(), 12u);
   EXPECT_TRUE(nextRecords(100ms).empty());
   EXPECT_EQ(hexOf(rig.examine(param::kBirdStatus)), "08 11");
@@ -614,23 +615,30 @@ TEST_F(FobDeviceFaults, ResetMidStreamReturnsToPowerUpState) {
 
 TEST(FobDeviceFaultText, ParsesTheCommandLineForm) {
   std::string error;
-  auto f = parseScheduledDeviceFault("error@4:bird=3,code=32", &error);
+  auto f = device::parseFault("error@4:bird=3,code=32", faultKinds(), &error);
   ASSERT_TRUE(f) << error;
-  EXPECT_EQ(f->fault.kind, DeviceFaultKind::BirdError);
-  EXPECT_EQ(f->fault.address, 3);
-  EXPECT_EQ(f->fault.code, 32);
-  EXPECT_EQ(f->after, 4s);
-  f = parseScheduledDeviceFault("flip@1.5:mask=0x40,index=2", &error);
+  EXPECT_EQ(f->kind, kBirdError);
+  EXPECT_EQ(f->bird, 3);
+  EXPECT_EQ(f->code, 32u);
+  EXPECT_EQ(f->at, 4s);
+  f = device::parseFault("flip@1.5:mask=0x40,index=2", faultKinds(), &error);
   ASSERT_TRUE(f) << error;
-  EXPECT_EQ(f->fault.mask, 0x40);
-  EXPECT_EQ(f->after, 1500ms);
-  f = parseScheduledDeviceFault("silence@6:for=1.5", &error);
+  EXPECT_EQ(f->mask, 0x40);
+  EXPECT_EQ(f->at, 1500ms);
+  f = device::parseFault("silence@6:for=1.5", faultKinds(), &error);
   ASSERT_TRUE(f);
-  EXPECT_EQ(f->fault.duration, 1500ms);
-  EXPECT_FALSE(parseScheduledDeviceFault("melt@1", &error));
+  EXPECT_EQ(f->duration, 1500ms);
+  EXPECT_FALSE(device::parseFault("melt@1", faultKinds(), &error));
   EXPECT_NE(error.find("unknown kind"), std::string::npos);
-  EXPECT_FALSE(parseScheduledDeviceFault("error@1:code=99", &error));
-  EXPECT_FALSE(parseScheduledDeviceFault("reset", &error));
+  EXPECT_FALSE(device::parseFault("reset", faultKinds(), &error));
+  EXPECT_FALSE(device::parseFault("reset@1:count=2", faultKinds(), &error));
+  EXPECT_NE(error.find("takes no count"), std::string::npos) << error;
+  // A code the flock has no row for is refused when it fires.
+  Rig rig(FlockConfig::standalone());
+  f = device::parseFault("error@1:code=99", faultKinds(), &error);
+  ASSERT_TRUE(f) << error;
+  EXPECT_FALSE(rig.device.inject(*f));
+  EXPECT_FALSE(rig.device.inject(device::Fault::of("blink")));
 }
 
 // --- addressing modes and DIP switches ----------------------------------------------------
