@@ -124,6 +124,10 @@ void encodeRecord(const Record& record, Bytes& out);
 [[nodiscard]] Bytes encodeControlReply(std::uint8_t ctl);
 /// §2.1 caret form `^ L 0D 0A 00` (ASR's expectation).
 [[nodiscard]] Bytes encodeCaretReply(std::uint8_t letter);
+/// §2.1: the letters of the caret form (`^R`, `^I`, `^C`, either case).
+[[nodiscard]] constexpr bool isCaretLetter(std::uint8_t b) {
+  return b == 'R' || b == 'r' || b == 'I' || b == 'i' || b == 'C' || b == 'c';
+}
 
 // --- §4.6 ASCII records and §2 ASCII dialect -----------------------------------------
 

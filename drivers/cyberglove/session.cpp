@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The glove session: names, the event table, start and stop,
+///        records in (device time, loss by time, error flags), the
+///        watchdog and polling, recovery. The initialisation plan it runs
+///        is in init_plan.cpp.
 #include "drivers/cyberglove/session.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 namespace director::glove {
 
@@ -78,25 +82,30 @@ std::optional<std::uint8_t> Sample::value(Sensor s) const {
   return raw[below];
 }
 
-namespace {
-
-std::string hex2(std::uint32_t v, int digits) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%0*X", digits, v);
-  return buf;
-}
-
-}  // namespace
-
 Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
     : executor_(executor),
       host_(host),
       config_(std::move(config)),
+      program_(executor, [this](const GloveStep& s) { attemptFailed("no reply to " + s.what); }),
       stepTimer_(executor),
       watchdog_(executor),
       retryTimer_(executor),
       pollTicker_(executor),
       pollTimeout_(executor) {
+  // A reply that does not come: first a pending `? X e c 00` may resolve
+  // (the decoder's expire), then it is a timeout.
+  program_.onTimeout([this](const GloveStep& s) {
+    const std::uint64_t step = program_.stepSerial();
+    const std::string what = s.what;
+    decoder_.expire(events_);
+    dispatch();
+    // The reply came after all (and the plan may have gone on).
+    if (program_.stepSerial() != step || !program_.awaitingReply()) return;
+    ++counters_.replyTimeouts;
+    emit(EventCode::ReplyTimeout, "no reply to " + what);
+    decoder_.expect(Expectation::none());
+  });
+  program_.onDone([this] { enterTarget(); });
   host_.onReceive([this](std::span<const std::uint8_t> data, Instant at) { receive(data, at); });
   host_.onHangup([this](const link::Hangup& h) {
     stepTimer_.cancel();
@@ -104,8 +113,7 @@ Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
     retryTimer_.cancel();
     pollTicker_.stop();
     pollTimeout_.cancel();
-    steps_.clear();
-    active_.reset();
+    program_.abort();
     emit(EventCode::LinkHungUp, h.reason);
     setState(SessionState::Idle);
   });
@@ -229,320 +237,10 @@ void Session::reset() {
   beginAttempt(true);
 }
 
-// --- initialisation ----------------------------------------------------------------------
-
-void Session::beginAttempt(bool withReset) {
-  stepTimer_.cancel();
-  watchdog_.cancel();
-  retryTimer_.cancel();
-  pollTicker_.stop();
-  pollTimeout_.cancel();
-  pollOutstanding_ = false;
-  pollMisses_ = 0;
-  steps_.clear();
-  active_.reset();
-  configured_ = false;
-  lastTicks_.reset();
-  unwrappedTicks_ = 0;
-  offsetWindow_.clear();
-  ++counters_.attempts;
-  decoder_.setRecordFormat(std::nullopt);
-  decoder_.reset();
-  setState(SessionState::Draining);
-  // §10 step 2: Ctrl-C (also aborts an ASCII line or a stream), wait, drain.
-  host_.write(encodeControl(kStop));
-  stepTimer_.armAfter(config_.drainTime, [this, withReset] {
-    (void)host_.flushInput();
-    decoder_.reset();
-    if (withReset) {
-      // §10 step 3 / §2.1: Ctrl-R; the reply comes after the ~1.75 s restart.
-      Step s;
-      s.bytes = encodeControl(kReset);
-      s.expect = Expectation::control(kReset);
-      s.timeout = config_.resetTimeout;
-      s.optional = true;  // "some hardware reportedly fails here, so do not make it fatal"
-      s.what = "Ctrl-R";
-      s.onReply = [this](const Reply&) {
-        emit(EventCode::ResetDone, "12 0D 0A 00");
-        return true;
-      };
-      s.onTimeout = [this] {
-        emit(EventCode::ResetUnanswered, "no 12 0D 0A 00 within the reset timeout");
-      };
-      s.state = SessionState::Resetting;
-      steps_.push_back(std::move(s));
-    }
-    queueIdentify();
-    runNextStep();
-  });
-}
-
-Session::Step Session::queryStep(std::uint8_t letter, std::size_t payload,
-                                           std::string what,
-                                           std::function<bool(const Reply&)> onPayload) {
-  Step s;
-  s.bytes = encodeQuery(letter);
-  s.expect = Expectation::query(letter, payload);
-  s.timeout = config_.replyTimeout;
-  s.what = std::move(what);
-  s.state = SessionState::Identifying;
-  s.onReply = [this, what = s.what, onPayload = std::move(onPayload)](const Reply& r) {
-    if (!r.ok()) {
-      attemptFailed(what + " refused with e" +
-                    std::string(1, static_cast<char>(*r.errors.ordered()[0])));
-      return false;
-    }
-    return onPayload(r);
-  };
-  return s;
-}
-
-Session::Step Session::gloveOkStep() {
-  // §3.5 / §9.10: `?G` must be 3 (initialised and plugged) before anything else.
-  return queryStep('G', 1, "?G (glove OK)", [this](const Reply& r) {
-    const std::uint8_t v = r.payload[0];
-    if ((v & (kGloveValid | kGlovePlugged)) == (kGloveValid | kGlovePlugged)) {
-      if (unplugged_) {
-        unplugged_ = false;
-        emit(EventCode::GlovePlugged, "?G = 3");
-      }
-      return true;
-    }
-    if (!unplugged_) {
-      unplugged_ = true;
-      emit(EventCode::GloveUnplugged, "?G = " + std::to_string(v));
-    }
-    setState(SessionState::WaitingForGlove);
-    retryTimer_.armAfter(config_.retryDelay, [this] {
-      steps_.push_front(gloveOkStep());
-      runNextStep();
-    });
-    return false;
-  });
-}
-
-void Session::queueIdentify() {
-  steps_.push_back(gloveOkStep());
-  steps_.push_back(queryStep('S', 1, "?S (sensor count)", [this](const Reply& r) {
-    const std::uint8_t n = r.payload[0];
-    if (n == 0 || n > kMaskBits) {
-      attemptFailed("?S gave an implausible sensor count " + std::to_string(n));
-      return false;
-    }
-    info_.sensors = n;
-    return true;
-  }));
-  steps_.push_back(queryStep('K', 3, "?K (hardware mask)", [this](const Reply& r) {
-    info_.hardwareMask = maskFromBytes(r.payload);
-    if (info_.hardwareMask == 0) {
-      attemptFailed("?K gave an empty hardware mask");
-      return false;
-    }
-    return true;
-  }));
-  steps_.push_back(queryStep('R', 1, "?R (handedness)", [this](const Reply& r) {
-    info_.hand = r.payload[0] ? Hand::Right : Hand::Left;
-    if (config_.expectedHand && *config_.expectedHand != info_.hand) {
-      const std::string why = "the glove on " + host_.name() + " is a " +
-                              std::string(handName(info_.hand)) + " glove, expected " +
-                              std::string(handName(*config_.expectedHand)) + " (ports swapped?)";
-      emit(EventCode::HandMismatch, why);
-      stepTimer_.cancel();
-      steps_.clear();
-      setState(SessionState::Failed);
-      return false;
-    }
-    return true;
-  }));
-  if (config_.queryVersion) {
-    Step v = queryStep('V', 4, "?V (version)", [this](const Reply& r) {
-      info_.firmwareVersion = bytes::getU16BE(r.payload, 0);  // §3.5: two big-endian words
-      info_.formatVersion = bytes::getU16BE(r.payload, 2);
-      return true;
-    });
-    v.optional = true;  // ?V is LIKELY only (§3.5)
-    v.onReply = [this, inner = std::move(v.onReply)](const Reply& r) {
-      if (!r.ok()) return true;  // an old firmware without ?V: carry on
-      return inner(r);
-    };
-    steps_.push_back(std::move(v));
-    Step i;
-    i.bytes = encodeQuery('i');
-    i.expect = Expectation::queryText('i');
-    i.timeout = config_.textReplyTimeout;
-    i.optional = true;
-    i.what = "?i (information)";
-    i.state = SessionState::Identifying;
-    i.onReply = [this](const Reply& r) {
-      if (r.ok()) info_.infoText.assign(r.payload.begin(), r.payload.end());
-      return true;
-    };
-    steps_.push_back(std::move(i));
-  }
-  Step done;
-  done.state = SessionState::Identifying;
-  done.onReply = [this](const Reply&) {
-    std::string d = std::to_string(info_.sensors) + "-sensor " + std::string(handName(info_.hand)) +
-                    " glove, K=" + hex2(info_.hardwareMask, 6);
-    if (info_.firmwareVersion) {
-      d += ", version " + std::to_string(*info_.firmwareVersion) + "/" +
-           std::to_string(*info_.formatVersion);
-    }
-    emit(EventCode::Identified, d);
-    return queueConfigure();
-  };
-  steps_.push_back(std::move(done));
-}
-
-Session::Step Session::setStep(Bytes bytes, std::string what) {
-  Step s;
-  const std::uint8_t letter = bytes[0];
-  s.bytes = std::move(bytes);
-  s.expect = Expectation::setAck(letter);
-  s.timeout = config_.replyTimeout;
-  s.what = std::move(what);
-  s.state = SessionState::Configuring;
-  s.onReply = [this, what = s.what](const Reply& r) {
-    if (!r.ok()) {
-      const std::string why =
-          what + " refused with e" + std::string(1, static_cast<char>(*r.errors.ordered()[0]));
-      emit(EventCode::CommandRejected, why);
-      attemptFailed(why);
-      return false;
-    }
-    return true;
-  };
-  return s;
-}
-
-bool Session::queueConfigure() {
-  const std::uint32_t mask = config_.sensorMask.value_or(info_.hardwareMask) & info_.hardwareMask;
-  if (mask == 0) {
-    emit(EventCode::AttemptFailed,
-         "the configured sensor mask " + hex2(*config_.sensorMask, 6) +
-             " selects none of the glove's sensors (K=" + hex2(info_.hardwareMask, 6) + ")");
-    setState(SessionState::Failed);
-    return false;
-  }
-  const int available = popcount24(mask);
-  const int n = std::min<int>(
-      config_.valuesPerRecord.value_or(static_cast<std::uint8_t>(available)), available);
-  const auto period = SamplePeriod::nearestTo(config_.rateHz).value_or(SamplePeriod{});
-  setup_.sensorMask = mask;
-  setup_.format = RecordFormat{static_cast<std::uint8_t>(n), config_.timestamp, config_.statusByte};
-  setup_.period = period;
-  setup_.filter = config_.filter;
-
-  // §10 step 5: set everything explicitly, checking each `X 00`.
-  std::deque<Step> cfg;
-  cfg.push_back(setStep(encodeSetMask(mask), "M (sensor mask)"));
-  cfg.push_back(setStep(encodeSetCount(static_cast<std::uint8_t>(n)), "N (values per record)"));
-  cfg.push_back(setStep(encodeSetBool('U', config_.statusByte), "U (status byte)"));
-  cfg.push_back(setStep(encodeSetBool('D', config_.timestamp), "D (timestamp)"));
-  cfg.push_back(setStep(encodeSetBool('F', config_.filter), "F (filter)"));
-  if (config_.asciiPeriod) {
-    Step t;
-    const std::array<long, 2> words{period.w1, period.w2};
-    t.bytes = encodeAsciiSet('T', words);
-    t.expect = Expectation::ascii();
-    t.timeout = config_.replyTimeout;
-    t.what = "t (sample period, ASCII)";
-    t.state = SessionState::Configuring;
-    t.onReply = [this](const Reply& r) {
-      if (!r.ok()) {
-        emit(EventCode::CommandRejected, "t refused");
-        attemptFailed("t (sample period, ASCII) refused");
-        return false;
-      }
-      return true;
-    };
-    cfg.push_back(std::move(t));
-  } else {
-    cfg.push_back(setStep(encodeSetPeriod(period), "T (sample period)"));
-  }
-  Step done;
-  done.state = SessionState::Configuring;
-  done.onReply = [this](const Reply&) {
-    decoder_.setRecordFormat(setup_.format);
-    configured_ = true;
-    char d[160];
-    std::snprintf(d, sizeof d, "M=%s N=%u U=%d D=%d F=%d T=%u,%u (%.3f Hz)",
-                  hex2(setup_.sensorMask, 6).c_str(), setup_.format.sensors,
-                  setup_.format.status ? 1 : 0, setup_.format.timestamp ? 1 : 0,
-                  setup_.filter ? 1 : 0, setup_.period.w1, setup_.period.w2,
-                  setup_.period.rateHz());
-    emit(EventCode::Configured, d);
-    // §6.2: warn when the line and the digitiser cannot keep up with T.
-    const link::LineSettings line = host_.lineSettings();
-    const Duration cycle =
-        acquisitionTime(setup_.format.sensors, setup_.filter) +
-        (line.charactersEnd(kTimeZero, static_cast<std::int64_t>(recordLength(setup_.format))) -
-         kTimeZero);
-    if (config_.mode == SessionMode::Stream && !setup_.period.fastest() &&
-        setup_.period.period() < cycle) {
-      char w[200];
-      std::snprintf(w, sizeof w,
-                    "%.3f Hz is above the ~%.1f Hz a %u-value record can reach at %u baud with "
-                    "the filter %s (spec §6.2); records will carry e s",
-                    setup_.period.rateHz(), 1.0 / toSeconds(cycle), setup_.format.sensors,
-                    line.baud, setup_.filter ? "on" : "off");
-      emit(EventCode::RateAboveAchievable, w);
-    }
-    return true;
-  };
-  cfg.push_back(std::move(done));
-  // Run these before anything still queued (nothing, normally).
-  for (auto it = cfg.rbegin(); it != cfg.rend(); ++it) steps_.push_front(std::move(*it));
-  return true;
-}
-
-void Session::runNextStep() {
-  for (;;) {
-    if (steps_.empty()) {
-      active_.reset();
-      enterTarget();
-      return;
-    }
-    active_ = std::move(steps_.front());
-    steps_.pop_front();
-    if (active_->state) setState(*active_->state);
-    if (active_->bytes.empty()) {
-      // An action step: runs at once.
-      auto action = std::move(active_->onReply);
-      active_.reset();
-      if (!action(Reply{})) return;
-      continue;
-    }
-    decoder_.expect(active_->expect);
-    host_.write(active_->bytes);
-    const std::uint64_t id = ++stepId_;
-    stepTimer_.armAfter(active_->timeout, [this, id] { stepTimedOut(id); });
-    return;
-  }
-}
-
-void Session::stepTimedOut(std::uint64_t id) {
-  decoder_.expire(events_);  // may resolve an ambiguous `? X e c 00`
-  dispatch();
-  if (!active_ || id != stepId_) return;  // the reply came after all; later steps run
-  ++counters_.replyTimeouts;
-  Step step = std::move(*active_);
-  active_.reset();
-  emit(EventCode::ReplyTimeout, "no reply to " + step.what);
-  decoder_.expect(Expectation::none());
-  if (step.optional) {
-    if (step.onTimeout) step.onTimeout();
-    runNextStep();
-    return;
-  }
-  attemptFailed("no reply to " + step.what);
-}
-
 void Session::attemptFailed(const std::string& why) {
   ++counters_.attemptsFailed;
   stepTimer_.cancel();
-  steps_.clear();
-  active_.reset();
+  program_.abort();
   decoder_.setRecordFormat(std::nullopt);
   decoder_.reset();
   emit(EventCode::AttemptFailed, why);
@@ -672,12 +370,7 @@ void Session::handleReply(const Reply& reply) {
     }
     return;
   }
-  if (!active_ || active_->bytes.empty()) return;  // a late reply to a step given up on
-  stepTimer_.cancel();
-  Step step = std::move(*active_);
-  active_.reset();
-  if (!step.onReply(reply)) return;
-  runNextStep();
+  program_.reply(reply);  // ignored when no step awaits one (a late reply)
 }
 
 void Session::handleRecord(const RecordEvent& ev) {

@@ -9,11 +9,12 @@
 /// SimWire and in real time over a serial port or pty. Two gloves means two
 /// sessions, each on its own port (the thesis rig).
 ///
-/// Procedure (spec §10): Ctrl-C and drain; optionally Ctrl-R and wait for
-/// `12 0D 0A 00`; `?G` must be 3; read `?S`, `?K`, `?R` (and `?V`, `?i`);
-/// set M, N, U, D, F, T explicitly, checking each `X 00`; then `S` (stream)
-/// or `G` on a host timer (poll). A watchdog re-initialises when records
-/// stop; failed attempts are retried.
+/// Procedure (spec §10; the plan is init_plan.cpp, a device::StepProgram):
+/// Ctrl-C and drain; optionally Ctrl-R and wait for `12 0D 0A 00`; `?G`
+/// must be 3; read `?S`, `?K`, `?R` (and `?V`, `?i`); set M, N, U, D, F, T
+/// explicitly, checking each `X 00`; then `S` (stream) or `G` on a host
+/// timer (poll). A watchdog re-initialises when records stop; failed
+/// attempts are retried.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "core/device/step_program.hpp"
 #include "core/device/stream_loss.hpp"
 #include "core/device/vocabulary.hpp"
 #include "core/executor.hpp"
@@ -171,6 +173,9 @@ struct ProtocolCounters : device::Counters {
   std::uint64_t deviceResets = 0;  ///< unsolicited reset banners
 };
 
+/// A step of the glove's plan: its replies are the codec's.
+using GloveStep = device::Step<Reply>;
+
 class Session final : public device::Session {
  public:
   using SampleHandler = std::function<void(const Sample&)>;
@@ -208,18 +213,6 @@ class Session final : public device::Session {
   [[nodiscard]] bool gloveUnplugged() const { return unplugged_; }
 
  private:
-  struct Step {
-    Bytes bytes;
-    Expectation expect;
-    Duration timeout{};
-    bool optional = false;
-    std::string what;
-    /// Runs on the reply (or at once for an action step, which has no
-    /// bytes). False: stop here (the handler failed the attempt or paused it).
-    std::function<bool(const Reply&)> onReply;
-    std::function<void()> onTimeout;    ///< optional steps: what to note on a timeout
-    std::optional<SessionState> state;  ///< the state while this step runs
-  };
   enum class Target : std::uint8_t { Ready, Stream, Poll };
 
   void setState(SessionState s);
@@ -228,17 +221,19 @@ class Session final : public device::Session {
   void handleRecord(const RecordEvent& ev);
   void handleReply(const Reply& reply);
 
+  // The plan (init_plan.cpp).
   void beginAttempt(bool withReset);
-  Step queryStep(std::uint8_t letter, std::size_t payload, std::string what,
-                 std::function<bool(const Reply&)> onPayload);
-  Step gloveOkStep();
-  Step setStep(Bytes bytes, std::string what);
-  void queueIdentify();
-  bool queueConfigure();
-  void runNextStep();
+  GloveStep exchangeStep(Bytes bytes, Expectation expect, Duration timeout, std::string what,
+                         SessionState state);
+  GloveStep queryStep(std::uint8_t letter, std::size_t payload, std::string what,
+                      std::function<bool(const Reply&)> onPayload);
+  GloveStep gloveOkStep();
+  GloveStep setStep(Bytes bytes, std::string what);
+  std::vector<GloveStep> identifyPlan();
+  bool configurePlan(std::vector<GloveStep>& plan);
+
   void dispatch();
   [[nodiscard]] Duration pollReplyTimeout() const;
-  void stepTimedOut(std::uint64_t id);
   void attemptFailed(const std::string& why);
   void enterTarget();
   void reinitialise(const std::string& why);
@@ -267,10 +262,8 @@ class Session final : public device::Session {
   bool tooFast_ = false;
   bool syncTooFast_ = false;
 
-  std::deque<Step> steps_;
-  std::optional<Step> active_;
-  std::uint64_t stepId_ = 0;  ///< identifies the step a timeout belongs to
-  Timer stepTimer_;
+  device::StepProgram<Reply> program_;
+  Timer stepTimer_;  ///< the wait for `03 00` after stop()
   Timer watchdog_;
   Timer retryTimer_;
   PeriodicTimer pollTicker_;

@@ -105,6 +105,10 @@ constexpr std::array<std::uint8_t, 3> same(std::uint8_t v) {
 // the flock has one measurement cycle), 24 follows REFERENCE FRAME (master),
 // 29 follows REPORT RATE (master in group mode) and 28 follows METAL
 // (sensor); the manual's lists do not name them.
+// The last two numbers: the firmware revision that has the parameter
+// (§6.2 notes). IGSTK: params 17 and up need 3.45, 18 needs 3.66, 25
+// needs 3.67, 26-27 need 3.71, group mode (35) 3.33; VR Juggler and VESS:
+// 19 and 21 need 3.67. Params 0-16 exist on every revision.
 constexpr ParamInfo kParams[] = {
     {param::kBirdStatus, "bird status", kRo, kRo, same(2), Target::Any},
     {param::kSoftwareRevision, "software revision", kRo, kRo, same(2), Target::Any},
@@ -124,25 +128,28 @@ constexpr ParamInfo kParams[] = {
     {param::kSuddenOutputLock, "sudden output change lock", n(1), kRo, same(1), Target::Sensor},
     {param::kSystemModelId, "system model id", kRo, kRo, same(10), Target::Any},
     {param::kExpandedErrorCode, "expanded error code", kRo, kRo, same(2), Target::MasterOnly},
-    {param::kXyzReferenceFrame, "XYZ reference frame", n(1), kRo, same(1), Target::Sensor},
-    {param::kTransmitterMode, "transmitter operation mode", n(1), kRo, same(1), Target::MasterOnly},
-    {param::kAddressingMode, "FBB addressing mode", kRo, n(1), same(1), Target::Any},
-    {param::kLineFrequency, "filter line frequency", n(1), kRo, same(1), Target::Sensor},
-    {param::kFbbAddress, "FBB address", kRo, n(1), same(1), Target::Any},
-    {param::kHemisphere, "hemisphere", n(2), kRo, same(2), Target::Sensor},
-    {param::kAngleAlign2, "angle align2", n(6), kRo, same(6), Target::Sensor},
-    {param::kReferenceFrame2, "reference frame2", n(6), kRo, same(6), Target::MasterOnly},
-    {param::kBirdSerial, "bird serial number", kRo, n(2), same(2), Target::Any},
-    {param::kSensorSerial, "sensor serial number", kRo, n(2), same(2), Target::Any},
-    {param::kTransmitterSerial, "transmitter serial number", kRo, n(2), same(2), Target::Any},
-    {param::kMetalDetection, "metal detection", n(10), kRo, same(10), Target::Sensor},
+    {param::kXyzReferenceFrame, "XYZ reference frame", n(1), kRo, same(1), Target::Sensor, 3, 45},
+    {param::kTransmitterMode, "transmitter operation mode", n(1), kRo, same(1), Target::MasterOnly,
+     3, 66},
+    {param::kAddressingMode, "FBB addressing mode", kRo, n(1), same(1), Target::Any, 3, 67},
+    {param::kLineFrequency, "filter line frequency", n(1), kRo, same(1), Target::Sensor, 3, 45},
+    {param::kFbbAddress, "FBB address", kRo, n(1), same(1), Target::Any, 3, 67},
+    {param::kHemisphere, "hemisphere", n(2), kRo, same(2), Target::Sensor, 3, 45},
+    {param::kAngleAlign2, "angle align2", n(6), kRo, same(6), Target::Sensor, 3, 45},
+    {param::kReferenceFrame2, "reference frame2", n(6), kRo, same(6), Target::MasterOnly, 3, 45},
+    {param::kBirdSerial, "bird serial number", kRo, n(2), same(2), Target::Any, 3, 67},
+    {param::kSensorSerial, "sensor serial number", kRo, n(2), same(2), Target::Any, 3, 71},
+    {param::kTransmitterSerial, "transmitter serial number", kRo, n(2), same(2), Target::Any,
+     3, 71},
+    {param::kMetalDetection, "metal detection", n(10), kRo, same(10), Target::Sensor, 3, 45},
     // §6.2 note: the manual's "Chg 1" for param 29 is taken as a typo for 3
     // ('P', 29, one value byte), UNCERTAIN.
-    {param::kReportRate, "report rate", n(1), kRo, same(1), Target::MasterInGroup},
-    {param::kHostResponseDelay, "FBB host response delay", n(2), kRo, same(2), Target::Any},
-    {param::kGroupMode, "group mode", n(1), kRo, same(1), Target::MasterOnly},
-    {param::kSystemStatus, "flock system status", kRo, kRo, {14, 30, 126}, Target::MasterOnly},
-    {param::kAutoConfig, "FBB auto-configuration", n(1), kRo, {5, 7, 19}, Target::MasterOnly},
+    {param::kReportRate, "report rate", n(1), kRo, same(1), Target::MasterInGroup, 3, 45},
+    {param::kHostResponseDelay, "FBB host response delay", n(2), kRo, same(2), Target::Any, 3, 45},
+    {param::kGroupMode, "group mode", n(1), kRo, same(1), Target::MasterOnly, 3, 33},
+    {param::kSystemStatus, "flock system status", kRo, kRo, {14, 30, 126}, Target::MasterOnly,
+     3, 45},
+    {param::kAutoConfig, "FBB auto-configuration", n(1), kRo, {5, 7, 19}, Target::MasterOnly, 3, 45},
 };
 
 constexpr ErrorInfo kErrors[] = {

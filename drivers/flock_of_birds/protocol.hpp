@@ -295,8 +295,16 @@ struct ParamInfo {
   /// (differs only for params 36 and 50, §9 pitfall 5).
   std::array<std::uint8_t, 3> examineBytes;
   Target target;
+  /// The firmware revision that has the parameter (§6.2 notes: IGSTK, VR
+  /// Juggler, VESS); 0.0 for every revision. Host and emulator both read it.
+  std::uint8_t sinceMajor = 0;
+  std::uint8_t sinceMinor = 0;
 
   [[nodiscard]] std::size_t replyLength(AddressingMode mode) const;
+  /// The parameter exists on firmware `major`.`minor` (param 1's reply).
+  [[nodiscard]] bool availableOn(int major, int minor) const {
+    return major > sinceMajor || (major == sinceMajor && minor >= sinceMinor);
+  }
 };
 
 /// The whole parameter table of §6.2, in parameter order.

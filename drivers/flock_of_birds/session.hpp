@@ -6,10 +6,12 @@
 ///        takes time from an Executor, so it runs the same over SimWire in
 ///        virtual time and over a serial port or pty in real time.
 ///
-/// The session is a small step machine: every sequence it sends (reset,
-/// identify, configure, start, pause, resume) is a list of steps (write a
-/// command, wait, set RTS, examine a parameter, drain) run one after the
-/// other. The sequences are documented in docs/flock_of_birds.md.
+/// Every sequence it sends (reset, identify, configure, start, pause,
+/// resume) is a plan: a list of steps (write a command, wait, set RTS,
+/// examine a parameter, drain) that a device::StepProgram runs one after
+/// the other (core/device/step_program.hpp, the glove session's too). The
+/// plans are init_plans.cpp, as docs/flock_of_birds.md "Init sequences"
+/// lists them.
 #pragma once
 
 #include <cstdint>

@@ -311,6 +311,18 @@ class FobPairFaults : public ::testing::Test {
   std::unique_ptr<Pair> pair;
 };
 
+// The session reads the same parameter table as the device: a master whose
+// firmware lacks param 19 (§6.2 notes: 3.67) is not asked for it.
+TEST(FobPairFirmware, AnOlderMasterIsNotAskedForTheParametersItLacks) {
+  PairOptions o;
+  o.configureDevice = [](emu::FlockConfig& c) { c.firmwareMinor = 50; };
+  Pair pair(o);
+  ASSERT_TRUE(pair.startAndRun()) << pair.eventLog();
+  EXPECT_EQ(pair.session->info().firmwareMinor, 50);
+  EXPECT_EQ(pair.device->counters().invalidCommands, 0u) << pair.eventLog();
+  EXPECT_EQ(pair.device->counters().errorsRaised, 0u);
+}
+
 TEST_F(FobPairFaults, DropPhasingByteCostsOneRecordAndResyncs) {
   startPair(flock4());
   device::Fault f = device::Fault::of(device::fault::kLoseByte);

@@ -132,8 +132,6 @@ TEST(FobDevice, StandalonePowerUpStateAnswersEveryParameter) {
       {23, "00 00 00 00 00 00"},
       {24, "00 00 00 00 00 00"},
       {25, "E9 03"},
-      {26, "D1 07"},
-      {27, "B9 0B"},
       {28, "00 00 20 00 00 00 00 00 0C 00"},
       {29, "01"},
       {32, "00 00"},
@@ -141,7 +139,8 @@ TEST(FobDevice, StandalonePowerUpStateAnswersEveryParameter) {
       {36, "E1 00 00 00 00 00 00 00 00 00 00 00 00 00"},
       {50, "00 00 00 00 00"},
   };
-  ASSERT_EQ(std::size(expected), parameters().size());
+  // Params 26 and 27 need firmware 3.71 (§6.2 notes); this bird runs 3.67.
+  ASSERT_EQ(std::size(expected) + 2, parameters().size());
   for (const auto& [p, bytesHex] : expected) {
     const Bytes reply = rig.examine(p);
     EXPECT_EQ(hexOf(reply), bytesHex) << "param " << int(p);
@@ -149,6 +148,32 @@ TEST(FobDevice, StandalonePowerUpStateAnswersEveryParameter) {
         << "param " << int(p);
   }
   EXPECT_EQ(rig.device.counters().errorsRaised, 0u);
+}
+
+// The parameter table's firmware limits (§6.2 notes) hold on the device:
+// what a revision lacks is an invalid command (error 6), as the host
+// session expects when it reads the same row.
+TEST(FobDevice, ParametersNewerThanTheFirmwareAreInvalidCommands) {
+  Rig old([] {
+    FlockConfig c = FlockConfig::standalone();
+    c.firmwareMinor = 40;  // 3.40: no params 17 and up but group mode (3.33)
+    return c;
+  }());
+  old.powerOn();
+  EXPECT_TRUE(old.examine(param::kAddressingMode).empty());
+  EXPECT_EQ(hexOf(old.examine(param::kErrorCode)), "06");
+  EXPECT_EQ(hexOf(old.examine(param::kGroupMode)), "00");
+  EXPECT_EQ(old.device.counters().invalidCommands, 1u);
+  EXPECT_FALSE(paramInfo(param::kAddressingMode)->availableOn(3, 40));
+  Rig recent([] {
+    FlockConfig c = FlockConfig::standalone();
+    c.firmwareMinor = 71;
+    return c;
+  }());
+  recent.powerOn();
+  EXPECT_EQ(hexOf(recent.examine(param::kSensorSerial)), "D1 07");
+  EXPECT_EQ(hexOf(recent.examine(param::kTransmitterSerial)), "B9 0B");
+  EXPECT_EQ(recent.device.counters().errorsRaised, 0u);
 }
 
 TEST(FobDevice, PointGivesTheWorkedExampleRecord) {
