@@ -4,7 +4,6 @@
 // their latency, optionally recording them. `director record`: the same
 // session written to a body-data file, without the printing.
 #include <algorithm>
-#include <csignal>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "io/signals.hpp"
 #include "core/bms/values.hpp"
 #include "server/bms_client.hpp"
 #include "server/bms_server.hpp"
@@ -189,10 +189,7 @@ int runClient(const ClientCommand& options) {
     return status.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
   }
 
-  boost::asio::signal_set signals(runner.context(), SIGINT, SIGTERM);
-  signals.async_wait([&](const boost::system::error_code& error, int) {
-    if (!error) runner.stop();
-  });
+  io::StopSignals signals(runner, [&](std::string_view) { runner.stop(); });
   Timer deadline(runner);
   if (options.durationS > 0)
     deadline.armAfter(fromSeconds(options.durationS), [&] { runner.stop(); });

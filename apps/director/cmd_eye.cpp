@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director eye read`: run the eye-tracker driver session (docs/eyetracker.md)
-// against a real tracker (serial port, USB-serial adapter) or an emulator
-// (pty, TCP) and print its samples, events and a summary. For bringing up
-// the tracker by hand; `director serve` runs it with the rest of the rig.
+/// @file
+/// @brief `director eye read`: the eye-tracker driver session
+///        (docs/eyetracker.md) against a real tracker or an emulator,
+///        printing its samples, events and a summary. For bringing up the
+///        tracker by hand; `director serve` runs it with the rest of the rig.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -10,11 +11,9 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
-#include "apps/director/event_log.hpp"
 #include "apps/director/host_link.hpp"
 #include "drivers/eyetracker/session.hpp"
 #include "io/link_spec.hpp"
-#include "io/signals.hpp"
 
 namespace director::app {
 namespace {
@@ -84,25 +83,14 @@ int runEyeRead(const EyeReadOptions& o) {
     if (!o.output.quiet && s.index % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const device::Event& e) { logEvent(e, "eye: " + e.describe()); });
-  if (Status st = session.start(); !st) {
-    spdlog::error("eye: {}", st.reason());
+  const ReadRun run = runForRead(runner, session, o.output, "eye: ", 50ms);  // the stop byte
+  if (!run.started) {
+    spdlog::error("eye: {}", run.started.reason());
     return kExitCheckFailed;
   }
-  Timer end(runner);
-  if (o.output.durationSeconds > 0)
-    end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
-  io::runUntilSignal(runner);
-  (void)session.stop();
-  runner.runUntil([] { return false; }, 50ms);  // let the stop byte go out
-  std::cout.flush();
-
   const eye::ProtocolCounters c = session.protocolCounters();
-  spdlog::info(
-      "eye: {} samples ({} loss of track, {} track losses); {} bytes, {} discarded, {} resyncs, "
-      "{} lost; {} watchdog expiries, {} frames missed",
-      samples, c.lossOfTrackSamples, c.trackLosses, c.bytesReceived, c.bytesDiscarded, c.resyncs,
-      c.recordsLost, c.watchdogExpiries, c.framesMissed);
+  spdlog::info("eye: {}; {} loss-of-track samples, {} track losses, {} frames missed",
+               countersText(c), c.lossOfTrackSamples, c.trackLosses, c.framesMissed);
   return samples > 0 ? kExitOk : kExitCheckFailed;
 }
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director flock read`: run the Flock of Birds driver session against a
-// real flock (serial port, USB-serial adapter) or an emulator (pty, TCP)
-// and print its samples, events and a summary.
+/// @file
+/// @brief `director flock read`: the Flock of Birds driver session against a
+///        real flock (serial port, USB-serial adapter) or an emulator (pty,
+///        TCP), printing its samples, events and a summary.
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -12,11 +13,9 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
-#include "apps/director/event_log.hpp"
 #include "apps/director/host_link.hpp"
 #include "drivers/flock_of_birds/session.hpp"
 #include "io/link_spec.hpp"
-#include "io/signals.hpp"
 
 namespace director::app {
 namespace {
@@ -101,39 +100,23 @@ int runRead(const ReadOptions& o) {
   }
 
   Session session(runner, ports, config);
-  std::uint64_t samples = 0;
-  bool ranOnce = false;
   session.onSample([&](const Sample& s) {
-    ++samples;
     if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const device::Event& e) {
-    ranOnce |= session.state() == device::State::Running;
-    logEvent(e, e.describe());
-  });
-  if (Status st = session.start(); !st) {
-    spdlog::error("{}", st.reason());
+  // Let STREAM STOP and SLEEP go out before closing.
+  const ReadRun run = runForRead(runner, session, o.output, "", 50ms);
+  if (!run.started) {
+    spdlog::error("{}", run.started.reason());
     return kExitCheckFailed;
   }
-  Timer end(runner);
-  if (o.output.durationSeconds > 0)
-    end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
-  io::runUntilSignal(runner);
-  (void)session.stop();
-  runner.runUntil([] { return false; }, 50ms);  // let STREAM STOP and SLEEP go out
-  std::cout.flush();
-
-  const ProtocolCounters c = session.protocolCounters();
   for (const BirdCounters& b : session.birdCounters()) {
     spdlog::info("bird {}: {} records, {} lost", b.address, b.records, b.recordsLost);
   }
-  spdlog::info(
-      "{} samples; bytes {} (discarded {}), resyncs {}, watchdog expiries {}, initialisations {}, "
-      "device errors {}",
-      samples, c.bytesReceived, c.bytesDiscarded, c.resyncs, c.watchdogExpiries,
-      c.initialisations, c.deviceErrors);
-  return ranOnce ? kExitOk : kExitCheckFailed;
+  const ProtocolCounters c = session.protocolCounters();
+  spdlog::info("{}; {} initialisations, {} device errors", countersText(c), c.initialisations,
+               c.deviceErrors);
+  return run.reachedRunning ? kExitOk : kExitCheckFailed;
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director glove read`: run the CyberGlove driver session (docs/cyberglove.md)
-// against a real glove (serial port, USB-serial adapter) or an emulator
-// (pty, TCP) and print its identification, samples, events and a summary.
-// For bringing up one glove by hand; `director serve` runs both.
+/// @file
+/// @brief `director glove read`: the CyberGlove driver session
+///        (docs/cyberglove.md) against a real glove or an emulator, printing
+///        its identification, samples, events and a summary. For bringing
+///        up one glove by hand; `director serve` runs both.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -10,11 +11,9 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
-#include "apps/director/event_log.hpp"
 #include "apps/director/host_link.hpp"
 #include "drivers/cyberglove/session.hpp"
 #include "io/link_spec.hpp"
-#include "io/signals.hpp"
 
 namespace director::app {
 namespace {
@@ -65,40 +64,23 @@ int runGloveRead(const GloveReadOptions& o) {
   if (!host) return rc;
 
   glove::Session session(runner, *host, config);
-  std::uint64_t samples = 0;
-  bool ranOnce = false;
   session.onSample([&](const glove::Sample& s) {
-    ++samples;
     if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const device::Event& e) {
-    ranOnce |= session.state() == device::State::Running;
-    logEvent(e, config.name + ": " + e.describe());
+  // Let Ctrl-C go out and `03 00` come back (§10 step 8) before closing.
+  const ReadRun run = runForRead(runner, session, o.output, config.name + ": ", 300ms, [&] {
+    return session.protocolState() != glove::SessionState::Stopping;
   });
-  if (Status st = session.start(); !st) {
-    spdlog::error("{}: {}", config.name, st.reason());
+  if (!run.started) {
+    spdlog::error("{}: {}", config.name, run.started.reason());
     return kExitCheckFailed;
   }
-  Timer end(runner);
-  if (o.output.durationSeconds > 0)
-    end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
-  io::runUntilSignal(runner);
-  (void)session.stop();
-  // Let Ctrl-C go out and `03 00` come back (§10 step 8) before closing.
-  runner.runUntil(
-      [&] { return session.protocolState() != glove::SessionState::Stopping; }, 300ms);
-  std::cout.flush();
-
   const glove::ProtocolCounters c = session.protocolCounters();
-  spdlog::info(
-      "{}: {} samples ({} with error flags); {} bytes, {} discarded, {} resyncs, {} lost; {} "
-      "initialisation attempts ({} failed), {} re-initialisations, {} watchdog expiries, {} reply "
-      "timeouts",
-      config.name, samples, c.samplesWithErrors, c.bytesReceived, c.bytesDiscarded, c.resyncs,
-      c.recordsLost, c.attempts, c.attemptsFailed, c.reinitialisations, c.watchdogExpiries,
-      c.replyTimeouts);
-  return ranOnce ? kExitOk : kExitCheckFailed;
+  spdlog::info("{}: {}; {} with error flags; {} initialisation attempts ({} failed), {} reply timeouts",
+               config.name, countersText(c), c.samplesWithErrors, c.attempts, c.attemptsFailed,
+               c.replyTimeouts);
+  return run.reachedRunning ? kExitOk : kExitCheckFailed;
 }
 
 }  // namespace

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 // `director play FILE`: serve a body-data recording as if it were live,
 // through the same Body Model Server that serves the live body model.
-#include <csignal>
 #include <iostream>
 #include <memory>
 
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "io/signals.hpp"
 #include "core/bms/values.hpp"
 #include "server/bms_client.hpp"
 #include "server/bms_server.hpp"
@@ -115,11 +115,9 @@ int runPlay(const PlayCommand& o) {
     playback->start();
   }
 
-  boost::asio::signal_set signals(runner.context(), SIGINT, SIGTERM);
-  signals.async_wait([&](const boost::system::error_code& e, int number) {
-    if (e) return;
-    spdlog::info("{}: stopping", number == SIGINT ? "SIGINT" : "SIGTERM");
-    stop(std::string("server stopping (") + (number == SIGINT ? "SIGINT" : "SIGTERM") + ")");
+  io::StopSignals signals(runner, [&](std::string_view name) {
+    spdlog::info("{}: stopping", name);
+    stop("server stopping (" + std::string(name) + ")");
   });
   runner.run();
   const auto stats = server.stats();

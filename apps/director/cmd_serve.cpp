@@ -4,13 +4,11 @@
 // rig (docs/rig.md). Prints `listening HOST:PORT` and `link <device> <spec>
 // <path>` per link, then a status line per device every second; logs device
 // events; stops cleanly on SIGINT/SIGTERM.
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
-#include <boost/asio/signal_set.hpp>
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
@@ -18,6 +16,7 @@
 #include "apps/director/motion_file.hpp"
 #include "core/body/calibration.hpp"
 #include "io/file.hpp"
+#include "io/signals.hpp"
 #include "rig/live/live_rig.hpp"
 #include "server/bms_client.hpp"
 
@@ -143,15 +142,10 @@ int runServe(const ServeOptions& o) {
                           std::cout.flush();
                         });
   }
-  bool stopping = false;
-  boost::asio::signal_set signals(runner.context(), SIGINT, SIGTERM);
-  signals.async_wait([&](const boost::system::error_code& e, int number) {
-    if (e || stopping) return;
-    stopping = true;
-    const char* name = number == SIGINT ? "SIGINT" : "SIGTERM";
+  io::StopSignals signals(runner, [&](std::string_view name) {
     spdlog::info("{}: stopping", name);
     statusTimer.stop();
-    live.stop(std::string("server stopping (") + name + ")", [&] { runner.stop(); });
+    live.stop("server stopping (" + std::string(name) + ")", [&] { runner.stop(); });
   });
   runner.run();
   for (const rig::DeviceStatus& s : live.layer().status()) spdlog::info("{}", statusLine(s));

@@ -1,17 +1,23 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief The `--link` of the driver commands (`director flock|glove|eye
-///        read`): a link spec opened as a host end, with the error told the
-///        way every subcommand tells it.
+/// @brief What the driver commands (`director flock|glove|eye read`) share:
+///        the `--link` opened as a host end (the error told the way every
+///        subcommand tells it), the output options, and the run of the
+///        session until the user stops it, over the shared device vocabulary.
 #pragma once
 
+#include <functional>
+#include <iostream>
 #include <memory>
 #include <string>
 
 #include <spdlog/spdlog.h>
 
 #include "apps/director/command.hpp"
+#include "apps/director/event_log.hpp"
+#include "core/device/vocabulary.hpp"
 #include "io/link_spec.hpp"
+#include "io/signals.hpp"
 
 namespace director::app {
 
@@ -53,6 +59,45 @@ inline void addReadOutputOptions(CLI::App& read, ReadOutputOptions& o) {
   read.add_option("--every", o.every, "Print every Nth sample (of each unit)")
       ->check(CLI::PositiveNumber);
   read.add_flag("--quiet", o.quiet, "Print no samples, only events and the summary");
+}
+
+/// What a `read` command's run of its session came to.
+struct ReadRun {
+  Status started;               ///< start()'s answer: nothing ran when it refused
+  bool reachedRunning = false;  ///< the session was running (device::State) at least once
+};
+
+/// The run every `read` shares: the session's events logged at the
+/// severity its driver gave them (after `prefix`), start(), then until
+/// SIGINT/SIGTERM or `o.durationSeconds`, stop(), and `settle` more (or
+/// until `settled()`) so that the bytes that quiet the device go out.
+inline ReadRun runForRead(io::RealtimeRunner& runner, device::Session& session,
+                          const ReadOutputOptions& o, const std::string& prefix, Duration settle,
+                          const std::function<bool()>& settled = {}) {
+  ReadRun run;
+  session.onEvent([&](const device::Event& e) {
+    run.reachedRunning = run.reachedRunning || session.state() == device::State::Running;
+    logEvent(e, prefix + e.describe());
+  });
+  run.started = session.start();
+  if (!run.started) return run;
+  Timer end(runner);
+  if (o.durationSeconds > 0)
+    end.armAfter(fromSeconds(o.durationSeconds), [&] { runner.stop(); });
+  io::runUntilSignal(runner);
+  (void)session.stop();
+  runner.runUntil(settled ? settled : std::function<bool()>([] { return false; }), settle);
+  std::cout.flush();
+  return run;
+}
+
+/// The shared counters in the words of a summary line.
+inline std::string countersText(const device::Counters& c) {
+  return fmt::format(
+      "{} records, {} lost; {} bytes ({} discarded), {} resyncs; {} re-initialisations, {} "
+      "watchdog expiries",
+      c.records, c.recordsLost, c.bytesReceived, c.bytesDiscarded, c.resyncs, c.reinitialisations,
+      c.watchdogExpiries);
 }
 
 }  // namespace director::app

@@ -136,18 +136,23 @@ DecodeEvent& RecordDecoder::nextEvent(DecodeEvent::Kind kind) {
 std::span<const DecodeEvent> RecordDecoder::feed(bytes::ByteSpan bytes, Instant at) {
   eventCount_ = 0;
   counters_.bytesIn += bytes.size();
-  for (std::uint8_t b : bytes) pushByte(b, at);
+  for (std::uint8_t b : bytes) {
+    pushByte(b, at);
+    ++position_;
+  }
   return {events_.data(), eventCount_};
 }
 
-void RecordDecoder::discard(std::size_t n, DiscardReason reason, Instant at) {
+void RecordDecoder::discard(std::size_t n, DiscardReason reason, Instant at,
+                           std::uint64_t offset) {
   if (n == 0) return;
   counters_.bytesDiscarded += n;
   lostSinceRecord_ = true;
-  // Consecutive discards of the same kind fold into one event.
+  // Consecutive discards of the same kind over adjacent bytes fold into one event.
   if (eventCount_ > 0) {
     DecodeEvent& last = events_[eventCount_ - 1];
-    if (last.kind == DecodeEvent::Kind::Discard && last.reason == reason) {
+    if (last.kind == DecodeEvent::Kind::Discard && last.reason == reason &&
+        last.offset + last.discarded == offset) {
       last.discarded += n;
       last.at = at;
       return;
@@ -155,6 +160,7 @@ void RecordDecoder::discard(std::size_t n, DiscardReason reason, Instant at) {
   }
   DecodeEvent& e = nextEvent(DecodeEvent::Kind::Discard);
   e.discarded = n;
+  e.offset = offset;
   e.reason = reason;
   e.at = at;
 }
@@ -176,15 +182,16 @@ void RecordDecoder::pushByte(std::uint8_t b, Instant at) {
   if (b & 0x80) {  // §4.1: the phasing bit starts a record
     if (inRecord_ && len_ > 0) {
       ++counters_.truncatedRecords;
-      discard(len_, DiscardReason::Truncated, at);
+      discard(len_, DiscardReason::Truncated, at, recordStart_);
       synced_ = false;
     }
     inRecord_ = true;
     buf_[0] = b;
     len_ = 1;
+    recordStart_ = position_;
     firstByte_ = at;
   } else if (!inRecord_) {
-    discard(1, DiscardReason::NoPhase, at);
+    discard(1, DiscardReason::NoPhase, at, position_);
     return;
   } else {
     buf_[len_++] = b;
@@ -205,7 +212,7 @@ bool RecordDecoder::fits(const ExpectedRecord& e) const {
 void RecordDecoder::tryComplete(Instant at) {
   if (expected_.empty()) {
     if (len_ >= kMaxRecordBytes) {
-      discard(len_, DiscardReason::NoPhase, at);
+      discard(len_, DiscardReason::NoPhase, at, recordStart_);
       inRecord_ = false;
       len_ = 0;
     }
@@ -232,7 +239,7 @@ void RecordDecoder::tryComplete(Instant at) {
   }
   if (len_ >= maxLength_) {
     ++counters_.badTrailers;
-    discard(len_, DiscardReason::BadTrailer, at);
+    discard(len_, DiscardReason::BadTrailer, at, recordStart_);
     inRecord_ = false;
     len_ = 0;
   }

@@ -131,6 +131,9 @@ struct DecodeEvent {
   bytes::Bytes reply;          ///< Kind::Reply: the raw bytes (no phasing logic, §4.1)
   std::uint32_t replyTag = 0;  ///< Kind::Reply: the tag given to expectReply
   std::size_t discarded = 0;   ///< Kind::Discard: how many bytes
+  /// Kind::Discard: the stream offset of the first byte thrown away (bytes
+  /// fed to this decoder before it, from 0).
+  std::uint64_t offset = 0;
   DiscardReason reason = DiscardReason::NoPhase;
   Instant at{};  ///< last byte of the record / reply / discarded run
 };
@@ -186,7 +189,7 @@ class RecordDecoder {
   void tryComplete(Instant at);
   bool fits(const ExpectedRecord& e) const;
   void emitRecord(std::size_t index, Instant at);
-  void discard(std::size_t n, DiscardReason reason, Instant at);
+  void discard(std::size_t n, DiscardReason reason, Instant at, std::uint64_t offset);
   DecodeEvent& nextEvent(DecodeEvent::Kind kind);
 
   std::vector<ExpectedRecord> expected_;
@@ -198,6 +201,8 @@ class RecordDecoder {
   std::array<std::uint8_t, kMaxRecordBytes> buf_{};
   std::size_t len_ = 0;
   bool inRecord_ = false;
+  std::uint64_t position_ = 0;     ///< stream offset of the byte being pushed
+  std::uint64_t recordStart_ = 0;  ///< stream offset of buf_[0]
   Instant firstByte_{};
 
   std::size_t replyLength_ = 0;

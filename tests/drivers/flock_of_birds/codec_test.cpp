@@ -272,9 +272,11 @@ Trace decodeInChunks(const std::vector<ExpectedRecord>& expected, const Bytes& d
           t.lines.push_back("reply " + std::to_string(e.replyTag) + ": " + bytes::toHex(e.reply));
           break;
         case DecodeEvent::Kind::Discard:
-          // Discards of one run may be split across chunks; record per byte.
+          // Discards of one run may be split across chunks; record per
+          // byte, with its stream offset (the same at every chunk size).
           for (std::size_t i = 0; i < e.discarded; ++i) {
-            t.lines.push_back(std::string("discard ") + std::string(discardReasonName(e.reason)));
+            t.lines.push_back(std::string("discard ") + std::string(discardReasonName(e.reason)) +
+                              " @" + std::to_string(e.offset + i));
           }
           break;
       }
@@ -411,6 +413,8 @@ TEST(FobDecoder, ButtonByteMustBeAButtonValue) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].kind, DecodeEvent::Kind::Discard);
   EXPECT_EQ(events[0].reason, DiscardReason::BadTrailer);
+  EXPECT_EQ(events[0].offset, r.size());  // the second record, after the first's bytes
+  EXPECT_EQ(events[0].discarded, r.size());
 }
 
 TEST(FobDecoder, TimestampsComeFromTheFirstAndLastByte) {
