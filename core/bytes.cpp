@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements bytes.hpp: Explicit-offset, explicit-byte-order field access and hex text.
 #include "core/bytes.hpp"
 
 namespace director::bytes {

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements executor.hpp: Clock and Executor.
 #include "core/executor.hpp"
 
 #include <cmath>

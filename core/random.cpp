@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements random.hpp: A small seedable random generator whose sequence is the same on
+///        every platform and standard library (std.
 #include "core/random.hpp"
 
 #include <cmath>

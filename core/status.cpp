@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements status.hpp: Errors as values.
 #include "core/status.hpp"
 
 namespace director {

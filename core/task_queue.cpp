@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements task_queue.hpp: The ordered task queue behind both executors.
 #include "core/task_queue.hpp"
 
 #include <utility>

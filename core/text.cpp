@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements text.hpp: Words and numbers of the project's small line-based text formats
+///        (the bee's command lines, transcripts, raw device scripts, fault specifications).
 #include "core/text.hpp"
 
 namespace director::text {

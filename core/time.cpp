@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements time.hpp: The one time type of Director.
 #include "core/time.hpp"
 
 #include <cmath>

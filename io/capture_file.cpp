@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements capture_file.hpp: Byte captures on disk.
 #include "io/capture_file.hpp"
 
 namespace director::io {

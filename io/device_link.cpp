@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements device_link.hpp: The device side of an OS link (pty master, TCP server).
 #include "io/device_link.hpp"
 
 #include <algorithm>

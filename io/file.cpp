@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements file.hpp: Whole-file reads and writes with errors as values.
 #include "io/file.hpp"
 
 #include <fcntl.h>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements link_spec.hpp: Link specs.
 #include "io/link_spec.hpp"
 
 #include <charconv>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements paced_channel.hpp: One direction of an OS link as the device end sees it.
 #include "io/paced_channel.hpp"
 
 #include <utility>

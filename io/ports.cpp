@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements ports.hpp: The serial ports a user can plug a device into, from sysfs.
 #include "io/ports.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements pty.hpp: A pseudo-terminal pair with the emulator on the master side.
 #include "io/pty.hpp"
 
 #include <fcntl.h>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements runner.hpp: RealtimeRunner.
 #include "io/runner.hpp"
 
 #include <utility>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements serial_port.hpp: The host end on a serial port.
 #include "io/serial_port.hpp"
 
 #include <fcntl.h>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements tcp.hpp: Raw TCP links, as ser2net and socat expose serial ports.
 #include "io/tcp.hpp"
 
 #include <algorithm>

@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements termios.hpp: LineSettings to and from termios, shared by the pty device end
+///        (which reads the host's settings through the master) and the serial-port host end (which
+///        sets them).
 #include "io/termios.hpp"
 
 #include <array>

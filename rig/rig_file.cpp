@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements rig_file.hpp: A device rig file.
 #include "rig/rig_file.hpp"
 
 #include <cmath>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements assertions.hpp: Judging a run.
 #include "scenario/assertions.hpp"
 
 #include <algorithm>

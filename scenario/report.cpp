@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements report.hpp: The bench's reports, as plain functions of a RunResult.
 #include "scenario/report.hpp"
 
 #include <algorithm>

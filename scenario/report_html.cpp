@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// index.html: one self-contained page, inline SVG drawn here, no scripts.
+/// @file
+/// @brief index.html: one self-contained page, inline SVG drawn here, no scripts.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements run_result.hpp: Everything a bench run measured and decided, as plain data.
 #include "scenario/run_result.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements scenario_load.hpp: A scenario with everything it names read and parsed.
 #include "scenario/scenario_load.hpp"
 
 #include "core/motion/gestures.hpp"

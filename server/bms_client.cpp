@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements bms_client.hpp: The Body Model Client of thesis 4.1.
 #include "server/bms_client.hpp"
 
 #include <array>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements bms_server.hpp: The Body Model Server on TCP.
 #include "server/bms_server.hpp"
 
 #include <array>

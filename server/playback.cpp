@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements playback.hpp: A recording served as if it were live.
 #include "server/playback.hpp"
 
 #include <algorithm>

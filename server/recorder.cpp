@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements recorder.hpp: Records a client session to a body-data file
+///        (docs/bodydata-format.md).
 #include "server/recorder.hpp"
 
 namespace director::server {

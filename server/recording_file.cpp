@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements recording_file.hpp: Body-data recordings on disk (docs/bodydata-format.md).
 #include "server/recording_file.hpp"
 
 #include <fcntl.h>

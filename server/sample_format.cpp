@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements sample_format.hpp: Body samples as text, CSV (named columns) or JSON lines.
 #include "server/sample_format.hpp"
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `director bee --listen HOST:PORT`: the animated bee, taking its command
-// language (docs/bee-protocol.md) over TCP until SIGINT/SIGTERM.
+/// @file
+/// @brief `director bee --listen HOST:PORT`: the animated bee, taking its command language
+///        (docs/bee-protocol.md) over TCP until SIGINT/SIGTERM.
 #include <charconv>
 #include <iostream>
 #include <memory>

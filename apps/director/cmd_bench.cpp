@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `director bench`: run scenario files (docs/scenarios.md) in real or
-// virtual time, judge them, write report.json, junit.xml and index.html.
+/// @file
+/// @brief `director bench`: run scenario files (docs/scenarios.md) in real or virtual time, judge
+///        them, write report.json, junit.xml and index.html.
 #include <unistd.h>
 
 #include <filesystem>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director body rig | calibration | ranges`: the body model's data files
-// (docs/body-model.md): check and print rig descriptions and subject
-// calibrations, start a calibration file for a subject, list joint ranges.
+/// @file
+/// @brief `director body rig | calibration | ranges`: the body model's data files
+///        (docs/body-model.md): check and print rig descriptions and subject calibrations, start a
+///        calibration file for a subject, list joint ranges.
 #include <cstdio>
 #include <iostream>
 #include <memory>

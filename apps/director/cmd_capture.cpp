@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `director capture show FILE`: print a byte capture as timestamped hex.
+/// @file
+/// @brief `director capture show FILE`: print a byte capture as timestamped hex.
 #include <iostream>
 #include <memory>
 

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director client`: a Body Model Client on the command line (stream,
-// polled or data file), printing records as text, CSV or JSON lines with
-// their latency, optionally recording them. `director record`: the same
-// session written to a body-data file, without the printing.
+/// @file
+/// @brief `director client`: a Body Model Client on the command line (stream, polled or data
+///        file), printing records as text, CSV or JSON lines with their latency, optionally
+///        recording them. `director record`: the same session written to a body-data file, without
+///        the printing.
 #include <algorithm>
 #include <iostream>
 #include <memory>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `director convert FILE`: a body-data recording as CSV with named columns
-// (or JSON lines, or text), one row per record.
+/// @file
+/// @brief `director convert FILE`: a body-data recording as CSV with named columns (or JSON lines,
+///        or text), one row per record.
 #include <fstream>
 #include <iostream>
 #include <memory>

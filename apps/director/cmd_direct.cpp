@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director direct`: the master controller, the graphical bodies and the
-// bee over a recorded (or synthetic) body-frame stream and a transcript,
-// in virtual time. Prints every decision as a JSON line; optionally
-// writes the animation frames and the recorded motion.
+/// @file
+/// @brief `director direct`: the master controller, the graphical bodies and the bee over a
+///        recorded (or synthetic) body-frame stream and a transcript, in virtual time. Prints
+///        every decision as a JSON line; optionally writes the animation frames and the recorded
+///        motion.
 #include <algorithm>
 #include <charconv>
 #include <fstream>

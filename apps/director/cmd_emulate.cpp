@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director emulate <device>`: the parent of the per-device emulator
-// commands (cmd_emulate_<device>.cpp). Each prints one `link <unit> <path>`
-// line per port it opens, then serves until SIGINT/SIGTERM.
+/// @file
+/// @brief `director emulate <device>`: the parent of the per-device emulator commands
+///        (cmd_emulate_<device>.cpp). Each prints one `link <unit> <path>` line per port it opens,
+///        then serves until SIGINT/SIGTERM.
 #include "apps/director/commands.hpp"
 
 namespace director::app {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director emulate eye`: the emulated eye tracker (ISCAN Raw Binary or ASL
-// Serial Out, docs/eyetracker.md) on a pty or TCP port. Prints
-// `link eye <path>`, then serves until SIGINT/SIGTERM.
+/// @file
+/// @brief `director emulate eye`: the emulated eye tracker (ISCAN Raw Binary or ASL Serial Out,
+///        docs/eyetracker.md) on a pty or TCP port. Prints `link eye <path>`, then serves until
+///        SIGINT/SIGTERM.
 #include <iostream>
 #include <memory>
 #include <optional>

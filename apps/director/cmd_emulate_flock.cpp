@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director emulate flock`: a whole Flock of Birds on ptys or TCP ports,
-// served until SIGINT/SIGTERM. Prints one `link <unit> <path>` line per
-// port (unit = the FBB address of the unit on that cable; 0 standalone).
+/// @file
+/// @brief `director emulate flock`: a whole Flock of Birds on ptys or TCP ports, served until
+///        SIGINT/SIGTERM. Prints one `link <unit> <path>` line per port (unit = the FBB address of
+///        the unit on that cable; 0 standalone).
 #include <iostream>
 #include <memory>
 #include <string>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director emulate glove`: one emulated CyberGlove (CGIU + 18- or 22-sensor
-// glove) on a pty or TCP port, until SIGINT/SIGTERM. Prints
-// `link glove-<hand> <path>` first, for scripts and the bench to read.
+/// @file
+/// @brief `director emulate glove`: one emulated CyberGlove (CGIU + 18- or 22-sensor glove) on a
+///        pty or TCP port, until SIGINT/SIGTERM. Prints `link glove-<hand> <path>` first, for
+///        scripts and the bench to read.
 #include <iostream>
 #include <memory>
 #include <string>

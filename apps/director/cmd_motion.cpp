@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `director motion list | show NAME | check FILE... | sample SCRIPT`: the
-// built-in motions and motion-script files (docs/motion-scripts.md).
+/// @file
+/// @brief `director motion list | show NAME | check FILE... | sample SCRIPT`: the built-in motions
+///        and motion-script files (docs/motion-scripts.md).
 #include <cstdio>
 #include <iostream>
 #include <memory>

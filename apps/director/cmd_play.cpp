@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `director play FILE`: serve a body-data recording as if it were live,
-// through the same Body Model Server that serves the live body model.
+/// @file
+/// @brief `director play FILE`: serve a body-data recording as if it were live, through the same
+///        Body Model Server that serves the live body model.
 #include <iostream>
 #include <memory>
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `director ports`: the serial ports a device can be plugged into.
+/// @file
+/// @brief `director ports`: the serial ports a device can be plugged into.
 #include <iostream>
 #include <memory>
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT]
-//  [--motion NAME|FILE] [--calibration FILE]`: the Body Model Server on a
-// rig (docs/rig.md). Prints `listening HOST:PORT` and `link <device> <spec>
-// <path>` per link, then a status line per device every second; logs device
-// events; stops cleanly on SIGINT/SIGTERM.
+/// @file
+/// @brief `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT] [--motion NAME|FILE]
+///        [--calibration FILE]`: the Body Model Server on a rig (docs/rig.md). Prints `listening
+///        HOST:PORT` and `link <device> <spec> <path>` per link, then a status line per device
+///        every second; logs device events; stops cleanly on SIGINT/SIGTERM.
 #include <filesystem>
 #include <iostream>
 #include <memory>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// director: the one program. Subcommands are registered from their own files
-// (commands.hpp); this file parses, sets up logging and runs the choice.
+/// @file
+/// @brief director: the one program. Subcommands are registered from their own files
+///        (commands.hpp); this file parses, sets up logging and runs the choice.
 #include <cstdlib>
 #include <exception>
 #include <iostream>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements motion_file.hpp: A body motion script named on the command line.
 #include "apps/director/motion_file.hpp"
 
 #include <spdlog/spdlog.h>

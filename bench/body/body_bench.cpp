@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The cost of one body-model update cycle (all devices, 49 DOF) and of one
-// forward-model evaluation (every device's reading for a posture).
-//
-//   build/bin/bench_body --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+/// @file
+/// @brief The cost of one body-model update cycle (all devices, 49 DOF) and of one forward-model
+///        evaluation (every device's reading for a posture). build/bin/bench_body
+///        --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <vector>

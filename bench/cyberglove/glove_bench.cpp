@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// CyberGlove benchmarks: what decoding, one session step and one emulated
-// record cost in CPU, and how long the session takes to recover from each
-// fault (virtual time, so the recovery figures are exact, not measured
-// noise). Run: build/bench/bench_glove
+/// @file
+/// @brief CyberGlove benchmarks: what decoding, one session step and one emulated record cost in
+///        CPU, and how long the session takes to recover from each fault (virtual time, so the
+///        recovery figures are exact, not measured noise). Run: build/bench/bench_glove
 #include <benchmark/benchmark.h>
 
 #include <memory>

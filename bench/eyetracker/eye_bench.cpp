@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Eye tracker benchmarks (figures in docs/performance.md):
-//   decode   - bytes/s and records/s of each decoder, by chunk size, on a
-//              clean stream and on random noise (the resync path);
-//   session  - the host session's cost per record (decode + sample +
-//              handler), fed directly without a link;
-//   pair     - wall time to run one virtual minute of driver <-> emulator
-//              over SimWire (every byte a scheduled event).
+/// @file
+/// @brief Eye tracker benchmarks (figures in docs/performance.md): decode - bytes/s and records/s
+///        of each decoder, by chunk size, on a clean stream and on random noise (the resync path);
+///        session - the host session's cost per record (decode + sample + handler), fed directly
+///        without a link; pair - wall time to run one virtual minute of driver <-> emulator over
+///        SimWire (every byte a scheduled event).
 #include <benchmark/benchmark.h>
 
 #include "core/link/sim_wire.hpp"

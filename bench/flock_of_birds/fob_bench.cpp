@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Flock of Birds benchmarks: record decoder throughput (MB/s, records/s),
-// the cost of one driver-session step (a record set into samples), the
-// device model's record encoding, and how fast a four-bird flock runs in
-// virtual time. Figures: docs/performance.md, "Flock of Birds (issue 3)".
+/// @file
+/// @brief Flock of Birds benchmarks: record decoder throughput (MB/s, records/s), the cost of one
+///        driver-session step (a record set into samples), the device model's record encoding, and
+///        how fast a four-bird flock runs in virtual time. Figures: docs/performance.md, "Flock of
+///        Birds (issue 3)".
 #include <benchmark/benchmark.h>
 
 #include <memory>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// libFuzzer target for the Flock of Birds host decoder and the device-side
-// command parser (built only with clang: cmake -DCMAKE_CXX_COMPILER=clang++).
-// The first input byte picks the expected record set and the fragmenting;
-// the rest is the byte stream. Invariant: every byte is a record, a reply,
-// discarded, or held in one partial record.
+/// @file
+/// @brief libFuzzer target for the Flock of Birds host decoder and the device-side command parser
+///        (built only with clang: cmake -DCMAKE_CXX_COMPILER=clang++). The first input byte picks
+///        the expected record set and the fragmenting; the rest is the byte stream. Invariant:
+///        every byte is a record, a reply, discarded, or held in one partial record.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Real-time figures: pty round-trip latency (host writes one byte, the
-// device end echoes it, the host receives it) and RealtimeRunner timer
-// lateness at 100 Hz and 1 kHz. Prints median, p90, p99 and max.
-//
-//   build/bin/bench_link_latency [ROUND_TRIPS] [SECONDS_PER_RATE]
+/// @file
+/// @brief Real-time figures: pty round-trip latency (host writes one byte, the device end echoes
+///        it, the host receives it) and RealtimeRunner timer lateness at 100 Hz and 1 kHz. Prints
+///        median, p90, p99 and max. build/bin/bench_link_latency [ROUND_TRIPS] [SECONDS_PER_RATE]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>

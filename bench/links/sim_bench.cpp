@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Virtual-time costs: how many bytes per CPU second SimWire moves (clean and
-// garbled by a baud mismatch), and how many events per second the
-// VirtualScheduler runs.
+/// @file
+/// @brief Virtual-time costs: how many bytes per CPU second SimWire moves (clean and garbled by a
+///        baud mismatch), and how many events per second the VirtualScheduler runs.
 #include <benchmark/benchmark.h>
 
 #include <vector>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Virtual-time replay speed of the whole pipeline: emulators, SimWires,
-// drivers, device layer and body model, BMS server and client sessions,
-// segmenter, master controller and bee — seconds of scenario per second of
-// CPU, for a scenario file of scenarios/.
-//   build/bin/bench_scenario_replay [--benchmark_repetitions=3]
+/// @file
+/// @brief Virtual-time replay speed of the whole pipeline: emulators, SimWires, drivers, device
+///        layer and body model, BMS server and client sessions, segmenter, master controller and
+///        bee — seconds of scenario per second of CPU, for a scenario file of scenarios/.
+///        build/bin/bench_scenario_replay [--benchmark_repetitions=3]
 #include <benchmark/benchmark.h>
 
 #include "scenario/runner.hpp"

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Segmenter cost per sample (each attention model), animation engine
-// frames per second (bee flying + two graphical bodies, with and without
-// the JSON line), and the master controller's cost per body frame.
+/// @file
+/// @brief Segmenter cost per sample (each attention model), animation engine frames per second
+///        (bee flying + two graphical bodies, with and without the JSON line), and the master
+///        controller's cost per body frame.
 #include <benchmark/benchmark.h>
 
 #include "core/creatures/animation.hpp"

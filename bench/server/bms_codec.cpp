@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Throughput of the BMS codec: quantising a frame, encoding a DATA record of
-// all seven parts, and decoding a stream of them.
+/// @file
+/// @brief Throughput of the BMS codec: quantising a frame, encoding a DATA record of all seven
+///        parts, and decoding a stream of them.
 #include <benchmark/benchmark.h>
 
 #include "core/bms/values.hpp"

@@ -1,14 +1,12 @@
 // SPDX-License-Identifier: MIT
-// Body Model Server latency and CPU: a 100 Hz synthetic body model publishes
-// frames into a BodyModelServer on one thread; N stream clients at 100 Hz
-// receive them over loopback TCP on another. For every record: latency =
-// client receipt - frame publication (both CLOCK_MONOTONIC). Server CPU is
-// the server thread's own CPU time (RUSAGE_THREAD) over the measured
-// interval, as a share of one core.
-//
-//   bench_server_latency [--seconds S] [--clients 1,10,100] [--parts LA,RA,TOR] [--rate HZ]
-//
-// Figures go to docs/performance.md, § "Body Model Server (issue 7)".
+/// @file
+/// @brief Body Model Server latency and CPU: a 100 Hz synthetic body model publishes frames into a
+///        BodyModelServer on one thread; N stream clients at 100 Hz receive them over loopback TCP
+///        on another. For every record: latency = client receipt - frame publication (both
+///        CLOCK_MONOTONIC). Server CPU is the server thread's own CPU time (RUSAGE_THREAD) over
+///        the measured interval, as a share of one core. bench_server_latency [--seconds S]
+///        [--clients 1,10,100] [--parts LA,RA,TOR] [--rate HZ] Figures go to docs/performance.md,
+///        § "Body Model Server (issue 7)".
 #include <sys/resource.h>
 
 #include <algorithm>

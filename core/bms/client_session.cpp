@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements client_session.hpp: The client side of a BMS session without I/O, and the
+///        three levels of access of the Body Model Client (thesis 4.1).
 #include "core/bms/client_session.hpp"
 
 #include <cmath>

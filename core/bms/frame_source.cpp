@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements frame_source.hpp: Where the Body Model Server gets its body frames.
 #include "core/bms/frame_source.hpp"
 
 #include <utility>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements pacer.hpp: The stream scheduling rule (protocol § 7.1).
 #include "core/bms/pacer.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements recording.hpp: Body-data recordings (docs/bodydata-format.md).
 #include "core/bms/recording.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements session.hpp: The server side of one BMS connection, without I/O.
 #include "core/bms/session.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements values.hpp: Body values on the wire.
 #include "core/bms/values.hpp"
 
 #include <cmath>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements wire.hpp: The Body Model Server wire protocol (docs/bms-protocol.md).
 #include "core/bms/wire.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements body_model.hpp: The body model.
 #include "core/body/body_model.hpp"
 
 #include "core/body/text.hpp"

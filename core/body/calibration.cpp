@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements calibration.hpp: A subject's calibration.
 #include "core/body/calibration.hpp"
 
 #include <cmath>

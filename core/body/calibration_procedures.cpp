@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements calibration_procedures.hpp: The three calibration procedures of thesis 3.2.2
+///        e — gloves, body, eye — as plans (timed steps with the posture each asks for) and
+///        calibrators (timestamped samples in, a calibration out).
 #include "core/body/calibration_procedures.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements derivatives.hpp: The client's second and third levels of access (thesis 4.1).
 #include "core/body/derivatives.hpp"
 
 namespace director::body {

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements dimensions.hpp: The subject's body dimensions, and the average proportions
+///        that turn a measured arm span into all of them (thesis 3.2.2 e).
 #include "core/body/dimensions.hpp"
 
 #include <cmath>

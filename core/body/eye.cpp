@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements eye.hpp: The eye's elevation and azimuth from the tracker's pupil offset by
+///        the nine-point calibration table and its eight triangular tiles of linear interpolation
+///        (thesis C.4, after Koons & Thórisson.
 #include "core/body/eye.hpp"
 
 #include "core/body/text.hpp"

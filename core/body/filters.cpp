@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements filters.hpp: The device layer's filters (thesis 3.2.1).
 #include "core/body/filters.hpp"
 
 namespace director::body {

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements geometry.hpp: Rotation and frame helpers shared by the body model, its
+///        calibration and the forward model, in degrees at the interface.
 #include "core/body/geometry.hpp"
 
 #include <cmath>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements glove.hpp: The glove's sensors as the model sees them.
 #include "core/body/glove.hpp"
 
 #include "core/body/sides.hpp"

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements inputs.hpp: What the body model consumes from the device layer, and what the
+///        forward model produces for the emulators.
 #include "core/body/inputs.hpp"
 
 namespace director::body {

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements joint_angles.hpp: The joints of Table 3.1 in both directions.
 #include "core/body/joint_angles.hpp"
 
 #include <cmath>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements kinematics.hpp: The joint-segment tree of Figure 3.2 rooted at the torso.
 #include "core/body/kinematics.hpp"
 
 namespace director::body {

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements layout.hpp: Appendix B's data order, as one table.
 #include "core/body/layout.hpp"
 
 #include <array>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements ranges.hpp: The minimum and maximum of every value the model serves.
 #include "core/body/ranges.hpp"
 
 #include "core/body/kinematics.hpp"

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements rig.hpp: The rig as data.
 #include "core/body/rig.hpp"
 
 #include <array>

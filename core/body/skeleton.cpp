@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements skeleton.hpp: The vocabulary of the 49-DOF upper-body model.
 #include "core/body/skeleton.hpp"
 
 #include <string>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements text.hpp: Small text helpers for messages and the readable file formats of
+///        the body model (GCC 12 has no std::format).
 #include "core/body/text.hpp"
 
 #include <algorithm>

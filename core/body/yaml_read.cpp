@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements yaml_read.hpp: Reading YAML text into plain types with errors that name the
+///        line, the column and the field ("line 12, column 7.
 #include "core/body/yaml_read.hpp"
 
 #include <cmath>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements capture.hpp: Byte captures.
 #include "core/capture/capture.hpp"
 
 #include <cstdio>

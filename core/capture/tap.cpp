@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements tap.hpp: A host end that records everything passing through it.
 #include "core/capture/tap.hpp"
 
 #include <utility>

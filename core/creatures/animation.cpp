@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements animation.hpp: The animation engine.
 #include "core/creatures/animation.hpp"
 
 #include <algorithm>

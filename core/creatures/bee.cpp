@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements bee.hpp: The bee of 4.2.2.
 #include "core/creatures/bee.hpp"
 
 #include <algorithm>

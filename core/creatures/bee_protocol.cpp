@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements bee_protocol.hpp: The bee's command language (Table 4.2, §4.2.2–4.2.3).
 #include "core/creatures/bee_protocol.hpp"
 
 #include <algorithm>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements creature.hpp: What every animated creature is to the animation engine, and
+///        the state one animation cycle reports for it.
 #include "core/creatures/creature.hpp"
 
 #include <cmath>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements gbody.hpp: The graphical body (GBody) of 4.1 and the Body Control System that
+///        maps body-model frames onto it.
 #include "core/creatures/gbody.hpp"
 
 #include <algorithm>

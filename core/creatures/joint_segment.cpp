@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements joint_segment.hpp: Joint-segments and articulated hierarchies (thesis 3.3.1).
 #include "core/creatures/joint_segment.hpp"
 
 #include <numbers>

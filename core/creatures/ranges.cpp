@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements ranges.hpp: Joint ranges of the 49 DOFs.
 #include "core/creatures/ranges.hpp"
 
 #include <algorithm>

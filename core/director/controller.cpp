@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements controller.hpp: The master controller (4.1, 4.2.3).
 #include "core/director/controller.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements grammar.hpp: The command grammar.
 #include "core/director/grammar.hpp"
 
 #include <algorithm>

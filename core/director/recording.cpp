@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements recording.hpp: Recorded motion (Table 4.1 "record motion", "playback motion",
+///        "interact with partner").
 #include "core/director/recording.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements utterance.hpp: Speech as events.
 #include "core/director/utterance.hpp"
 
 #include <charconv>

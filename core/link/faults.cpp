@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements faults.hpp: Faults a link can inject.
 #include "core/link/faults.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements link.hpp: The byte-link contract between a host end and a device end.
 #include "core/link/link.hpp"
 
 #include <algorithm>

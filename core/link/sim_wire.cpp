@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements sim_wire.hpp: SimWire.
 #include "core/link/sim_wire.hpp"
 
 #include <algorithm>

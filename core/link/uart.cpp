@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements uart.hpp: A bit-level model of one UART line.
 #include "core/link/uart.hpp"
 
 #include <utility>

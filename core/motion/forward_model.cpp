@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements forward_model.hpp: The forward model.
 #include "core/motion/forward_model.hpp"
 
 #include <algorithm>

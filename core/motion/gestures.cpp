@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements gestures.hpp: The built-in motions, as motion-script text.
 #include "core/motion/gestures.hpp"
 
 #include <algorithm>

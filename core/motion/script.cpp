@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements script.hpp: Motion scripts.
 #include "core/motion/script.hpp"
 
 #include <algorithm>

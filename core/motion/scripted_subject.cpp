@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements scripted_subject.hpp: The emulated subject.
 #include "core/motion/scripted_subject.hpp"
 
 #include <algorithm>

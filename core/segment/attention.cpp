@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements attention.hpp: What the segmenter looks at.
 #include "core/segment/attention.hpp"
 
 #include <cmath>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements segmenter.hpp: The gesture segmenter of thesis 3.4.2 and 4.2.1.
 #include "core/segment/segmenter.hpp"
 
 #include <algorithm>

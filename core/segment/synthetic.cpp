@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements synthetic.hpp: Synthetic body-frame streams with known gestures.
 #include "core/segment/synthetic.hpp"
 
 #include <cmath>

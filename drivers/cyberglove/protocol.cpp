@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements protocol.hpp: The CyberGlove (CGIU) RS-232 protocol as data.
 #include "drivers/cyberglove/protocol.hpp"
 
 #include <algorithm>

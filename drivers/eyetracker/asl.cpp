@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements asl.hpp: ASL Eye-Trac "Serial Out" streaming records (spec eyetracker.md §3).
 #include "drivers/eyetracker/asl.hpp"
 
 namespace director::eye {

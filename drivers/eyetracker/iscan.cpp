@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements iscan.hpp: ISCAN DQW "Raw Binary" serial output (spec eyetracker.md §2).
 #include "drivers/eyetracker/iscan.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements sample.hpp: What the eye-tracker driver delivers.
 #include "drivers/eyetracker/sample.hpp"
 
 namespace director::eye {

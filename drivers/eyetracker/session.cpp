@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements session.hpp: The host side of an eye tracker.
 #include "drivers/eyetracker/session.hpp"
 
 #include <array>

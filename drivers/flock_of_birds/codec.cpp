@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements codec.hpp: The Flock of Birds codec, both directions.
 #include "drivers/flock_of_birds/codec.hpp"
 
 #include <algorithm>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements orientation.hpp: Orientation in the Flock of Birds' own conventions
+///        (§5.2-§5.4).
 #include "drivers/flock_of_birds/orientation.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements protocol.hpp: The Flock of Birds RS-232 protocol as tables.
 #include "drivers/flock_of_birds/protocol.hpp"
 
 #include <algorithm>

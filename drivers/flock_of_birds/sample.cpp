@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements sample.hpp: One bird's record as the driver hands it on.
 #include "drivers/flock_of_birds/sample.hpp"
 
 #include <cmath>

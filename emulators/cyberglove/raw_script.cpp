@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements raw_script.hpp: Raw-value scripts.
 #include "emulators/cyberglove/raw_script.hpp"
 
 #include <algorithm>

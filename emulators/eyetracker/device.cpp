@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements device.hpp: The emulated eye tracker.
 #include "emulators/eyetracker/device.hpp"
 
 #include "emulators/eyetracker/faults.hpp"

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements raw_script.hpp: Raw eye scripts.
 #include "emulators/eyetracker/raw_script.hpp"
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief The emulated flock: command dispatch: routing through the FBB, target checks, every §3 command.
+/// @brief The emulated flock: command dispatch: routing through the FBB, target checks, every §3
+/// command.
 #include "emulators/flock_of_birds/flock_impl.hpp"
 
 namespace director::fob::emu {

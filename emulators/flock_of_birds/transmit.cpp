@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief The emulated flock: each port's transmit queue and its pacing, and what comes in: bytes and modem lines.
+/// @brief The emulated flock: each port's transmit queue and its pacing, and what comes in: bytes
+/// and modem lines.
 #include "emulators/flock_of_birds/flock_impl.hpp"
 
 namespace director::fob::emu {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief The emulated flock: unit state: lookups, power, boot and reset, flock membership, the §7 error queues.
+/// @brief The emulated flock: unit state: lookups, power, boot and reset, flock membership, the §7
+/// error queues.
 #include "emulators/flock_of_birds/flock_impl.hpp"
 
 namespace director::fob::emu {

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements bee_server.hpp: The bee's line protocol over TCP on the real-time runner.
 #include "server/bee/bee_server.hpp"
 
 #include <deque>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements bee_service.hpp: The bee as a service.
 #include "server/bee/bee_service.hpp"
 
 namespace director::beeserver {

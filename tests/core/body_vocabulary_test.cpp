@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The body model's vocabulary: the 49 named DOFs, Appendix B's part masks and per-part
+///        value order.
 #include <gtest/gtest.h>
 
 #include <set>

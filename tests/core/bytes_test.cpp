@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of core/bytes.hpp: Explicit-offset, explicit-byte-order field access and hex text.
 #include "core/bytes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of core/capture/capture.hpp: Byte captures.
 #include "core/capture/capture.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Link faults (core/link/faults.hpp): names, descriptions, and the injector firing each
+///        fault once.
 #include "core/link/faults.hpp"
 
 #include <gtest/gtest.h>

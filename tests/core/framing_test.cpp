@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of core/framing.hpp: Append-only framed records.
 #include "core/framing.hpp"
 
 #include <gtest/gtest.h>

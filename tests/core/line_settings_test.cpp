@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Line settings (core/link/link.hpp): character times and rates, parsing and printing.
 #include <gtest/gtest.h>
 
 #include "core/link/link.hpp"

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of core/scheduler.hpp: The discrete-event scheduler that runs virtual time.
 #include "core/scheduler.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of core/link/sim_wire.hpp: SimWire.
 #include "core/link/sim_wire.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The text helpers of core/text.hpp: words, numbers and durations of the line-based
+///        formats.
 #include "core/text.hpp"
 
 #include <gtest/gtest.h>

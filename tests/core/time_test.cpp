@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of core/time.hpp: The one time type of Director.
 #include "core/time.hpp"
 
 #include <gtest/gtest.h>

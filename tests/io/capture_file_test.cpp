@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of io/capture_file.hpp: Byte captures on disk.
 #include "io/capture_file.hpp"
 
 #include <unistd.h>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// io::AppendOnlyFile: the writer under byte captures and body-data recordings.
+/// @file
+/// @brief io::AppendOnlyFile: the writer under byte captures and body-data recordings.
 #include "io/file.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Helpers shared by the real-time io tests: collect what an end receives.
+/// @file
+/// @brief Helpers shared by the real-time io tests: collect what an end receives.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of io/link_spec.hpp: Link specs.
 #include "io/link_spec.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director ports` parsing against a fake sysfs tree laid out as Linux 6.x
-// does: an FTDI adapter (ttyUSB), a CDC-ACM board (ttyACM), a PNP 16550
-// behind the serial-base bus, an empty 8250 slot, and a virtual console.
+/// @file
+/// @brief `director ports` parsing against a fake sysfs tree laid out as Linux 6.x does: an FTDI
+///        adapter (ttyUSB), a CDC-ACM board (ttyACM), a PNP 16550 behind the serial-base bus, an
+///        empty 8250 slot, and a virtual console.
 #include "io/ports.hpp"
 
 #include <unistd.h>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: the pty device end against the serial-port host end, over a real
-// pty pair and the wall clock.
+/// @file
+/// @brief Ring 3: the pty device end against the serial-port host end, over a real pty pair and
+///        the wall clock.
 #include "io/pty.hpp"
 
 #include <fcntl.h>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The real-time runner (io/runner.hpp): its clock, tasks by deadline then scheduling
+///        order, never early.
 #include "io/runner.hpp"
 
 #include <gtest/gtest.h>

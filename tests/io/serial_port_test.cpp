@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The serial-port host end on a pty slave: what it can and cannot do there.
+/// @file
+/// @brief The serial-port host end on a pty slave: what it can and cannot do there.
 #include "io/serial_port.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of io/signals.hpp: Stopping when the user says so.
 #include "io/signals.hpp"
 
 #include <signal.h>

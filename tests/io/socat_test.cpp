@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Interop: a socat-made pty pair in the path. The emulator side is our pty
-// master; socat opens our slave and bridges it to a new pty pair of its
-// own, whose far end (a symlink) the host opens:
-//
-//   device end ─ master ═ slave ─ socat ─ socat's master ═ socat's slave ─ host end
+/// @file
+/// @brief Interop: a socat-made pty pair in the path. The emulator side is our pty master; socat
+///        opens our slave and bridges it to a new pty pair of its own, whose far end (a symlink)
+///        the host opens: device end ─ master ═ slave ─ socat ─ socat's master ═ socat's slave ─
+///        host end
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: the raw TCP device end (server) and host end (client) on loopback.
+/// @file
+/// @brief Ring 3: the raw TCP device end (server) and host end (client) on loopback.
 #include "io/tcp.hpp"
 
 #include <gtest/gtest.h>

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// The three calibration procedures of thesis 3.2.2 e end to end from
-// emulated poses: the scripted subject performs each plan (the built-in
-// calibrate-* motions), the emulators send it over SimWires at the thesis
-// rates, the real drivers decode it, the device layer adapts it to the body
-// model's inputs, and the calibrators measure those; the result is compared
-// with the subject's truth. (tests/core/motion/calibration_test.cpp does the
-// same without emulators, wires and drivers.)
+/// @file
+/// @brief The three calibration procedures of thesis 3.2.2 e end to end from emulated poses: the
+///        scripted subject performs each plan (the built-in calibrate-* motions), the emulators
+///        send it over SimWires at the thesis rates, the real drivers decode it, the device layer
+///        adapts it to the body model's inputs, and the calibrators measure those; the result is
+///        compared with the subject's truth. (tests/core/motion/calibration_test.cpp does the same
+///        without emulators, wires and drivers.)
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Rig files: the shipped ones parse to what they say; every bad field is
-// rejected with "<file>:<line>: <field>: <reason>".
+/// @file
+/// @brief Rig files: the shipped ones parse to what they say; every bad field is rejected with
+///        "<file>:<line>: <field>: <reason>".
 #include <fstream>
 #include <sstream>
 

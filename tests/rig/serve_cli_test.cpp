@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 4: `director serve --rig scenarios/rig-thesis.yaml --emulate` as a
-// child process over real ptys, `director client` connecting over loopback
-// and receiving the scripted posture; SIGINT stops the server with exit 0.
+/// @file
+/// @brief Ring 4: `director serve --rig scenarios/rig-thesis.yaml --emulate` as a child process
+///        over real ptys, `director client` connecting over loopback and receiving the scripted
+///        posture; SIGINT stops the server with exit 0.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The whole thesis rig in virtual time: emulators → SimWires → drivers →
-// device layer → body model → frames. Rates, loss, the scripted posture
-// reaching the frame, and what a silent or garbling device does.
+/// @file
+/// @brief The whole thesis rig in virtual time: emulators → SimWires → drivers → device layer →
+///        body model → frames. Rates, loss, the scripted posture reaching the frame, and what a
+///        silent or garbling device does.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of scenario/assertions.hpp: Judging a run.
 #include "scenario/assertions.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Whole runs in virtual time, from scenario text: determinism, the verdicts,
-// what faults do to the figures.
+/// @file
+/// @brief Whole runs in virtual time, from scenario text: determinism, the verdicts, what faults
+///        do to the figures.
 #include "scenario/runner.hpp"
 
 #include <gtest/gtest.h>

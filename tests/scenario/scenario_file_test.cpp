@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Tests of scenario/scenario_file.hpp: Scenario files (docs/scenarios.md).
 #include "scenario/scenario_file.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// A recording played as a frame source, in virtual time: the original
-// rhythm at 1×, n× and as fast as possible, model time independent of the
-// speed, time of day kept, loops, torn files.
+/// @file
+/// @brief A recording played as a frame source, in virtual time: the original rhythm at 1×, n× and
+///        as fast as possible, model time independent of the speed, time of day kept, loops, torn
+///        files.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

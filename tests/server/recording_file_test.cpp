@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Recordings on disk: the writer's output reads back; a file cut at every
-// byte of its last record, and a recorder process killed with SIGKILL
-// mid-run, leave every complete record readable and the end reported.
+/// @file
+/// @brief Recordings on disk: the writer's output reads back; a file cut at every byte of its last
+///        record, and a recorder process killed with SIGKILL mid-run, leave every complete record
+///        readable and the end reported.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Samples as CSV with named columns, JSON lines and text.
+/// @file
+/// @brief Samples as CSV with named columns, JSON lines and text.
 #include <gtest/gtest.h>
 
 #include <cstdlib>

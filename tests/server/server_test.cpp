@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The Body Model Server and its clients in one process over loopback TCP,
-// in real time: stream and polled, masks, rate changes mid-session, many
-// clients, malformed requests, a client that stops reading, clients that
-// come and go while the server keeps serving the others.
+/// @file
+/// @brief The Body Model Server and its clients in one process over loopback TCP, in real time:
+///        stream and polled, masks, rate changes mid-session, many clients, malformed requests, a
+///        client that stops reading, clients that come and go while the server keeps serving the
+///        others.
 #include <gtest/gtest.h>
 #include <malloc.h>
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The client side: the three levels of access (protocol § 10) and the
-// protocol order a client checks.
+/// @file
+/// @brief The client side: the three levels of access (protocol § 10) and the protocol order a
+///        client checks.
 #include <gtest/gtest.h>
 
 #include <cmath>

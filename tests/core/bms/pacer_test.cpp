@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The stream scheduling rule (protocol § 7.1) on model instants.
+/// @file
+/// @brief The stream scheduling rule (protocol § 7.1) on model instants.
 #include <gtest/gtest.h>
 
 #include <vector>

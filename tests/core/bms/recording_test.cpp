@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Body-data recordings: every complete entry survives a writer killed at
-// any byte of the last record; damage is reported, not hidden.
+/// @file
+/// @brief Body-data recordings: every complete entry survives a writer killed at any byte of the
+///        last record; damage is reported, not hidden.
 #include <gtest/gtest.h>
 
 #include "core/bms/recording.hpp"

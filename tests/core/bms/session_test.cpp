@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Server session ⇄ client session in virtual time (no sockets): handshake,
-// calibration, stream and polled modes, CONFIGURE mid-session, errors, the
-// bounded queue of a client that stops reading (protocol § 7–9).
+/// @file
+/// @brief Server session ⇄ client session in virtual time (no sockets): handshake, calibration,
+///        stream and polled modes, CONFIGURE mid-session, errors, the bounded queue of a client
+///        that stops reading (protocol § 7–9).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Quantisation at the ends of the int16 range, rounding, NaN, the
-// calibration block's contents and time-stamps (protocol § 4.2, 5, 6).
+/// @file
+/// @brief Quantisation at the ends of the int16 range, rounding, NaN, the calibration block's
+///        contents and time-stamps (protocol § 4.2, 5, 6).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The decoders' error handling (protocol § 2, § 4.4) and the semantic
-// checks of a configuration (§ 3.1).
+/// @file
+/// @brief The decoders' error handling (protocol § 2, § 4.4) and the semantic checks of a
+///        configuration (§ 3.1).
 #include <gtest/gtest.h>
 
 #include <set>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Every record layout against the golden bytes of docs/bms-protocol.md and
-// docs/bodydata-format.md: encode gives the document's bytes, decoding the
-// document's bytes (whole, and at every chunk size) gives the message back.
+/// @file
+/// @brief Every record layout against the golden bytes of docs/bms-protocol.md and
+///        docs/bodydata-format.md: encode gives the document's bytes, decoding the document's
+///        bytes (whole, and at every chunk size) gives the message back.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Each Appendix C formula against cases worked by hand, and each joint's
-// sign convention against Appendix B's words.
+/// @file
+/// @brief Each Appendix C formula against cases worked by hand, and each joint's sign convention
+///        against Appendix B's words.
 #include <gtest/gtest.h>
 
 #include <cmath>

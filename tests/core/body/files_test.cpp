@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The readable text formats: rig descriptions and subject calibrations.
+/// @file
+/// @brief The readable text formats: rig descriptions and subject calibrations.
 #include <gtest/gtest.h>
 
 #include "core/body/calibration.hpp"

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The device layer's filters (thesis 3.2.1) on injected spikes.
+/// @file
+/// @brief The device layer's filters (thesis 3.2.1) on injected spikes.
 #include <gtest/gtest.h>
 
 #include "core/body/filters.hpp"

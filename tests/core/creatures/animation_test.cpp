@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The animation engine: 60 Hz cycles on absolute deadlines in virtual time
-// or stepped by the caller (3.3.3's synchronous mode), one frame each, as
-// values and as a JSON line a viewer can parse.
+/// @file
+/// @brief The animation engine: 60 Hz cycles on absolute deadlines in virtual time or stepped by
+///        the caller (3.3.3's synchronous mode), one frame each, as values and as a JSON line a
+///        viewer can parse.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The bee's command language (Table 4.2, §4.2.3; docs/bee-protocol.md):
-// the thesis's own lines parse, Table 4.2's shorter forms parse, and
-// malformed lines are rejected with a reason that says what is wrong.
+/// @file
+/// @brief The bee's command language (Table 4.2, §4.2.3; docs/bee-protocol.md): the thesis's own
+///        lines parse, Table 4.2's shorter forms parse, and malformed lines are rejected with a
+///        reason that says what is wrong.
 #include <gtest/gtest.h>
 
 #include "core/creatures/bee_protocol.hpp"

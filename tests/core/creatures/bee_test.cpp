@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The bee's motor programs (Table 4.2, 3.3.2) as trajectories over
-// animation cycles: frequency, range, bounce height and forward speed
-// scale with the normalised parameters as docs/bee-protocol.md says;
-// repeat counts end the motion; `control` reproduces recorded joint data
-// on the wings, in step with a bounce (3.3.3).
+/// @file
+/// @brief The bee's motor programs (Table 4.2, 3.3.2) as trajectories over animation cycles:
+///        frequency, range, bounce height and forward speed scale with the normalised parameters
+///        as docs/bee-protocol.md says; repeat counts end the motion; `control` reproduces
+///        recorded joint data on the wings, in step with a bounce (3.3.3).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The GBody and the Body Control System's mappings (4.1): direct
-// (left = left), mirror (left = right), puppet (one hand is the figure).
+/// @file
+/// @brief The GBody and the Body Control System's mappings (4.1): direct (left = left), mirror
+///        (left = right), puppet (one hand is the figure).
 #include <gtest/gtest.h>
 
 #include "core/creatures/gbody.hpp"

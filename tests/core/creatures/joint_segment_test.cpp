@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Joint-segments (3.3.1): rotations applied to a joint's DOFs in order.
+/// @file
+/// @brief Joint-segments (3.3.1): rotations applied to a joint's DOFs in order.
 #include <gtest/gtest.h>
 
 #include "core/creatures/joint_segment.hpp"

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The controller's parts: transcripts, the grammar, recordings.
+/// @file
+/// @brief The controller's parts: transcripts, the grammar, recordings.
 #include <gtest/gtest.h>
 
 #include "core/director/grammar.hpp"

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// A whole director in virtual time for scenario tests: body frames and
-// timed words in, decisions, bee commands and animation frames out.
+/// @file
+/// @brief A whole director in virtual time for scenario tests: body frames and timed words in,
+///        decisions, bee commands and animation frames out.
 #pragma once
 
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The thesis's interaction (1.3, 4.2.3) end to end: joint streams and
-// timed words in, the exact bee commands out, and the bee flying them.
+/// @file
+/// @brief The thesis's interaction (1.3, 4.2.3) end to end: joint streams and timed words in, the
+///        exact bee commands out, and the bee flying them.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Every command of Table 4.1 (the DMMS), spoken, and what it does to the
-// graphical bodies and the view, seen through the animation frames; and
-// "hold the head like this" (chapter 5.2) from a static posture.
+/// @file
+/// @brief Every command of Table 4.1 (the DMMS), spoken, and what it does to the graphical bodies
+///        and the view, seen through the animation frames; and "hold the head like this" (chapter
+///        5.2) from a static posture.
 #include <gtest/gtest.h>
 
 #include "tests/core/director/rig.hpp"

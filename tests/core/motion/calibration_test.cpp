@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The calibration procedures end to end: the scripted subject performs the
-// poses (the built-in calibrate-* motions), the devices report them through
-// their quantisation at their own rates, the calibrators measure them, and
-// the result is compared with the subject's truth.
+/// @file
+/// @brief The calibration procedures end to end: the scripted subject performs the poses (the
+///        built-in calibrate-* motions), the devices report them through their quantisation at
+///        their own rates, the calibrators measure them, and the result is compared with the
+///        subject's truth.
 #include <gtest/gtest.h>
 
 #include "core/body/calibration_procedures.hpp"

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// What the devices' wire formats do to a reading, for the round-trip tests:
-// each reading goes through the real codecs, the emulator's direction then
-// the driver's (quantise → record bytes → decoder → scale), so the round
-// trip measures exactly what a Flock record and an ISCAN packet carry.
+/// @file
+/// @brief What the devices' wire formats do to a reading, for the round-trip tests: each reading
+///        goes through the real codecs, the emulator's direction then the driver's (quantise →
+///        record bytes → decoder → scale), so the round trip measures exactly what a Flock record
+///        and an ISCAN packet carry.
 #pragma once
 
 #include <stdexcept>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The forward model's device readings, and the scripted subject's noise.
+/// @file
+/// @brief The forward model's device readings, and the scripted subject's noise.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Scripted posture → forward model → the devices' quantisation → body
-// model → angles and positions, over a sweep of postures within the joint
-// ranges. Prints the error distributions (run the test binary to see them).
+/// @file
+/// @brief Scripted posture → forward model → the devices' quantisation → body model → angles and
+///        positions, over a sweep of postures within the joint ranges. Prints the error
+///        distributions (run the test binary to see them).
 #include <gtest/gtest.h>
 
 #include "tests/core/motion/test_support.hpp"

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Motion scripts: parsing, evaluation, built-in gestures, and bad scripts
-// rejected with their line and field.
+/// @file
+/// @brief Motion scripts: parsing, evaluation, built-in gestures, and bad scripts rejected with
+///        their line and field.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Shared pieces of the motion tests: random postures within the joint
-// ranges, subjects whose mountings and sensors differ from the rig's
-// nominal ones, error statistics, and a loop that feeds a body model from
-// the forward model through the devices' quantisation.
+/// @file
+/// @brief Shared pieces of the motion tests: random postures within the joint ranges, subjects
+///        whose mountings and sensors differ from the rig's nominal ones, error statistics, and a
+///        loop that feeds a body model from the forward model through the devices' quantisation.
 #pragma once
 
 #include <algorithm>

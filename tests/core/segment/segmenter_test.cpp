@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The segmenter on synthetic joint streams with known gestures (thesis
-// 3.4.2, 4.2.1): the thesis's gestures cross the 20-unit threshold and
-// idle does not; boundaries land where the filter model predicts; the
-// right pair wins; short bursts are discarded; online equals offline.
+/// @file
+/// @brief The segmenter on synthetic joint streams with known gestures (thesis 3.4.2, 4.2.1): the
+///        thesis's gestures cross the 20-unit threshold and idle does not; boundaries land where
+///        the filter model predicts; the right pair wins; short bursts are discarded; online
+///        equals offline.
 #include <gtest/gtest.h>
 
 #include <algorithm>

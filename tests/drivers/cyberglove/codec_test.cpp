@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 1: the spec's worked examples (§8) as golden bytes, decoded at every
-// chunk size; encoders byte-exact in both directions; record round trips
-// over every option combination; resynchronisation after each kind of damage.
+/// @file
+/// @brief Ring 1: the spec's worked examples (§8) as golden bytes, decoded at every chunk size;
+///        encoders byte-exact in both directions; record round trips over every option
+///        combination; resynchronisation after each kind of damage.
 #include "drivers/cyberglove/codec.hpp"
 
 #include <gtest/gtest.h>

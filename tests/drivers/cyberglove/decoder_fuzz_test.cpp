@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Seeded random input for the host decoder: random bytes under every
-// expectation, and record streams with random damage. Reproducible: the
-// seed is in each test's name.
+/// @file
+/// @brief Seeded random input for the host decoder: random bytes under every expectation, and
+///        record streams with random damage. Reproducible: the seed is in each test's name.
 #include <gtest/gtest.h>
 
 #include <algorithm>

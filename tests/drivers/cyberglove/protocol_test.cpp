@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The tables of spec §1.1, §3, §4.3, §4.4, §5 and §6.1 as the code holds them.
+/// @file
+/// @brief The tables of spec §1.1, §3, §4.3, §4.4, §5 and §6.1 as the code holds them.
 #include "drivers/cyberglove/protocol.hpp"
 
 #include <gtest/gtest.h>

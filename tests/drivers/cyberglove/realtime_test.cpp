@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: the host session against the emulated glove over real ptys and
-// the wall clock (label realtime): the thesis rig's two gloves at 85 Hz for
-// 10 s with no record lost and the rate within 1 %, and `director emulate
-// glove` driven as a user drives it.
+/// @file
+/// @brief Ring 3: the host session against the emulated glove over real ptys and the wall clock
+///        (label realtime): the thesis rig's two gloves at 85 Hz for 10 s with no record lost and
+///        the rate within 1 %, and `director emulate glove` driven as a user drives it.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Ring 2: the host session against the emulated glove over SimWire, in
-// virtual time: both gloves of the thesis rig, stream and poll, every device
-// and wire fault with its recovery bound (docs/cyberglove.md § "Recovery"),
-// every firmware variant the spec lists, and exact record counts over a
-// ten-minute run.
+/// @file
+/// @brief Ring 2: the host session against the emulated glove over SimWire, in virtual time: both
+///        gloves of the thesis rig, stream and poll, every device and wire fault with its recovery
+///        bound (docs/cyberglove.md § "Recovery"), every firmware variant the spec lists, and
+///        exact record counts over a ten-minute run.
 #include "drivers/cyberglove/session.hpp"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// ASL Serial Out 12-byte records (spec eyetracker.md §3): the field table,
-// the §3.4 worked example as golden bytes at every chunk size, the §3.2
-// packing rule, round trips over every field's range, resynchronisation
-// (§3.5), and the asl.c bugs of §6 (pitfalls 11, 12) that ours lacks.
+/// @file
+/// @brief ASL Serial Out 12-byte records (spec eyetracker.md §3): the field table, the §3.4 worked
+///        example as golden bytes at every chunk size, the §3.2 packing rule, round trips over
+///        every field's range, resynchronisation (§3.5), and the asl.c bugs of §6 (pitfalls 11,
+///        12) that ours lacks.
 #include "drivers/eyetracker/asl.hpp"
 
 #include <gtest/gtest.h>

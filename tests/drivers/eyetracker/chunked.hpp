@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Test helper: feed a byte stream to a decoder in fixed-size chunks.
+/// @file
+/// @brief Test helper: feed a byte stream to a decoder in fixed-size chunks.
 #pragma once
 
 #include <algorithm>

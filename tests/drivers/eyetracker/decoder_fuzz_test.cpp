@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Seeded random-input tests for both decoders: random bytes (biased
-// toward the sync bytes), valid streams with garbage bursts between
-// records, and records damaged inside, all fed in random chunk sizes.
-// Every byte must be accounted for, no record may be malformed, and the
-// real records must come through as the resync rules promise.
+/// @file
+/// @brief Seeded random-input tests for both decoders: random bytes (biased toward the sync
+///        bytes), valid streams with garbage bursts between records, and records damaged inside,
+///        all fed in random chunk sizes. Every byte must be accounted for, no record may be
+///        malformed, and the real records must come through as the resync rules promise.
 #include <gtest/gtest.h>
 
 #include "core/random.hpp"

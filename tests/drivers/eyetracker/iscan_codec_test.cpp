@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// ISCAN Raw Binary codec (spec eyetracker.md §2): the channel table, the
-// §2.8 worked example as golden bytes at every chunk size, round trips over
-// each channel's range, host bytes, and one test per known driver bug of
-// §2.7 / §6 proving this decoder does not have it.
+/// @file
+/// @brief ISCAN Raw Binary codec (spec eyetracker.md §2): the channel table, the §2.8 worked
+///        example as golden bytes at every chunk size, round trips over each channel's range, host
+///        bytes, and one test per known driver bug of §2.7 / §6 proving this decoder does not have
+///        it.
 #include "drivers/eyetracker/iscan.hpp"
 
 #include <gtest/gtest.h>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The host session over SimWire in virtual time, against bytes written by
-// hand on the device end: line set-up, start/stop/marker bytes (§2.5, §6
-// pitfalls 1 and 9), sample timing (§2.7), loss of track (§2.6), the
-// watchdog, lock events, layout diagnosis (§6 pitfall 2), ASL frame gaps
-// (§6 pitfall 13) and hang-up.
+/// @file
+/// @brief The host session over SimWire in virtual time, against bytes written by hand on the
+///        device end: line set-up, start/stop/marker bytes (§2.5, §6 pitfalls 1 and 9), sample
+///        timing (§2.7), loss of track (§2.6), the watchdog, lock events, layout diagnosis (§6
+///        pitfall 2), ASL frame gaps (§6 pitfall 13) and hang-up.
 #include "drivers/eyetracker/session.hpp"
 
 #include <gtest/gtest.h>

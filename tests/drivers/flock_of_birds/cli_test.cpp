@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: `director emulate flock` as a user runs it: start the program,
-// read its `link <unit> <path>` line, drive the flock with the session over
-// the pty it printed, then stop it with SIGINT.
+/// @file
+/// @brief Ring 3: `director emulate flock` as a user runs it: start the program, read its `link
+///        <unit> <path>` line, drive the flock with the session over the pty it printed, then stop
+///        it with SIGINT.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>

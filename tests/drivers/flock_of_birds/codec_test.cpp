@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 1 for the Flock of Birds codec: the spec's worked examples (§10) as
-// golden vectors replayed at every chunk size, round trips over every
-// format's full range, every command through encoder and parser.
+/// @file
+/// @brief Ring 1 for the Flock of Birds codec: the spec's worked examples (§10) as golden vectors
+///        replayed at every chunk size, round trips over every format's full range, every command
+///        through encoder and parser.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Test support: a driver session and a device model joined by SimWires in
-// virtual time, one wire per RS-232 port of the configuration.
+/// @file
+/// @brief Test support: a driver session and a device model joined by SimWires in virtual time,
+///        one wire per RS-232 port of the configuration.
 #pragma once
 
 #include <functional>

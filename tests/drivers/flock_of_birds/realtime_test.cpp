@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: the driver session against the device model across a real pty
-// pair in real time. Four birds in group mode at 115200 baud and 100 Hz for
-// 10 s: no record lost, the rate within 1 %.
+/// @file
+/// @brief Ring 3: the driver session against the device model across a real pty pair in real time.
+///        Four birds in group mode at 115200 baud and 100 Hz for 10 s: no record lost, the rate
+///        within 1 %.
 #include <gtest/gtest.h>
 
 #include <map>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 2: the driver session against the device model over SimWire in
-// virtual time, for every configuration, both data modes and every fault:
-// the driver initialises, delivers each bird's pose, recovers within the
-// documented bound and counts what it lost.
+/// @file
+/// @brief Ring 2: the driver session against the device model over SimWire in virtual time, for
+///        every configuration, both data modes and every fault: the driver initialises, delivers
+///        each bird's pose, recovers within the documented bound and counts what it lost.
 #include <gtest/gtest.h>
 
 #include <cmath>

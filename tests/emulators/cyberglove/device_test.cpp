@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The emulated CGIU over SimWire, byte by byte: every command's exact reply,
-// the §8 worked examples, record pacing and `e s`, the ASCII dialect, the
-// control characters, and each device fault.
+/// @file
+/// @brief The emulated CGIU over SimWire, byte by byte: every command's exact reply, the §8 worked
+///        examples, record pacing and `e s`, the ASCII dialect, the control characters, and each
+///        device fault.
 #include "emulators/cyberglove/device.hpp"
 
 #include <gtest/gtest.h>

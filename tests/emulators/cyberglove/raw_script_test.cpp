@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Raw-value glove scripts (emulators/cyberglove/raw_script.hpp): parsing, linear
+///        interpolation, repeats, 22-sensor columns.
 #include "emulators/cyberglove/raw_script.hpp"
 
 #include <gtest/gtest.h>

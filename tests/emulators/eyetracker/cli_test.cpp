@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: `director emulate eye` as a user runs it: a child process that
-// prints `link eye <path>`, serves the driver session on that pty, applies
-// a --fault, and exits 0 on SIGTERM; bad usage exits 2.
+/// @file
+/// @brief Ring 3: `director emulate eye` as a user runs it: a child process that prints `link eye
+///        <path>`, serves the driver session on that pty, applies a --fault, and exits 0 on
+///        SIGTERM; bad usage exits 2.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>

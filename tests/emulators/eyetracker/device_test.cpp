@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The emulated eye tracker alone, over SimWire in virtual time, with the
-// host side driven by hand: silent until started, start/stop bytes of both
-// variants, one record per field at the exact field instants (§4), markers
-// (§2.2), the line never overrun, ASL streaming (§3, §4), and each device
-// fault.
+/// @file
+/// @brief The emulated eye tracker alone, over SimWire in virtual time, with the host side driven
+///        by hand: silent until started, start/stop bytes of both variants, one record per field
+///        at the exact field instants (§4), markers (§2.2), the line never overrun, ASL streaming
+///        (§3, §4), and each device fault.
 #include "emulators/eyetracker/device.hpp"
 #include "core/device/fault_schedule.hpp"
 #include "emulators/eyetracker/faults.hpp"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Driver session <-> emulated tracker over SimWire in virtual time, both
-// protocols: exact record counts and values over a ten-minute run, sample
-// timing, each device fault and each wire fault with its recovery bound,
-// and a baud mismatch.
+/// @file
+/// @brief Driver session <-> emulated tracker over SimWire in virtual time, both protocols: exact
+///        record counts and values over a ten-minute run, sample timing, each device fault and
+///        each wire fault with its recovery bound, and a baud mismatch.
 #include <gtest/gtest.h>
 
 #include "core/link/sim_wire.hpp"

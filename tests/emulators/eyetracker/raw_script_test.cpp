@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Raw eye scripts: parsing (with line-numbered errors), linear
-// interpolation, lost spans, holding at the ends, and looping.
+/// @file
+/// @brief Raw eye scripts: parsing (with line-numbered errors), linear interpolation, lost spans,
+///        holding at the ends, and looping.
 #include "emulators/eyetracker/raw_script.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: the emulated tracker on a real pty, the driver session on the
-// pty slave through the serial-port host end, on the wall clock. 60 Hz for
-// 10 s with no record lost and the rate within 1 %.
+/// @file
+/// @brief Ring 3: the emulated tracker on a real pty, the driver session on the pty slave through
+///        the serial-port host end, on the wall clock. 60 Hz for 10 s with no record lost and the
+///        rate within 1 %.
 #include <gtest/gtest.h>
 
 #include "drivers/eyetracker/session.hpp"

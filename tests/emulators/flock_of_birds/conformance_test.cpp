@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// "Third-party driver" conformance: the exact init sequences of VRPN and VR
-// Juggler (§1.6) replayed against the device model, with their waits and
-// their own record arithmetic (written here independently of Director's
-// codec). If these pass, drivers that follow the manual work unmodified.
+/// @file
+/// @brief "Third-party driver" conformance: the exact init sequences of VRPN and VR Juggler (§1.6)
+///        replayed against the device model, with their waits and their own record arithmetic
+///        (written here independently of Director's codec). If these pass, drivers that follow the
+///        manual work unmodified.
 #include <gtest/gtest.h>
 
 #include <cstdint>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The Flock of Birds device model on its own, over SimWire in virtual
-// time: the power-up state (§1.5), every command's reply bytes (§3, §6),
-// the error codes a host can provoke (§7), modem lines (§1.1, §1.4), line
-// pacing (§4.5) and each device fault.
+/// @file
+/// @brief The Flock of Birds device model on its own, over SimWire in virtual time: the power-up
+///        state (§1.5), every command's reply bytes (§3, §6), the error codes a host can provoke
+///        (§7), modem lines (§1.1, §1.4), line pacing (§4.5) and each device fault.
 #include "emulators/flock_of_birds/flock_device.hpp"
 
 #include <gtest/gtest.h>

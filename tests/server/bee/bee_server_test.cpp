@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The bee over TCP on the real-time runner: a round trip, a malformed line
-// answered with an error while the server carries on, frames on request,
-// quit closing only that connection. Waits on events with deadlines.
+/// @file
+/// @brief The bee over TCP on the real-time runner: a round trip, a malformed line answered with
+///        an error while the server carries on, frames on request, quit closing only that
+///        connection. Waits on events with deadlines.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

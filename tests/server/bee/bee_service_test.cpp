@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The bee service's per-client protocol rules, in virtual time.
+/// @file
+/// @brief The bee service's per-client protocol rules, in virtual time.
 #include <gtest/gtest.h>
 
 #include "core/scheduler.hpp"
