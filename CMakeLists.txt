@@ -21,6 +21,8 @@ find_package(spdlog REQUIRED)                # logging at the program edge
 find_package(nlohmann_json 3.10 REQUIRED)    # reports, json client output
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MATLAB v5 export (libmatio-dev)
 
 enable_testing()
 include(GoogleTest)

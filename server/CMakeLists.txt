@@ -3,8 +3,9 @@
 # disk, playback of a recording as a frame source, sample formatting.
 director_add_library(server
   SOURCES bms_server.cpp bms_client.cpp recording_file.cpp playback.cpp recorder.cpp sample_format.cpp
+          mat_export.cpp
   DEPENDS director::bms director::io
-  PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json PkgConfig::MATIO)
 
 # server/bee/: the bee's command service on TCP (issue 8).
 add_subdirectory(bee)

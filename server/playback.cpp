@@ -128,8 +128,7 @@ void PlaybackSource::resume() {
 void PlaybackSource::publishPending() {
   if (!pending_) return;
   const bms::DataRecord& r = *pending_;
-  body::BodyFrame frame = bms::nanFrame();
-  bms::applyValues(r.mask, r.values, frame);
+  body::BodyFrame frame = bms::frameOf(r);
   std::uint64_t sequence = sequenceOffset_ + r.frameSequence;
   if (published_ > 0 && sequence <= lastSequence_) {  // sequences only rise (FrameSource contract)
     sequenceOffset_ += lastSequence_ + 1 - sequence;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// @brief `director convert FILE`: a body-data recording as CSV with named columns (or JSON lines,
-///        or text), one row per record.
+///        or text), one row per record; as a MATLAB v5 MAT file; or as BVH motion of the
+///        graphical body.
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -9,7 +10,11 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "core/bms/recording.hpp"
 #include "core/bms/values.hpp"
+#include "core/creatures/bvh.hpp"
+#include "io/file.hpp"
+#include "server/mat_export.hpp"
 #include "server/recording_file.hpp"
 #include "server/sample_format.hpp"
 
@@ -21,9 +26,61 @@ struct ConvertCommand {
   std::string out;
   std::string format = "csv";
   std::string level = "raw";
+  double fps = 0.0;
 };
 
+int exitFor(const Status& s) {
+  return s.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
+}
+
+int runMat(const ConvertCommand& o) {
+  if (o.out.empty()) {
+    spdlog::error("--format mat writes a binary file: give it with --out");
+    return kExitUsage;
+  }
+  server::MatExportSummary summary;
+  const Status s = server::exportMat(o.file, o.out, *bms::parseLevel(o.level), &summary);
+  if (!s) {
+    spdlog::error("{}", s.reason());
+    return exitFor(s);
+  }
+  spdlog::info("{}: {} rows of {} to {}", o.file, summary.rows, bms::partList(summary.parts),
+               o.out);
+  if (summary.tornTail) spdlog::warn("{}: {}", o.file, *summary.tornTail);
+  return kExitOk;
+}
+
+int runBvh(const ConvertCommand& o) {
+  if (o.level != "raw") {
+    spdlog::error("--format bvh takes the raw joint angles (no --level)");
+    return kExitUsage;
+  }
+  Status status;
+  const bytes::Bytes file = io::readFile(o.file, status);
+  const bms::RecordedFrames recorded =
+      status ? bms::framesFromRecording(file, status) : bms::RecordedFrames{};
+  if (!status) {
+    spdlog::error("{}: {}", o.file, status.reason());
+    return exitFor(status);
+  }
+  const double frameSeconds =
+      o.fps > 0 ? 1.0 / o.fps : creatures::medianFrameInterval(recorded.frames);
+  const creatures::BvhText bvh = creatures::formatBvh(recorded.frames, frameSeconds);
+  if (o.out.empty()) {
+    std::cout << bvh.text << std::flush;
+  } else if (const Status w = io::writeTextFileAtomic(o.out, bvh.text); !w) {
+    spdlog::error("{}", w.reason());
+    return kExitCheckFailed;
+  }
+  spdlog::info("{}: {} BVH frames of {} channels at {:.3f} Hz from {} model updates", o.file,
+               bvh.frames, bvh.channels, 1.0 / frameSeconds, recorded.frames.size());
+  if (recorded.problem) spdlog::warn("{}: {}", o.file, *recorded.problem);
+  return kExitOk;
+}
+
 int runConvert(const ConvertCommand& o) {
+  if (o.format == "mat") return runMat(o);
+  if (o.format == "bvh") return runBvh(o);
   const auto format = server::parseSampleFormat(o.format);
   const auto level = bms::parseLevel(o.level);
   if (!format || !level) return kExitUsage;
@@ -86,12 +143,20 @@ int runConvert(const ConvertCommand& o) {
 void registerConvertCommand(CLI::App& root, Action& action) {
   auto o = std::make_shared<ConvertCommand>();
   CLI::App* sub = root.add_subcommand(
-      "convert", "Convert a body-data recording to CSV (named columns), JSON lines or text");
+      "convert",
+      "Convert a body-data recording to CSV (named columns), JSON lines, text, a MATLAB v5 MAT "
+      "file or BVH motion");
   sub->add_option("file", o->file, "The recording (docs/bodydata-format.md)")->required();
   sub->add_option("--out,-o", o->out, "Output file (default: standard output)");
-  sub->add_option("--format", o->format, "csv, json (one object per line) or text")
-      ->check(CLI::IsMember({"csv", "json", "text"}))
+  sub->add_option("--format", o->format,
+                  "csv, json (one object per line), text, mat (MATLAB v5: one struct per body "
+                  "part with values, names and units) or bvh (the graphical body's hierarchy and "
+                  "the recorded joint angles)")
+      ->check(CLI::IsMember({"csv", "json", "text", "mat", "bvh"}))
       ->capture_default_str();
+  sub->add_option("--fps", o->fps,
+                  "bvh: frames per second (default: the recording's median update rate)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--level", o->level,
                   "raw values, velocity or acceleration (derivatives per second)")
       ->check(CLI::IsMember({"raw", "velocity", "acceleration"}))

@@ -180,12 +180,13 @@ void registerDirectCommand(CLI::App& root, Action& action) {
   direct->add_option("--transcript", o->transcript, "Timed words: 'START END word...' per line")
       ->required();
   direct->add_option("--motion", o->motion,
-                     "Body frames to replay (docs/director.md § Recordings)");
+                     "Body frames to replay: a body-data recording (`director record`) or a saved "
+                     "motion (docs/director.md § Recordings)");
   direct->add_option("--gesture", o->gestures,
                      "Without --motion: a synthetic gesture PAIR@START+LENGTH[:FREQ:AMPLITUDE] "
                      "(e.g. finger@10+4); repeatable");
   direct->add_option("--partner-motion", o->partnerMotion,
-                     "A saved motion for 'playback motion' and 'interact with partner'");
+                     "A recording or saved motion for 'playback motion' and 'interact with partner'");
   direct->add_option("--frames", o->frames, "Write every animation frame here (JSON lines)");
   direct->add_option("--save-motion", o->saveMotion, "Write what 'record motion' recorded here");
   direct->add_option("--seconds", o->seconds,

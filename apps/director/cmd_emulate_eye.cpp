@@ -186,7 +186,8 @@ void registerEmulateEyeCommand(CLI::App& emulate, Action& action) {
                   "Raw eye script (docs/eyetracker.md, 'Raw motion scripts'); default: a "
                   "built-in ten-second nine-point tour with one blink");
   eye->add_option("--motion", o->motion,
-                  "Body motion: a built-in (`director motion list`) or a motion-script file; "
+                  "Body motion: a built-in (`director motion list`), a motion-script file or a "
+                  "body-data recording; "
                   "the eye angles through the nominal nine-point calibration");
   eye->add_option("--channels", o->channels,
                   "ISCAN channels in DQW order: pupil_h, pupil_v, cr_h, cr_v, pupil_diameter, "

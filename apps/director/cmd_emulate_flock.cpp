@@ -227,7 +227,7 @@ void registerEmulateFlockCommand(CLI::App& emulate, Action& action) {
   flock
       ->add_option("--motion", o->motion,
                     "What the subject does: a built-in motion (`director motion list`) or a "
-                    "motion-script file; birds in address order sit on the neck base, left "
+                    "motion-script file or body-data recording; birds in address order sit on the neck base, left "
                     "cuff, right cuff and head band (Figure 3.3)")
       ->capture_default_str();
   flock

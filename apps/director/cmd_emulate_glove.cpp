@@ -160,7 +160,8 @@ void registerEmulateGloveCommand(CLI::App& emulate, Action& action) {
                    std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
       ->capture_default_str();
   glove->add_option("--motion", o->motion,
-                    "Body motion: a built-in (`director motion list`) or a motion-script file, "
+                    "Body motion: a built-in (`director motion list`), a motion-script file or a "
+                    "body-data recording, "
                     "through the body model's forward model");
   glove
       ->add_option("--raw-motion", o->rawMotion,

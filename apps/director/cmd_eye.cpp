@@ -72,11 +72,14 @@ int runEyeRead(const EyeReadOptions& o) {
 
   io::RealtimeRunner runner;
   int rc = kExitOk;
-  auto host = openHostLinkOrExplain(runner, o.link,
-                                    config.line.value_or(eye::defaultLineSettings(*protocol)), rc);
-  if (!host) return rc;
+  const link::LineSettings line = config.line.value_or(eye::defaultLineSettings(*protocol));
+  CapturedHost host;
+  auto end = openHostLinkOrExplain(runner, o.link, line, rc);
+  if (!end) return rc;
+  if (!host.open(std::move(end), runner, o.output.capture, "eye", o.link, line))
+    return kExitCheckFailed;
 
-  eye::Session session(runner, *host, config);
+  eye::Session session(runner, host.end(), config);
   std::uint64_t samples = 0;
   session.onSample([&](const eye::EyeSample& s) {
     ++samples;

@@ -89,14 +89,21 @@ int runRead(const ReadOptions& o) {
   }
 
   io::RealtimeRunner runner;
-  std::vector<std::unique_ptr<link::HostEnd>> ends;
+  // One capture per port: FILE for one port, FILE.<n> (n from 1) for several.
+  std::vector<std::unique_ptr<CapturedHost>> ends;
   std::vector<link::HostEnd*> ports;
-  for (const std::string& text : o.links) {
+  for (std::size_t i = 0; i < o.links.size(); ++i) {
+    const std::string& text = o.links[i];
     int rc = kExitOk;
     auto end = openHostLinkOrExplain(runner, text, config.line, rc);
     if (!end) return rc;
-    ports.push_back(end.get());
-    ends.push_back(std::move(end));
+    std::string capturePath = o.output.capture;
+    if (!capturePath.empty() && o.links.size() > 1) capturePath += "." + std::to_string(i + 1);
+    auto host = std::make_unique<CapturedHost>();
+    if (!host->open(std::move(end), runner, capturePath, "flock", text, config.line))
+      return kExitCheckFailed;
+    ports.push_back(&host->end());
+    ends.push_back(std::move(host));
   }
 
   Session session(runner, ports, config);

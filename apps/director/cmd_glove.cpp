@@ -60,10 +60,13 @@ int runGloveRead(const GloveReadOptions& o) {
 
   io::RealtimeRunner runner;
   int rc = kExitOk;
-  auto host = openHostLinkOrExplain(runner, o.link, config.line, rc);
-  if (!host) return rc;
+  CapturedHost host;
+  auto end = openHostLinkOrExplain(runner, o.link, config.line, rc);
+  if (!end) return rc;
+  if (!host.open(std::move(end), runner, o.output.capture, "glove", o.link, config.line))
+    return kExitCheckFailed;
 
-  glove::Session session(runner, *host, config);
+  glove::Session session(runner, host.end(), config);
   session.onSample([&](const glove::Sample& s) {
     if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";

@@ -173,7 +173,7 @@ void registerServeCommand(CLI::App& root, Action& action) {
       ->capture_default_str();
   sub->add_option("--motion", o->motion,
                   "What the emulated subject does: a built-in motion (`director motion list`) "
-                  "or a motion-script file")
+                  "a motion-script file or a body-data recording (`director record`)")
       ->capture_default_str();
   sub->add_option("--calibration", o->calibration,
                   "Subject calibration file (overrides the rig file's `calibration:`)");

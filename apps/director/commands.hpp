@@ -28,5 +28,7 @@ void registerBenchCommand(CLI::App& root, Action& action);    // cmd_bench.cpp
 void registerEmulateEyeCommand(CLI::App& emulate, Action& action);    // cmd_emulate_eye.cpp
 void registerEmulateFlockCommand(CLI::App& emulate, Action& action);  // cmd_emulate_flock.cpp
 void registerEmulateGloveCommand(CLI::App& emulate, Action& action);  // cmd_emulate_glove.cpp
+/// `director emulate --replay CAPTURE` and its options.
+void addEmulateReplayOptions(CLI::App& emulate, Action& action);      // cmd_emulate_replay.cpp
 
 }  // namespace director::app

@@ -15,7 +15,9 @@
 
 #include "apps/director/command.hpp"
 #include "apps/director/event_log.hpp"
+#include "core/capture/tap.hpp"
 #include "core/device/vocabulary.hpp"
+#include "io/capture_file.hpp"
 #include "io/link_spec.hpp"
 #include "io/signals.hpp"
 
@@ -49,6 +51,49 @@ struct ReadOutputOptions {
   double durationSeconds = 0.0;  ///< 0: until SIGINT/SIGTERM
   int every = 1;                 ///< print every Nth sample
   bool quiet = false;            ///< no samples, only events and the summary
+  std::string capture;           ///< byte capture of the session to write ("" none)
+};
+
+/// A host end that, when asked, records the session's bytes and line
+/// events into a capture file (docs/capture-format.md), which `director
+/// emulate --replay` plays back to a driver later.
+class CapturedHost {
+ public:
+  /// `path` empty: no capture, the end as it is. Otherwise logs why and
+  /// returns false when the file cannot be created.
+  bool open(std::unique_ptr<link::HostEnd> inner, const Clock& clock, const std::string& path,
+            const std::string& device, const std::string& linkText,
+            const link::LineSettings& line) {
+    inner_ = std::move(inner);
+    if (path.empty()) return true;
+    Status status;
+    sink_ = io::CaptureFileSink::create(
+        path,
+        {{"device", device}, {"link", linkText}, {"line", line.toString()},
+         {"created-by", "director " + device + " read"}},
+        status);
+    if (!sink_) {
+      spdlog::error("--capture {}: {}", path, status.reason());
+      return false;
+    }
+    tap_ = std::make_unique<capture::TapHostEnd>(*inner_, clock, *sink_);
+    return true;
+  }
+  ~CapturedHost() {
+    if (sink_) {
+      const std::uint64_t events = sink_->eventsWritten();
+      if (const Status s = sink_->close(); !s)
+        spdlog::error("capture {}: {}", sink_->path().string(), s.reason());
+      else
+        spdlog::info("capture {}: {} events", sink_->path().string(), events);
+    }
+  }
+  [[nodiscard]] link::HostEnd& end() { return tap_ ? *tap_ : *inner_; }
+
+ private:
+  std::unique_ptr<link::HostEnd> inner_;
+  std::unique_ptr<io::CaptureFileSink> sink_;
+  std::unique_ptr<capture::TapHostEnd> tap_;
 };
 
 /// Adds --duration, --every and --quiet to a `read` subcommand.
@@ -59,6 +104,9 @@ inline void addReadOutputOptions(CLI::App& read, ReadOutputOptions& o) {
   read.add_option("--every", o.every, "Print every Nth sample (of each unit)")
       ->check(CLI::PositiveNumber);
   read.add_flag("--quiet", o.quiet, "Print no samples, only events and the summary");
+  read.add_option("--capture", o.capture,
+                  "Record every byte of the session, both ways, with its instant, to this capture "
+                  "file (docs/capture-format.md; replay it with `director emulate --replay`)");
 }
 
 /// What a `read` command's run of its session came to.

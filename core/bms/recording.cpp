@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "core/bms/values.hpp"
+
 namespace director::bms {
 
 bytes::Bytes encodeRecordingStart(const framing::TextHeader& header) {
@@ -101,6 +103,49 @@ RecordingDecoder::Step RecordingDecoder::next(RecordingEntry& entry) {
     ++entries_;
     return Step::Entry;
   }
+}
+
+body::BodyFrame frameOf(const DataRecord& record) {
+  body::BodyFrame frame = nanFrame();
+  applyValues(record.mask, record.values, frame);
+  frame.sequence = record.frameSequence;
+  frame.updatedAt = record.modelUpdatedAt;
+  frame.stale = record.stale;
+  return frame;
+}
+
+RecordedFrames framesFromRecording(bytes::ByteSpan file, Status& status) {
+  RecordedFrames out;
+  RecordingDecoder decoder;
+  decoder.feed(file);
+  decoder.finish();
+  RecordingEntry entry;
+  std::optional<std::uint32_t> lastSequence;
+  for (;;) {
+    const auto step = decoder.next(entry);
+    if (step != RecordingDecoder::Step::Entry) {
+      if (step == RecordingDecoder::Step::Error) {
+        status = {Errc::InvalidArgument, decoder.problem().value_or("not a recording")};
+        return {};
+      }
+      out.problem = decoder.problem();
+      break;
+    }
+    if (std::holds_alternative<ErrorMessage>(entry.message)) break;  // the session ended there
+    const auto* record = std::get_if<DataRecord>(&entry.message);
+    if (record == nullptr) continue;
+    if (lastSequence && *lastSequence == record->frameSequence) continue;  // a repeated POLL answer
+    if (!out.frames.empty() && record->modelUpdatedAt <= out.frames.back().updatedAt) continue;
+    lastSequence = record->frameSequence;
+    out.parts |= record->mask;
+    out.frames.push_back(frameOf(*record));
+  }
+  if (out.frames.empty()) {
+    status = {Errc::InvalidArgument, "the recording holds no body data"};
+    return {};
+  }
+  status = Status::ok();
+  return out;
 }
 
 }  // namespace director::bms

@@ -16,9 +16,13 @@
 #include <string>
 #include <string_view>
 
+#include <vector>
+
 #include "core/bms/wire.hpp"
+#include "core/body/skeleton.hpp"
 #include "core/bytes.hpp"
 #include "core/framing.hpp"
+#include "core/status.hpp"
 
 namespace director::bms {
 
@@ -78,5 +82,25 @@ class RecordingDecoder {
   std::optional<framing::TextHeader> header_;
   std::optional<std::string> problem_;
 };
+
+/// A recording's body model updates as frames, in order: what a recording
+/// is when it is used as motion (docs/bodydata-format.md § As motion).
+struct RecordedFrames {
+  std::vector<body::BodyFrame> frames;  ///< updatedAt = the model instant recorded
+  body::PartMask parts = 0;             ///< every part any DATA carried
+  /// Why reading stopped early (a torn tail: every complete record is in
+  /// `frames`); unset at a clean end.
+  std::optional<std::string> problem;
+};
+
+/// The body model frame a DATA record carries: its parts' values, NaN
+/// elsewhere; sequence, updatedAt and stale from the record.
+[[nodiscard]] body::BodyFrame frameOf(const DataRecord& record);
+
+/// Every distinct model update of a whole recording (repeated POLL answers
+/// of one update are kept once; a server ERROR ends it). InvalidArgument
+/// if the bytes are not a recording, are damaged before their end, or hold
+/// no body data.
+[[nodiscard]] RecordedFrames framesFromRecording(bytes::ByteSpan file, Status& status);
 
 }  // namespace director::bms

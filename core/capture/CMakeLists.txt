@@ -1,3 +1,3 @@
 director_add_library(capture
-  SOURCES capture.cpp tap.cpp
+  SOURCES capture.cpp tap.cpp replay.cpp
   DEPENDS director::link)

@@ -2,4 +2,4 @@
 # utterances and segments in, body actions and bee commands out (issue 8).
 director_add_library(controller
   SOURCES utterance.cpp recording.cpp grammar.cpp controller.cpp
-  DEPENDS director::creatures director::segment director::body director::core)
+  DEPENDS director::bms director::creatures director::segment director::body director::core)

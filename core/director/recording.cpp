@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "core/bms/recording.hpp"
 #include "core/creatures/bee_protocol.hpp"
 
 namespace director::control {
@@ -46,6 +47,15 @@ std::string formatRecording(const Recording& r) {
 
 Recording parseRecording(std::string_view text, Status& status, Instant origin) {
   Recording r;
+  if (text.starts_with(bms::kRecordingMagic)) {  // a body-data recording (director record)
+    auto recorded = bms::framesFromRecording(
+        bytes::ByteSpan(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), status);
+    if (!status) return {};
+    const Instant t0 = recorded.frames.front().updatedAt;
+    for (body::BodyFrame& f : recorded.frames) f.updatedAt = origin + (f.updatedAt - t0);
+    r.frames = std::move(recorded.frames);
+    return r;
+  }
   status = Status::ok();
   std::size_t lineNo = 0;
   bool header = false;

@@ -34,7 +34,10 @@ struct Recording {
 };
 
 [[nodiscard]] std::string formatRecording(const Recording& recording);
-/// Frames come back with updatedAt = `origin` + T.
+/// Frames come back with updatedAt = `origin` + T. `text` may also be a
+/// whole body-data recording (`director record`; it starts with the
+/// "DIRECTOR-BODYDATA 1" magic): its model updates, NaN where a part was
+/// not recorded, time 0 at the first update.
 [[nodiscard]] Recording parseRecording(std::string_view text, Status& status,
                                        Instant origin = kTimeZero);
 

@@ -2,5 +2,5 @@
 # (posture → what each device reports) that the emulators' sensor sources
 # use (issue 6). Parses script text handed to it; opens no files.
 director_add_library(motion
-  SOURCES script.cpp gestures.cpp forward_model.cpp scripted_subject.cpp
-  DEPENDS director::body director::core yaml-cpp)
+  SOURCES script.cpp gestures.cpp forward_model.cpp scripted_subject.cpp recorded_motion.cpp
+  DEPENDS director::bms director::body director::core yaml-cpp)

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/bms/recording.hpp"
 #include "core/body/ranges.hpp"
 #include "core/body/text.hpp"
 #include "core/body/yaml_read.hpp"
 #include "core/motion/gestures.hpp"
+#include "core/motion/recorded_motion.hpp"
 
 namespace director::motion {
 
@@ -151,6 +153,16 @@ bool MotionScript::eyeOpen(double seconds) const {
     if (t >= start && t < start + length) return false;
   }
   return true;
+}
+
+void MotionScript::setKeyframes(KeyframeTrack track) {
+  const std::size_t channel = track.channel;
+  if (trackOf_[channel] >= 0) {
+    keyframes[static_cast<std::size_t>(trackOf_[channel])] = std::move(track);
+    return;
+  }
+  trackOf_[channel] = static_cast<int>(keyframes.size());
+  keyframes.push_back(std::move(track));
 }
 
 std::optional<double> MotionScript::duration() const {
@@ -519,6 +531,10 @@ class ScriptParser {
 };
 
 Status MotionScript::parse(std::string_view text, MotionScript* out) {
+  if (text.starts_with(bms::kRecordingMagic)) {
+    return scriptFromRecording(
+        bytes::ByteSpan(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), out);
+  }
   return ScriptParser(0).parse(text, out);
 }
 

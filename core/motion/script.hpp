@@ -115,8 +115,14 @@ class MotionScript {
  public:
   MotionScript() { trackOf_.fill(-1); }
 
-  /// Parses script text. Errors name the line, column and field.
+  /// Parses script text. Errors name the line, column and field. Text
+  /// that is a body-data recording (it starts with the recording's magic
+  /// line) is read as recorded motion instead (recorded_motion.hpp).
   [[nodiscard]] static Status parse(std::string_view text, MotionScript* out);
+
+  /// Gives `track.channel` this keyframe track (replacing any it had);
+  /// points must be non-empty with strictly increasing times.
+  void setKeyframes(KeyframeTrack track);
 
   /// The posture at `seconds` from the script's start; the torso position
   /// is relative to the standing position (add the rig's standingCm).
@@ -141,6 +147,9 @@ class MotionScript {
   std::vector<std::pair<double, double>> blinks;  ///< (start, duration) seconds
   NoiseSpec noise;
   bool hasNoise = false;  ///< the script said `noise:`
+  /// torso.x/y/z are the torso centre in the world frame, not offsets from
+  /// the rig's standing position (recorded motion).
+  bool torsoAbsolute = false;
 
  private:
   [[nodiscard]] double localTime(double seconds) const;

@@ -51,7 +51,7 @@ const ScriptedSubject::Evaluated& ScriptedSubject::evaluated(Instant t) const {
     Evaluated e;
     e.at = t;
     e.posture = script_.at(seconds(t));
-    e.posture.torsoPositionCm += model_.rig().standingCm;
+    if (!script_.torsoAbsolute) e.posture.torsoPositionCm += model_.rig().standingCm;
     e.pose = model_.pose(e.posture);
     cache_ = std::move(e);
   }

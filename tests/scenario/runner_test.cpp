@@ -6,8 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
+#include "core/bms/recording.hpp"
+#include "core/bms/values.hpp"
 #include "scenario/report.hpp"
 
 namespace director::scenario {
@@ -60,6 +67,41 @@ TEST(Runner, ADroppedByteCostsARecordAndIsExplained) {
   ASSERT_EQ(r.faults.size(), 1u);
   ASSERT_TRUE(r.faults[0].recoverySeconds);
   EXPECT_GT(r.devices[0].emitted, r.devices[0].received);
+  EXPECT_TRUE(r.passed()) << reportJson(r);
+}
+
+TEST(Runner, ARecordingIsAMotion) {
+  // Two seconds of a right hand closing its fore finger, as `director record` writes them.
+  bytes::Bytes file = bms::encodeRecordingStart({{"rig", "thesis"}});
+  for (std::uint32_t n = 1; n <= 200; ++n) {
+    body::BodyFrame f = bms::nanFrame();
+    for (const body::Field& field : body::partLayout(body::Part::RightHand))
+      body::setFieldValue(f, field, 0.0);
+    f.angle(body::Dof::RightForeMcp) = 0.4 * n;
+    bms::DataRecord d;
+    d.frameSequence = d.recordSequence = n;
+    d.mask = body::kMaskRH;
+    d.modelUpdatedAt = Instant{std::chrono::milliseconds(10 * n)};
+    d.sentAt = d.modelUpdatedAt;
+    bms::quantizeFrame(f, d.mask, d.values);
+    bms::appendEntry(file, d.sentAt, bms::encode(d));
+  }
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("director-runner-test-" + std::to_string(::getpid()) + ".bodydata");
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+  LoadedScenario l;
+  const Status s = loadScenarioText(std::string(kGloveRig) + "motion: " + path.string() +
+                                        "\nduration_s: 2\nassertions:\n  - rate:\n  - loss:\n",
+                                    "inline.yaml", &l);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(s) << s.reason();
+  EXPECT_TRUE(l.motion.torsoAbsolute);
+  ASSERT_TRUE(l.motion.duration());
+  EXPECT_NEAR(*l.motion.duration(), 1.99, 1e-9);
+  EXPECT_NEAR(l.motion.at(1.0).angle(body::Dof::RightForeMcp), 40.4, 1e-6);
+  RunResult r;
+  ASSERT_TRUE(runScenario(l, RunOptions{}, &r));
   EXPECT_TRUE(r.passed()) << reportJson(r);
 }
 

@@ -2,8 +2,8 @@ director_add_test(glove_codec
   SOURCES protocol_test.cpp codec_test.cpp decoder_fuzz_test.cpp
   DEPENDS director::glove_driver)
 director_add_test(glove_session
-  SOURCES session_test.cpp
-  DEPENDS director::glove_driver director::glove_emulator)
+  SOURCES session_test.cpp capture_replay_test.cpp
+  DEPENDS director::glove_driver director::glove_emulator director::capture)
 # Ring 3: real ptys and the wall clock; also runs `director emulate glove`.
 director_add_test(glove_realtime
   SOURCES realtime_test.cpp
