@@ -34,6 +34,7 @@ add_subdirectory(io)
 add_subdirectory(server)
 add_subdirectory(rig)
 add_subdirectory(scenario)
+add_subdirectory(web)
 add_subdirectory(apps/director)
 # Benchmarks report speed (docs/performance.md); the sanitizer preset leaves
 # them out, since instrumented figures mean nothing.

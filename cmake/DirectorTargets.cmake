@@ -125,8 +125,12 @@ option(DIRECTOR_TEST_PER_CASE "Register each gtest case as its own CTest test" O
 # EyePair). docs/performance.md, "Build time (CI)".
 option(DIRECTOR_RATE_CASES "Run the real-time rate cases (seconds of wall clock each)" ON)
 
+# The viewer page in headless Chromium (label browser; tests/server/viewer).
+option(DIRECTOR_BROWSER_TESTS "Test the viewer page in headless Chromium (label browser)" ON)
+
 # Labels in use: unit (rings 1-2, virtual time), realtime (ring 3, real
-# ptys and the wall clock), scenario (ring 4). Real-time tests run one at a
+# ptys and the wall clock), scenario (ring 4), browser (a page in headless
+# Chromium; always with realtime). Real-time tests run one at a
 # time (RESOURCE_LOCK) so they do not disturb each other's timing.
 function(director_add_test name)
   cmake_parse_arguments(ARG "SERIAL;NO_UNITY" "TIMEOUT" "SOURCES;DEPENDS;LABELS;RATE_CASES" ${ARGN})

@@ -8,3 +8,6 @@ director_add_library(server
 
 # server/bee/: the bee's command service on TCP (issue 8).
 add_subdirectory(bee)
+
+# server/viewer/: the web viewer's HTTP/WebSocket server and DataView (issue 17).
+add_subdirectory(viewer)

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   registerConvertCommand(app, action);
   registerServeCommand(app, action);
   registerBenchCommand(app, action);
+  registerViewCommand(app, action);
 
   try {
     app.parse(argc, argv);
