@@ -48,8 +48,10 @@ function degreesBetween(u, v) {
 export class Scene {
   constructor(container) {
     this.container = container;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(window.devicePixelRatio || 1);
+    // No multisampling: where WebGL is software (headless, no GPU) it would
+    // cost more than the rest of the page.
+    this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     container.appendChild(this.renderer.domElement);
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(0xdfe4ea);
@@ -108,13 +110,15 @@ export class Scene {
       this.orbit.azimuth -= (e.clientX - last[0]) * 0.4;
       this.orbit.elevation = Math.min(85, Math.max(-5, this.orbit.elevation + (e.clientY - last[1]) * 0.3));
       last = [e.clientX, e.clientY];
+      this.cameraMoved = true;
     });
     el.addEventListener('wheel', (e) => {
       this.orbit.user = true;
       this.orbit.distance = Math.min(3000, Math.max(100, this.orbit.distance * (e.deltaY > 0 ? 1.1 : 0.9)));
+      this.cameraMoved = true;
       e.preventDefault();
     }, { passive: false });
-    el.addEventListener('dblclick', () => { this.orbit.user = false; });
+    el.addEventListener('dblclick', () => { this.orbit.user = false; this.cameraMoved = true; });
   }
 
   resize() {
@@ -123,6 +127,7 @@ export class Scene {
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    this.cameraMoved = true;
   }
 
   mesh(map, group, name, geometry) {

@@ -239,6 +239,7 @@ $('model').addEventListener('change', () => {
 
 // --- drawing ----------------------------------------------------------------
 let drawnSeq = null;
+let renderedSeq = null;
 let lastPlot = 0;
 function animate(now) {
   requestAnimationFrame(animate);
@@ -260,7 +261,12 @@ function animate(now) {
     lastPlot = now;
     plots.redraw();
   }
-  scene.render();
+  // Render only what changed: a new frame, or the camera moved by hand.
+  if (drawnSeq !== renderedSeq || scene.cameraMoved) {
+    renderedSeq = drawnSeq;
+    scene.cameraMoved = false;
+    scene.render();
+  }
   notify();
 }
 

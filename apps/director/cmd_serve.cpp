@@ -69,7 +69,7 @@ int runServe(const ServeOptions& o) {
   motion::MotionScript script;
   std::string motionName;
   if (!loadMotionScript(o.motion, &script, &motionName)) return kExitUsage;
-  const motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
+  motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
 
   // The calibration the body model uses: --calibration, else the rig
   // file's, else (emulated devices) the emulated subject's own, else the
@@ -102,6 +102,9 @@ int runServe(const ServeOptions& o) {
   }
 
   io::RealtimeRunner runner;
+  // The script's time 0 is now, so `start: 5` in a motion script is 5 s
+  // after the server starts (not 5 s after the machine booted).
+  subject.setStart(runner.now());
   rig::LiveRigOptions options;
   options.server.address = endpoint->first;
   options.server.port = endpoint->second;

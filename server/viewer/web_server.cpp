@@ -399,6 +399,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return;
     }
     const ConnectionId id = s.next++;
+    if (s.config.socketSendBuffer > 0) {
+      beast::error_code ignored;
+      stream_.socket().set_option(
+          boost::asio::socket_base::send_buffer_size(static_cast<int>(s.config.socketSendBuffer)),
+          ignored);
+    }
     auto session = std::make_shared<WsSession>(stream_.release_socket(), shared_, id, s.config);
     s.sessions.emplace(id, session);
     session->run(std::move(req));

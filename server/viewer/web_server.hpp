@@ -22,7 +22,9 @@
 ///   replaced), so a slow reader gets the newest frame, never a backlog.
 ///   Memory per connection is bounded by the queue's bounds plus one
 ///   message per slot and the one being written. Ordered messages go
-///   first, then the slots in index order.
+///   first, then the slots in index order. The socket's send buffer is kept
+///   small (socketSendBuffer), so what a slow reader has not read yet is a
+///   few frames, not seconds of them.
 /// - **Bad input** (an HTTP request that is too large or malformed, a
 ///   WebSocket message over the limit) closes that connection only, with
 ///   the reason in the counters; the server goes on.
@@ -61,6 +63,10 @@ struct WebServerConfig {
   std::size_t maxQueuedMessages = 1024;
   std::size_t maxQueuedBytes = 8u << 20;
   std::size_t maxRequestBytes = 64u << 10;  ///< an HTTP request, or one WebSocket message
+  /// SO_SNDBUF of each WebSocket (Linux doubles it): small, so that a slow
+  /// reader backs up into the latest slots within a few frames instead of
+  /// seconds of frames waiting in the kernel. 0: the system's default.
+  std::size_t socketSendBuffer = 64u << 10;
 };
 
 struct WebServerStats {

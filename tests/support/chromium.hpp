@@ -55,7 +55,7 @@ class Chromium {
       error_ = "pipe failed";
       return;
     }
-    const int log = open(logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int log = ::open(logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     pid_ = fork();
     if (pid_ == 0) {
       // fd 3: commands in; fd 4: replies and events out. Move the ends
@@ -65,7 +65,7 @@ class Chromium {
       dup2(readEnd, 3);
       dup2(writeEnd, 4);
       if (log >= 0) dup2(log, STDERR_FILENO);
-      const int null = open("/dev/null", O_RDWR);
+      const int null = ::open("/dev/null", O_RDWR);
       dup2(null, STDIN_FILENO);
       dup2(null, STDOUT_FILENO);
       for (int fd = 5; fd < 1024; ++fd) close(fd);
@@ -187,7 +187,13 @@ class Chromium {
                                         : d.value("text", d.dump()));
       return std::nullopt;
     }
-    return r["result"].value("value", Json());
+    const Json& result = r["result"];
+    if (result.value("type", "") == "undefined") return Json();
+    if (!result.contains("value")) {
+      fail(why, "not a JSON value: " + result.dump());
+      return std::nullopt;
+    }
+    return result["value"];
   }
 
   /// Types text into the focused element, as a keyboard would insert it.
@@ -277,7 +283,12 @@ class Chromium {
     Json m = Json::parse(text, nullptr, false);
     if (m.is_discarded()) return;
     if (m.contains("id")) {
-      replies_[m["id"].get<std::int64_t>()] = std::move(m);
+      if (!m["id"].is_number_integer()) {
+        errors_.push_back("DevTools: " + m.dump().substr(0, 300));  // a reply to nothing we sent
+        return;
+      }
+      const auto id = m["id"].get<std::int64_t>();  // before the move below
+      replies_[id] = std::move(m);
       return;
     }
     const std::string method = m.value("method", "");

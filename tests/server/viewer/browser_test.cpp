@@ -27,7 +27,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using testing::Chromium;
+using director::testing::Chromium;
+using director::testing::DirectorProcess;
 using Json = nlohmann::json;
 
 fs::path outputDir() {
@@ -77,8 +78,10 @@ TEST(ViewerBrowser, LiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTextBox) {
                           ".then(() => directorViewer.hello.protocol)", 20s),
             "director-viewer");
 
-  // Frames at 60 Hz ± 10 %, counted as they arrive over two seconds.
-  const Json rate = eval(browser, "new Promise(r => setTimeout(() => r(directorViewer.rate(2000)), 2050))");
+  // Frames at 60 Hz ± 10 %, counted as they arrive over three seconds,
+  // after a second for the page to settle (its first frames arrive while
+  // the scripts load).
+  const Json rate = eval(browser, "new Promise(r => setTimeout(() => r(directorViewer.rate(3000)), 4050))");
   EXPECT_NEAR(rate.get<double>(), 60.0, 6.0);
 
   // The subject flaps its arms (±30° at 2 Hz): the drawn shoulder angle
@@ -149,13 +152,13 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
                            "  - {name: flap-arms, start: 5, duration: 3}\n";
   {
     // Record 7 s of the emulated rig as a user would.
-    testing::DirectorProcess serve({"serve", "--rig", DIRECTOR_SOURCE_DIR "/scenarios/rig-thesis.yaml",
+    DirectorProcess serve({"serve", "--rig", DIRECTOR_SOURCE_DIR "/scenarios/rig-thesis.yaml",
                                     "--emulate", "--motion", motion.string(), "--listen",
                                     "127.0.0.1:0", "--status", "0"});
     const auto listening = serve.readLine(20s);
     ASSERT_TRUE(listening && listening->rfind("listening ", 0) == 0) << listening.value_or("(none)");
     const std::string address = listening->substr(10);
-    testing::DirectorProcess record({"record", "--connect", address, "--rate", "100",
+    DirectorProcess record({"record", "--connect", address, "--rate", "100",
                                      "--duration", "7", "-o", recording.string()});
     EXPECT_EQ(record.wait(), 0);
     serve.stop(SIGINT);
@@ -164,7 +167,7 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
   ASSERT_TRUE(loadRecording(recording, rec));
   ASSERT_GT(rec.frames.size(), 500U);
 
-  testing::DirectorProcess dataview({"view", recording.string(), "--view", "127.0.0.1:0", "--paused"});
+  DirectorProcess dataview({"view", recording.string(), "--view", "127.0.0.1:0", "--paused"});
   const auto url = dataview.readLine(20s);
   ASSERT_TRUE(url && url->rfind("viewer http://", 0) == 0) << url.value_or("(none)");
 
@@ -185,7 +188,10 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
   double lo = 1e300, hi = -1;
   for (std::size_t i = 0; i < rec.frames.size(); ++i) {
     const double v = s.push(rec.frames[i]).channelFiltered[0][0];
-    if (rec.seconds(i) > 1.0 && v < lo) lo = v, quiet = i;
+    // The flock needs about 2.5 s to come up: quiet means measured (no
+    // part stale) and still.
+    const bool measured = i >= 5 && rec.frames[i].stale == 0 && rec.frames[i - 5].stale == 0;
+    if (measured && rec.seconds(i) > 1.0 && v < lo) lo = v, quiet = i;
     if (v > hi) hi = v, loud = i;
   }
   ASSERT_GT(hi, ke.thresholdValue()) << "the recorded flap should start a segment";
@@ -201,20 +207,23 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
                              " colour: directorViewer.drawn.colors['left.upperarm'],"
                              " elevation: f.subject.angles[0]}))");
   };
+  // Seek positions on the slider's 0.01 s steps, at or before the update.
+  const auto step = [&](std::size_t i) { return std::floor(rec.seconds(i) * 100.0) / 100.0; };
   for (const std::size_t i : {quiet, loud}) {
-    const double t = std::round(rec.seconds(i) * 100.0) / 100.0;
+    const double t = step(i);
     const std::size_t shown = frameAt(rec, t);
     const Json at = seekTo(t);
     EXPECT_NEAR(at["t"].get<double>(), rec.seconds(shown), 1e-5) << "seek " << t;
     EXPECT_NEAR(at["shoulder"].get<double>(),
-                rec.frames[shown].angle(body::Dof::LeftShoulderElevation), 0.5);
+                rec.frames[shown].angle(body::Dof::LeftShoulderElevation), 0.5)
+        << "seek " << t << " (update " << shown << ", stale " << rec.frames[shown].stale << "): " << at;
     EXPECT_NEAR(at["colour"].get<double>(),
                 expectedColour(rec, ke.model, shown, segment::JointPair::Shoulder, segment::Side::Left),
                 0.01);
   }
-  const Json quietShown = seekTo(std::round(rec.seconds(quiet) * 100.0) / 100.0);
+  const Json quietShown = seekTo(step(quiet));
   EXPECT_LT(quietShown["colour"].get<double>(), 0.2);
-  const double loudT = std::round(rec.seconds(loud) * 100.0) / 100.0;
+  const double loudT = step(loud);
   EXPECT_GT(seekTo(loudT)["colour"].get<double>(), 0.5);
   ASSERT_TRUE(browser.screenshot(dir / "viewer-dataview.png", &why)) << why;
 
@@ -237,10 +246,19 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
     eval(browser, "(() => { const s = document.getElementById('speed'); s.value = '" + factor +
                       "'; s.dispatchEvent(new Event('change')); return true; })()");
     eval(browser, "document.getElementById('play').click(), true");
+    // The drawn position against the page's clock on every animation frame
+    // for 2.5 s, and the slope of a least-squares line through them.
     return eval(browser,
                 "directorViewer.waitFor(() => directorViewer.dataview.playing, 5000).then(() => new Promise(r => {"
-                " const p0 = directorViewer.drawnPosition, t0 = performance.now();"
-                " setTimeout(() => r((directorViewer.drawnPosition - p0) / ((performance.now() - t0) / 1000)), 1500); }))")
+                " const xs = [], ys = [], t0 = performance.now();"
+                " function f() { const now = performance.now();"
+                "  xs.push((now - t0) / 1000); ys.push(directorViewer.drawnPosition);"
+                "  if (now - t0 < 2500) { requestAnimationFrame(f); return; }"
+                "  const n = xs.length, mx = xs.reduce((a, b) => a + b) / n, my = ys.reduce((a, b) => a + b) / n;"
+                "  let sxy = 0, sxx = 0;"
+                "  for (let i = 0; i < n; ++i) { sxy += (xs[i] - mx) * (ys[i] - my); sxx += (xs[i] - mx) ** 2; }"
+                "  r(sxy / sxx); }"
+                " requestAnimationFrame(f); }))")
         .get<double>();
   };
   EXPECT_NEAR(speedOver("2"), 2.0, 0.3);

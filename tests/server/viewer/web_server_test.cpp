@@ -69,8 +69,8 @@ HttpResult request(io::RealtimeRunner& runner, std::uint16_t port, http::verb ve
 class Client {
  public:
   Client(io::RealtimeRunner& runner, std::uint16_t port, std::string origin = {},
-         bool read = true)
-      : runner_(runner), ws_(runner.context()), reading_(read) {
+         bool readAll = true)
+      : runner_(runner), ws_(runner.context()), reading_(readAll) {
     beast::get_lowest_layer(ws_).connect(
         tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port));
     if (!origin.empty()) {
@@ -348,14 +348,15 @@ TEST(ViewerServer, AReaderThatStopsReadingGetsTheNewestFrameNotABacklog) {
   // When the slow reader reads again it soon has the newest frame.
   slow.startReading();
   std::optional<Json> frame;
-  const bool newest = s.runner.runUntil(
+  bool newest = false;  // the predicate consumes messages, so it keeps its answer
+  s.runner.runUntil(
       [&] {
-        while (!slow.messages.empty()) {
+        while (!newest && !slow.messages.empty()) {
           frame = Json::parse(slow.messages.front());
           slow.messages.pop_front();
-          if ((*frame)["type"] == "frame" && (*frame)["seq"] == last) return true;
+          newest = (*frame)["type"] == "frame" && (*frame)["seq"] == last;
         }
-        return false;
+        return newest;
       },
       10s);
   EXPECT_TRUE(newest) << "last frame seen: " << (frame ? frame->dump().substr(0, 80) : "none");
