@@ -7,6 +7,8 @@ import uPlot from './lib/uPlot.esm.js';
 
 export const PAIRS = ['shoulder', 'elbow', 'wrist', 'finger'];
 const PAIR_COLORS = { shoulder: '#c0392b', elbow: '#d68910', wrist: '#1f77b4', finger: '#2e8b57' };
+/// The energy plot's floor (log scale).
+const FLOOR = 0.01;
 const DEVICE_COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f'];
 
 /// A ring of samples: times and one array per series, at most `max` long.
@@ -40,6 +42,8 @@ export class Plots {
     this.strip = stripCanvas;
     this.energy = new Window([...PAIRS, 'threshold'], 60 * 120);
     this.segments = [];   // {start, end, pair}
+    this.track = false;   // DataView: the whole recording is plotted
+    this.cursor = null;   // DataView: the position
     this.open = null;     // {pair, since}
     this.strips = [];     // events: {kind, t, start, end, text, pair}
     this.devices = [];
@@ -62,7 +66,11 @@ export class Plots {
       ...sizeOf(this.energyEl, 170),
       legend: { show: true, live: false },
       cursor: { show: false },
-      scales: { x: { time: false }, y: { range: (u, lo, hi) => [0, Math.max(hi, plots.threshold * 1.5)] } },
+      // Log energy: the threshold (20 units) and a flap (hundreds) on one
+      // plot. Values below FLOOR are drawn at it.
+      scales: { x: { time: false },
+                y: { distr: 3, log: 10,
+                     range: (u, lo, hi) => [FLOOR, Math.max(hi * 1.5, plots.threshold * 10)] } },
       axes: [{ size: 24 }, { size: 40 }],
       series: [
         {},
@@ -70,11 +78,21 @@ export class Plots {
         { label: 'threshold', stroke: '#555', dash: [6, 4], width: 1, points: { show: false } },
       ],
       hooks: {
-        // Kept segments (and the open one) as bands behind the streams.
+        // Kept segments (and the open one) as bands behind the streams;
+        // DataView's position as a line over them.
         drawClear: [(u) => plots.drawSegments(u)],
+        draw: [(u) => plots.drawCursor(u)],
       },
     };
     this.energyPlot = new uPlot(opts, this.energy.data, this.energyEl);
+  }
+
+  drawCursor(u) {
+    if (this.cursor === null || this.cursor === undefined) return;
+    const x = u.valToPos(this.x(this.cursor), 'x', true);
+    if (x < u.bbox.left || x > u.bbox.left + u.bbox.width) return;
+    u.ctx.fillStyle = '#26303b';
+    u.ctx.fillRect(x - 1, u.bbox.top, 2, u.bbox.height);
   }
 
   drawSegments(u) {
@@ -95,9 +113,28 @@ export class Plots {
     if (this.open && last !== null) band(this.open.since, last + (this.origin ?? 0), this.open.pair, 0.08);
   }
 
-  /// One frame's energy block.
+  /// DataView: the whole recording under one model; the plot then shows it
+  /// all, with the position as a cursor.
+  setTrack(track) {
+    this.track = true;
+    this.origin = 0;
+    this.threshold = track.threshold;
+    const data = [track.t, ...PAIRS.map((p) => track.streams[p].map((v) => Math.max(FLOOR, v))),
+                  track.t.map(() => track.threshold)];
+    this.energy.data = data;
+    this.setSegments(track.segments);
+    this.energyPlot.setData(data);
+  }
+
+  /// One frame's energy block (live), or DataView's position.
   addEnergy(t, energy, { rewind = false } = {}) {
     if (!energy) return;
+    if (this.track) {
+      this.cursor = t;
+      this.open = null;
+      this.dirty = true;
+      return;
+    }
     if (this.origin === null && !rewind) this.origin = t;
     if (rewind) this.origin = 0;
     const x = this.x(t);
@@ -105,7 +142,7 @@ export class Plots {
     // DataView can jump backwards (seek, loop): start the window again.
     if (data.length && x < data[data.length - 1]) this.energy.clear();
     this.threshold = energy.threshold;
-    this.energy.push(x, [...PAIRS.map((p) => energy.streams[p]), energy.threshold]);
+    this.energy.push(x, [...PAIRS.map((p) => Math.max(FLOOR, energy.streams[p])), energy.threshold]);
     this.energy.trimBefore(x - this.windowS);
     this.open = energy.open;
     this.now = x;
@@ -163,7 +200,8 @@ export class Plots {
   redraw() {
     if (!this.dirty) return;
     this.dirty = false;
-    this.energyPlot.setData(this.energy.data);
+    if (this.track) this.energyPlot.redraw(false, false);
+    else this.energyPlot.setData(this.energy.data);
     this.drawStrip();
   }
 

@@ -310,11 +310,14 @@ export class Scene {
     const az = THREE.MathUtils.degToRad(o.azimuth);
     const el = THREE.MathUtils.degToRad(o.elevation);
     const t = new THREE.Vector3(...o.target);
-    this.camera.position.set(t.x + o.distance * Math.cos(el) * Math.cos(az),
-                             t.y + o.distance * Math.cos(el) * Math.sin(az),
-                             t.z + o.distance * Math.sin(el));
-    // Look between the stage and the subject beside it.
-    this.camera.lookAt(t.x, t.y + SUBJECT_SIDE_CM / 2, t.z);
+    // The stage and the subject beside it both in view: the camera looks at
+    // a point between them, from a little farther than the engine's camera.
+    const d = o.distance * 1.15;
+    const look = new THREE.Vector3(t.x, t.y + SUBJECT_SIDE_CM * 0.3, t.z);
+    this.camera.position.set(look.x + d * Math.cos(el) * Math.cos(az),
+                             look.y + d * Math.cos(el) * Math.sin(az),
+                             look.z + d * Math.sin(el));
+    this.camera.lookAt(look);
     this.renderer.render(this.scene, this.camera);
   }
 }

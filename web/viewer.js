@@ -28,7 +28,7 @@ const viewer = {
   arrivals: [],          // performance.now() of the last 600 frames
   status: null,
   dataview: null,
-  segments: null,
+  track: null,           // DataView: the whole recording under the selected model
   events: [],            // the last 500 strip events
   replies: [],           // the last 100 replies
   errors: [],            // protocol problems the page noticed
@@ -124,6 +124,10 @@ function handle(m) {
       $('title').textContent = (m.mode === 'dataview' ? 'DataView: ' : 'Director: ') + m.title;
       document.title = $('title').textContent;
       $('player').hidden = m.mode !== 'dataview';
+      // A recording takes no speech and has no devices.
+      $('speech').hidden = m.mode === 'dataview';
+      for (const id of ['rate-title', 'rate-plot']) $(id).hidden = m.mode === 'dataview';
+      if (m.mode === 'dataview') $('status').textContent = 'a recording: no devices';
       break;
     case 'frame':
       viewer.latest = m;
@@ -149,9 +153,9 @@ function handle(m) {
       viewer.dataview = m;
       showPlayer(m);
       break;
-    case 'segments':
-      viewer.segments = m;
-      plots.setSegments(m.segments);
+    case 'track':
+      viewer.track = m;
+      plots.setTrack(m);
       break;
     case 'reply':
       viewer.replies.push(m);

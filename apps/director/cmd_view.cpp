@@ -65,10 +65,7 @@ int runView(const ViewOptions& o) {
   viewer::DataViewSinks sinks;
   sinks.frame = [&](const viewer::FrameInputs& f) { server.publishFrame(f); };
   sinks.state = [&](const viewer::DataViewState& s) { server.publishDataView(s); };
-  sinks.segments = [&](segment::AttentionModel m, double threshold,
-                       std::span<const viewer::SegmentView> segments) {
-    server.publishSegments(m, threshold, segments);
-  };
+  sinks.track = [&](const viewer::TrackView& t) { server.publishTrack(t); };
   const std::size_t frames = recording.frames.size();
   const double duration = recording.durationS();
   const std::string parts = bms::partList(recording.info.available);

@@ -189,7 +189,25 @@ void DataViewPlayer::publishState() {
 void DataViewPlayer::selectModel(segment::AttentionModel model) {
   options_.model = model;
   const EnergyTrack& t = track();
-  if (sinks_.segments) sinks_.segments(t.model, t.threshold, t.segments);
+  if (!sinks_.track) return;
+  // The four streams over the whole recording, at most kTrackPoints of
+  // them: each the largest value of its stretch, so no peak is lost.
+  TrackView view;
+  view.model = t.model;
+  view.threshold = t.threshold;
+  view.segments = t.segments;
+  const std::size_t n = t.at.size();
+  const std::size_t stride = std::max<std::size_t>(1, (n + kTrackPoints - 1) / kTrackPoints);
+  for (std::size_t i = 0; i < n; i += stride) {
+    view.t.push_back(recording_.seconds(i));
+    for (std::size_t p = 0; p < segment::kJointPairCount; ++p) {
+      double peak = 0.0;
+      for (std::size_t k = i; k < std::min(n, i + stride); ++k)
+        peak = std::max(peak, t.at[k].sample.filtered[p]);
+      view.streams[p].push_back(peak);
+    }
+  }
+  sinks_.track(view);
 }
 
 Status DataViewPlayer::control(const Request& r) {

@@ -78,8 +78,7 @@ struct DataViewOptions {
 struct DataViewSinks {
   std::function<void(const FrameInputs&)> frame;
   std::function<void(const DataViewState&)> state;
-  std::function<void(segment::AttentionModel, double threshold, std::span<const SegmentView>)>
-      segments;
+  std::function<void(const TrackView&)> track;
 };
 
 class DataViewPlayer {

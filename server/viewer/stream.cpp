@@ -349,14 +349,23 @@ std::string encodeDataView(const DataViewState& s) {
   return w.take();
 }
 
-std::string encodeSegments(segment::AttentionModel model, double threshold,
-                           std::span<const SegmentView> segments) {
-  JsonWriter w(256 + 120 * segments.size());
-  writeTyped(w, "segments");
-  w.key("model").string(segment::attentionModelName(model));
-  w.key("threshold").number(threshold, kEnergy);
+std::string encodeTrack(const TrackView& track) {
+  JsonWriter w(512 + 64 * track.t.size() + 120 * track.segments.size());
+  writeTyped(w, "track");
+  w.key("model").string(segment::attentionModelName(track.model));
+  w.key("threshold").number(track.threshold, kEnergy);
+  w.key("t").beginArray();
+  for (double t : track.t) w.number(t, 3);
+  w.endArray();
+  w.key("streams").beginObject();
+  for (std::size_t p = 0; p < segment::kJointPairCount; ++p) {
+    w.key(segment::jointPairName(static_cast<segment::JointPair>(p))).beginArray();
+    for (double v : track.streams[p]) w.number(v, 3);
+    w.endArray();
+  }
+  w.endObject();
   w.key("segments").beginArray();
-  for (const SegmentView& s : segments) {
+  for (const SegmentView& s : track.segments) {
     w.beginObject();
     w.key("id").integer(static_cast<std::int64_t>(s.id));
     w.key("pair").string(segment::jointPairName(s.pair));

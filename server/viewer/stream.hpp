@@ -119,7 +119,7 @@ struct DataViewState {
   double threshold = 20.0;
 };
 
-/// A kept segment in DataView's segment list (times in recording seconds).
+/// A kept segment in DataView's track (times in recording seconds).
 struct SegmentView {
   std::uint64_t id = 0;
   segment::JointPair pair = segment::JointPair::Shoulder;
@@ -133,8 +133,18 @@ struct SegmentView {
 [[nodiscard]] std::string encodeStatus(Instant at, std::span<const DeviceStatusView> devices);
 [[nodiscard]] std::string encodeEvent(const StripEvent& event, std::uint64_t sequence);
 [[nodiscard]] std::string encodeDataView(const DataViewState& state);
-[[nodiscard]] std::string encodeSegments(segment::AttentionModel model, double threshold,
-                                         std::span<const SegmentView> segments);
+/// DataView's track: one attention model over the whole recording, its
+/// four streams sampled at `t` (recording seconds, at most kTrackPoints)
+/// and the segments it keeps.
+struct TrackView {
+  segment::AttentionModel model = segment::AttentionModel::KineticEnergy;
+  double threshold = 20.0;
+  std::vector<double> t;
+  std::array<std::vector<double>, segment::kJointPairCount> streams;
+  std::vector<SegmentView> segments;
+};
+inline constexpr std::size_t kTrackPoints = 2000;
+[[nodiscard]] std::string encodeTrack(const TrackView& track);
 /// The answer to a request that carried an id (ok, or the reason).
 [[nodiscard]] std::string encodeReply(std::optional<std::int64_t> id, std::string_view request,
                                       const Status& status);

@@ -22,7 +22,7 @@ void ViewerServer::stop() {
 
 void ViewerServer::onOpen(ConnectionId id) {
   web_.send(id, hello_);
-  if (segments_) web_.send(id, segments_);
+  if (track_) web_.send(id, track_);
   for (const Message& m : recent_) web_.send(id, m);
   if (status_) web_.sendLatest(id, kStatusSlot, status_);
   if (dataView_) web_.sendLatest(id, kDataViewSlot, dataView_);
@@ -82,10 +82,9 @@ void ViewerServer::publishDataView(const DataViewState& state) {
   web_.broadcastLatest(kDataViewSlot, dataView_);
 }
 
-void ViewerServer::publishSegments(segment::AttentionModel model, double threshold,
-                                   std::span<const SegmentView> segments) {
-  segments_ = makeMessage(encodeSegments(model, threshold, segments));
-  web_.broadcast(segments_);
+void ViewerServer::publishTrack(const TrackView& track) {
+  track_ = makeMessage(encodeTrack(track));
+  web_.broadcast(track_);
 }
 
 ViewerStats ViewerServer::stats() const {

@@ -8,9 +8,9 @@
 /// each message once and sends it to every page and script connected:
 /// frames and status into latest slots (a slow reader gets the newest,
 /// never a backlog), events and replies in order (bounded). Every new
-/// connection gets the hello, the last kRecentEvents events, DataView's
-/// segment list, and the latest status, DataView state and frame, so it
-/// starts complete.
+/// connection gets the hello, DataView's track, the last kRecentEvents
+/// events, and the latest status, DataView state and frame, so it starts
+/// complete.
 /// Requests from a page go to callbacks: typed utterances to the utterance
 /// handler (the live system's speech source), player controls to the
 /// control handler (DataView); each request with an id gets a reply with
@@ -86,8 +86,8 @@ class ViewerServer {
   void publishStatus(Instant at, std::span<const DeviceStatusView> devices);
   void publishEvent(const StripEvent& event);
   void publishDataView(const DataViewState& state);
-  void publishSegments(segment::AttentionModel model, double threshold,
-                       std::span<const SegmentView> segments);
+  /// DataView's whole-recording track (streams and kept segments).
+  void publishTrack(const TrackView& track);
 
   [[nodiscard]] ViewerStats stats() const;
   WebServer& web() { return web_; }
@@ -105,7 +105,7 @@ class ViewerServer {
   Message frame_;
   Message status_;
   Message dataView_;
-  Message segments_;
+  Message track_;
   std::deque<Message> recent_;
   std::uint64_t frameSeq_ = 0;
   std::uint64_t eventSeq_ = 0;

@@ -75,6 +75,8 @@ struct Played {
   std::vector<double> shoulderColour;
   std::vector<DataViewState> states;
   std::vector<std::pair<AttentionModel, std::size_t>> segmentLists;
+  std::size_t trackPoints = 0;
+  double trackPeak = 0.0;
 };
 
 struct Fixture {
@@ -90,8 +92,12 @@ struct Fixture {
       played.shoulderColour.push_back(f.energy->sample.channelFiltered[0][0] / f.energy->threshold);
     };
     sinks.state = [this](const DataViewState& st) { played.states.push_back(st); };
-    sinks.segments = [this](AttentionModel m, double, std::span<const SegmentView> list) {
-      played.segmentLists.emplace_back(m, list.size());
+    sinks.track = [this](const TrackView& t) {
+      played.segmentLists.emplace_back(t.model, t.segments.size());
+      played.trackPoints = t.t.size();
+      for (const auto& stream : t.streams) EXPECT_EQ(stream.size(), t.t.size());
+      if (!t.streams[0].empty())
+        played.trackPeak = *std::max_element(t.streams[0].begin(), t.streams[0].end());
     };
     player = std::make_unique<DataViewPlayer>(clock, std::move(rec), options, std::move(sinks));
   }
@@ -142,6 +148,10 @@ TEST(DataView, StartsWithTheSegmentsTheStateAndTheFirstFrame) {
   ASSERT_EQ(f.played.segmentLists.size(), 1U);
   EXPECT_EQ(f.played.segmentLists[0].first, AttentionModel::KineticEnergy);
   EXPECT_EQ(f.played.segmentLists[0].second, 1U);  // the one flap
+  EXPECT_EQ(f.played.trackPoints, 800U);            // every update (fewer than kTrackPoints)
+  double peak = 0.0;
+  for (const auto& e : f.player->track().at) peak = std::max(peak, e.sample.filtered[0]);
+  EXPECT_DOUBLE_EQ(f.played.trackPeak, peak);
   ASSERT_EQ(f.played.states.size(), 1U);
   EXPECT_FALSE(f.played.states[0].playing);
   EXPECT_EQ(f.played.states[0].frames, 800U);

@@ -217,10 +217,21 @@ TEST(Stream, StatusEventsDataViewAndSegments) {
   EXPECT_EQ(dv["model"], "power");
   EXPECT_EQ(dv["frames"], 750);
   EXPECT_DOUBLE_EQ(dv["speed"].get<double>(), 0.5);
-  const std::vector<SegmentView> list{{1, JointPair::Shoulder, 1.0, 4.5, 80.0}};
-  const Json segs = parsed(encodeSegments(segment::AttentionModel::KineticEnergy, 20, list));
-  EXPECT_EQ(segs["segments"][0]["pair"], "shoulder");
-  EXPECT_DOUBLE_EQ(segs["segments"][0]["end"].get<double>(), 4.5);
+  TrackView track;
+  track.t = {0.0, 0.5};
+  track.streams[0] = {1.0, 30.0};
+  track.streams[1] = {0.0, 0.0};
+  track.streams[2] = {0.0, 0.0};
+  track.streams[3] = {0.0, 2.0};
+  track.segments = {{1, JointPair::Shoulder, 1.0, 4.5, 80.0}};
+  const Json tr = parsed(encodeTrack(track));
+  EXPECT_EQ(tr["type"], "track");
+  EXPECT_EQ(tr["model"], "kinetic-energy");
+  EXPECT_EQ(tr["t"], Json({0.0, 0.5}));
+  EXPECT_DOUBLE_EQ(tr["streams"]["shoulder"][1].get<double>(), 30.0);
+  EXPECT_DOUBLE_EQ(tr["streams"]["finger"][1].get<double>(), 2.0);
+  EXPECT_EQ(tr["segments"][0]["pair"], "shoulder");
+  EXPECT_DOUBLE_EQ(tr["segments"][0]["end"].get<double>(), 4.5);
 }
 
 TEST(Stream, RequestsParseAndBadOnesSayWhy) {
