@@ -37,9 +37,10 @@ int runView(const ViewOptions& o) {
   }
   const auto model = segment::parseAttentionModel(o.model);
   if (!model) {
-    spdlog::error("--model: unknown attention model '{}' (kinetic-energy, momentum, power, "
-                  "position-kinetic-energy)",
-                  o.model);
+    spdlog::error(
+        "--model: unknown attention model '{}' (kinetic-energy, momentum, power, "
+        "position-kinetic-energy)",
+        o.model);
     return kExitUsage;
   }
   if (!(o.speed > 0) || o.speed > viewer::kMaxSpeed) {
@@ -80,9 +81,10 @@ int runView(const ViewOptions& o) {
   const int rc = io::runUntilSignal(runner);
   player.stop();
   const viewer::ViewerStats stats = server.stats();
-  spdlog::info("DataView: {} frames published; {} pages/scripts connected; {} frames replaced "
-               "for slow readers",
-               stats.framesPublished, stats.web.connectionsAccepted, stats.web.latestReplaced);
+  spdlog::info(
+      "DataView: {} frames published; {} pages/scripts connected; {} frames replaced "
+      "for slow readers",
+      stats.framesPublished, stats.web.connectionsAccepted, stats.web.latestReplaced);
   server.stop();
   return rc;
 }

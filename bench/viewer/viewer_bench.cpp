@@ -125,9 +125,12 @@ int main(int argc, char** argv) {
   double rateHz = 60.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--seconds") seconds = std::stod(argv[i + 1]);
-    else if (a == "--clients") clients = std::stoul(argv[i + 1]);
-    else if (a == "--rate") rateHz = std::stod(argv[i + 1]);
+    if (a == "--seconds")
+      seconds = std::stod(argv[i + 1]);
+    else if (a == "--clients")
+      clients = std::stoul(argv[i + 1]);
+    else if (a == "--rate")
+      rateHz = std::stod(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: bench_viewer [--seconds S] [--clients N] [--rate HZ]\n");
       return 2;
@@ -214,8 +217,7 @@ int main(int argc, char** argv) {
     updatedAt[view.stats().framesPublished + 1] = t;
     animator.cycle(scheduled);  // → the frame sink → one viewer frame
     publishMs.push_back(toSeconds(runner.now() - t) * 1e3);
-    if (updatedAt.size() > 4 * static_cast<std::size_t>(rateHz))
-      updatedAt.erase(updatedAt.begin());
+    if (updatedAt.size() > 4 * static_cast<std::size_t>(rateHz)) updatedAt.erase(updatedAt.begin());
   });
   const Duration cpu0 = threadCpu();
   runner.runUntil([] { return false; }, fromSeconds(seconds));
@@ -228,7 +230,8 @@ int main(int argc, char** argv) {
   const viewer::ViewerStats stats = view.stats();
   std::vector<double> rates, parsed;
   for (const auto& r : readers) {
-    if (r->frames > 1) rates.push_back(static_cast<double>(r->frames - 1) / toSeconds(r->lastAt - r->firstAt));
+    if (r->frames > 1)
+      rates.push_back(static_cast<double>(r->frames - 1) / toSeconds(r->lastAt - r->firstAt));
     parsed.insert(parsed.end(), r->parsedMs.begin(), r->parsedMs.end());
   }
   double load[3] = {0, 0, 0};
@@ -236,23 +239,28 @@ int main(int argc, char** argv) {
     if (std::fscanf(f, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = -1;
     std::fclose(f);
   }
-  std::printf("viewer stream: %zu connections, %.0f frames/s for %.0f s (load average %.2f %.2f %.2f)\n",
-              clients, rateHz, seconds, load[0], load[1], load[2]);
+  std::printf(
+      "viewer stream: %zu connections, %.0f frames/s for %.0f s (load average %.2f %.2f %.2f)\n",
+      clients, rateHz, seconds, load[0], load[1], load[2]);
   std::printf("  frames published %llu, written %llu, replaced for slow readers %llu\n",
               static_cast<unsigned long long>(stats.framesPublished),
               static_cast<unsigned long long>(writes),
               static_cast<unsigned long long>(stats.web.latestReplaced));
   std::printf("  received per connection: min %.2f  median %.2f frames/s\n",
-              rates.empty() ? 0 : *std::min_element(rates.begin(), rates.end()), quantile(rates, 0.5));
-  std::printf("  bytes per frame %.0f\n", writes ? static_cast<double>(bytes) / static_cast<double>(writes) : 0.0);
+              rates.empty() ? 0 : *std::min_element(rates.begin(), rates.end()),
+              quantile(rates, 0.5));
+  std::printf("  bytes per frame %.0f\n",
+              writes ? static_cast<double>(bytes) / static_cast<double>(writes) : 0.0);
   std::printf("  update -> written  p50 %.3f  p90 %.3f  p99 %.3f  max %.3f ms  (n=%zu)\n",
               quantile(writtenMs, 0.5), quantile(writtenMs, 0.9), quantile(writtenMs, 0.99),
               quantile(writtenMs, 1.0), writtenMs.size());
   std::printf("  update -> parsed   p50 %.3f  p90 %.3f  p99 %.3f  max %.3f ms  (n=%zu)\n",
               quantile(parsed, 0.5), quantile(parsed, 0.9), quantile(parsed, 0.99),
               quantile(parsed, 1.0), parsed.size());
-  std::printf("  publish (figure, segmenter, creatures, encode, hand to %zu connections) p50 %.3f  p99 %.3f ms\n",
-              clients, quantile(publishMs, 0.5), quantile(publishMs, 0.99));
+  std::printf(
+      "  publish (figure, segmenter, creatures, encode, hand to %zu connections) p50 %.3f  p99 "
+      "%.3f ms\n",
+      clients, quantile(publishMs, 0.5), quantile(publishMs, 0.99));
   std::printf("  server thread CPU %.1f %% of a core, %.3f ms per frame\n",
               100.0 * toSeconds(cpu) / seconds,
               sequence ? toSeconds(cpu) * 1e3 / static_cast<double>(sequence) : 0.0);

@@ -78,8 +78,7 @@ void digit(std::span<FigureSegment, 3> out, const Vec3& base, const Vec3& direct
 void drawHand(const BodyFrame& f, Side side, std::span<FigureSegment, kFigureSideSegments> out) {
   const Vec3& wrist = f.position(onSide(Point::LeftWrist, side));
   const Vec3& palm = f.position(onSide(Point::LeftPalm, side));
-  const SegmentAxes& axes =
-      f.axes[index(onSide(Segment::LeftPalm, side))];
+  const SegmentAxes& axes = f.axes[index(onSide(Segment::LeftPalm, side))];
   const bool stale = isStale(f, arm(side)) || isStale(f, hand(side));
   const double handCm = (palm - wrist).norm() / proportions::kPalmCentreOfHand;
   const Vec3 A = unitOr(axes.approach, -Vec3::UnitZ());

@@ -123,13 +123,14 @@ Status TcpBeeLink::send(std::string_view line) {
   if (line.find('\n') != std::string_view::npos)
     return {Errc::InvalidArgument, "bee link: one command per call (the line has a newline)"};
   if (line.size() >= kMaxLine)
-    return {Errc::InvalidArgument, "bee link: line longer than the bee accepts (" +
-                                       std::to_string(kMaxLine) + " bytes)"};
+    return {Errc::InvalidArgument,
+            "bee link: line longer than the bee accepts (" + std::to_string(kMaxLine) + " bytes)"};
   const auto parsed = creatures::parseBeeCommand(line);
   if (parsed.status && !parsed.command) return Status::ok();  // blank or comment: no reply
   if (parsed.command && parsed.command->verb == creatures::BeeVerb::Frames)
-    return {Errc::Unsupported, "bee link: 'frames' would interleave frames with the replies; "
-                               "frames come on a connection of their own (BeeFrameFeed)"};
+    return {Errc::Unsupported,
+            "bee link: 'frames' would interleave frames with the replies; "
+            "frames come on a connection of their own (BeeFrameFeed)"};
   Impl& c = *impl_;
   if (!c.open) {
     if (Status s = c.connect(); !s) return s;
@@ -145,10 +146,9 @@ Status TcpBeeLink::send(std::string_view line) {
   if (!c.run(
           c.options.replyTimeout,
           [&](auto done) {
-            boost::asio::async_write(c.socket, boost::asio::buffer(out),
-                                     [done](const boost::system::error_code& e, std::size_t) {
-                                       done(e);
-                                     });
+            boost::asio::async_write(
+                c.socket, boost::asio::buffer(out),
+                [done](const boost::system::error_code& e, std::size_t) { done(e); });
           },
           error)) {
     c.drop();
@@ -175,8 +175,9 @@ Status TcpBeeLink::send(std::string_view line) {
                                " s"};
   }
   if (error) return lost("the bee closed the connection before replying: " + error.message());
-  std::string reply(boost::asio::buffers_begin(c.input.data()),
-                    boost::asio::buffers_begin(c.input.data()) + static_cast<std::ptrdiff_t>(n) - 1);
+  std::string reply(
+      boost::asio::buffers_begin(c.input.data()),
+      boost::asio::buffers_begin(c.input.data()) + static_cast<std::ptrdiff_t>(n) - 1);
   c.input.consume(n);
   if (!reply.empty() && reply.back() == '\r') reply.pop_back();
   lastRoundTrip_ = std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now() - started);
@@ -266,7 +267,8 @@ void BeeFrameFeed::start(std::function<void(const std::string&)> onFrame,
     }
     boost::asio::async_write(self->socket, boost::asio::buffer(self->request),
                              [self](const boost::system::error_code& error, std::size_t) {
-                               if (error) self->fail({Errc::Closed, "bee frames: " + error.message()});
+                               if (error)
+                                 self->fail({Errc::Closed, "bee frames: " + error.message()});
                              });
     self->read();
   });

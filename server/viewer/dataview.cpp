@@ -69,8 +69,7 @@ EnergyTrack computeEnergyTrack(const LoadedRecording& recording, segment::Attent
   track.threshold = config.thresholdValue();
   segment::SegmenterListener listener;
   listener.kept = [&](const segment::Segment& s) {
-    track.segments.push_back(
-        {s.id, s.pair, toSeconds(s.start), toSeconds(s.end), s.peakEnergy});
+    track.segments.push_back({s.id, s.pair, toSeconds(s.start), toSeconds(s.end), s.peakEnergy});
   };
   segmenter.setListener(listener);
   track.at.reserve(recording.frames.size());
@@ -120,9 +119,9 @@ std::size_t DataViewPlayer::frameIndex() const {
   if (frames.empty()) return 0;
   const Instant at = kTimeZero + fromSeconds(std::max(0.0, position()));
   // The last update at or before the position.
-  const auto it = std::upper_bound(
-      frames.begin(), frames.end(), at,
-      [](Instant t, const body::BodyFrame& f) { return t < f.updatedAt; });
+  const auto it =
+      std::upper_bound(frames.begin(), frames.end(), at,
+                       [](Instant t, const body::BodyFrame& f) { return t < f.updatedAt; });
   return it == frames.begin() ? 0 : static_cast<std::size_t>(it - frames.begin()) - 1;
 }
 

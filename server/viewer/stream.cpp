@@ -230,10 +230,12 @@ std::string encodeHello(const HelloInfo& h) {
   w.key("title").string(h.title);
   w.key("rateHz").number(h.rateHz, 3);
   w.key("dofs").beginArray();
-  for (std::size_t d = 0; d < body::kDofCount; ++d) w.string(body::dofName(static_cast<body::Dof>(d)));
+  for (std::size_t d = 0; d < body::kDofCount; ++d)
+    w.string(body::dofName(static_cast<body::Dof>(d)));
   w.endArray();
   w.key("parts").beginArray();
-  for (std::size_t p = 0; p < body::kPartCount; ++p) w.string(body::partName(static_cast<body::Part>(p)));
+  for (std::size_t p = 0; p < body::kPartCount; ++p)
+    w.string(body::partName(static_cast<body::Part>(p)));
   w.endArray();
   w.key("pairs").beginArray();
   for (std::size_t p = 0; p < segment::kJointPairCount; ++p)

@@ -50,12 +50,12 @@ struct HelloInfo {
 /// One device's line of the status message: what the device layer reports
 /// (rig::DeviceStatus), without device knowledge.
 struct DeviceStatusView {
-  std::string name;          ///< "flock", "glove-left", ...
-  std::string state;         ///< the driver session's state
-  double rateHz = 0.0;       ///< records per second delivered over the last window
-  double nominalHz = 0.0;    ///< what the device should deliver (0: unknown)
+  std::string name;        ///< "flock", "glove-left", ...
+  std::string state;       ///< the driver session's state
+  double rateHz = 0.0;     ///< records per second delivered over the last window
+  double nominalHz = 0.0;  ///< what the device should deliver (0: unknown)
   std::uint64_t records = 0;
-  std::uint64_t lost = 0;    ///< records the driver estimates it missed
+  std::uint64_t lost = 0;  ///< records the driver estimates it missed
   std::uint64_t resyncs = 0;
   std::uint64_t discardedBytes = 0;
   std::uint64_t resets = 0;
@@ -77,8 +77,8 @@ struct EnergyView {
 /// What one frame message carries. Pointers are borrowed for the call.
 struct FrameInputs {
   Instant at{};
-  const body::BodyFrame* body = nullptr;            ///< the latest body-model update
-  const EnergyView* energy = nullptr;               ///< colours the subject, feeds the plots
+  const body::BodyFrame* body = nullptr;             ///< the latest body-model update
+  const EnergyView* energy = nullptr;                ///< colours the subject, feeds the plots
   const creatures::AnimationFrame* stage = nullptr;  ///< this process's animation engine
   /// Frames of other animation engines, as frameToJson lines (the frames a
   /// `director bee` process streams after `frames on`).
@@ -93,10 +93,10 @@ struct StripEvent {
   Instant at{};     ///< when it happened (the decision's instant, a segment's end)
   Instant start{};  ///< utterance and segment: the interval it covers
   Instant end{};
-  std::string text;  ///< the words, the bee line, or the decision's note
-  std::string pair;  ///< segment: the joint pair; command: the rule
-  std::string detail;  ///< command: the bee's reply; decision: its kind
-  double peak = 0.0;   ///< segment: the peak energy
+  std::string text;      ///< the words, the bee line, or the decision's note
+  std::string pair;      ///< segment: the joint pair; command: the rule
+  std::string detail;    ///< command: the bee's reply; decision: its kind
+  double peak = 0.0;     ///< segment: the peak energy
   std::uint64_t id = 0;  ///< segment id, decision index
 };
 [[nodiscard]] std::string_view stripKindName(StripEvent::Kind kind);

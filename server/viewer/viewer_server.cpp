@@ -6,7 +6,9 @@
 namespace director::viewer {
 
 ViewerServer::ViewerServer(io::RealtimeRunner& runner, ViewerConfig config)
-    : runner_(runner), config_(std::move(config)), web_(runner, config_.web),
+    : runner_(runner),
+      config_(std::move(config)),
+      web_(runner, config_.web),
       hello_(makeMessage(encodeHello(config_.hello))) {
   web_.setOpenHandler([this](ConnectionId id) { onOpen(id); });
   web_.setMessageHandler([this](ConnectionId id, std::string_view text) { onMessage(id, text); });
@@ -52,8 +54,7 @@ void ViewerServer::onMessage(ConnectionId id, std::string_view text) {
   if (!status) ++stats_.requestsRefused;
   // Every request is answered: with its id when it had one, and always
   // when it failed (so a script learns why).
-  if (parsed.id || !status)
-    web_.send(id, makeMessage(encodeReply(parsed.id, parsed.type, status)));
+  if (parsed.id || !status) web_.send(id, makeMessage(encodeReply(parsed.id, parsed.type, status)));
 }
 
 std::uint64_t ViewerServer::publishFrame(const FrameInputs& frame) {

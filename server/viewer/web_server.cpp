@@ -121,7 +121,9 @@ class HttpSession;
 
 struct WebServer::Shared {
   Shared(io::RealtimeRunner& r, WebServerConfig c)
-      : runner(r), config(std::move(c)), acceptor(r.context()),
+      : runner(r),
+        config(std::move(c)),
+        acceptor(r.context()),
         checkHost(isLoopbackAddress(config.address) || config.address == "localhost") {}
 
   io::RealtimeRunner& runner;
@@ -165,9 +167,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.set_option(websocket::stream_base::decorator(
         [](websocket::response_type& res) { res.set(http::field::server, "director"); }));
     ws_.read_message_max(maxRead_);
-    ws_.async_accept(request_, [self = shared_from_this()](beast::error_code error) {
-      self->onAccept(error);
-    });
+    ws_.async_accept(
+        request_, [self = shared_from_this()](beast::error_code error) { self->onAccept(error); });
   }
 
   void send(Message m) {
@@ -314,10 +315,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     parser_->header_limit(kHeaderLimit);
     parser_->body_limit(s->config.maxRequestBytes);
     stream_.expires_after(kHttpTimeout);
-    http::async_read(stream_, buffer_, *parser_,
-                     [self = shared_from_this()](beast::error_code error, std::size_t) {
-                       self->onRead(error);
-                     });
+    http::async_read(
+        stream_, buffer_, *parser_,
+        [self = shared_from_this()](beast::error_code error, std::size_t) { self->onRead(error); });
   }
 
   void onRead(beast::error_code error) {
@@ -331,11 +331,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     }
     if (error) {  // malformed or too large: answer once, then close
       ++s->stats.httpRequests;
-      const bool tooLarge =
-          error == http::error::body_limit || error == http::error::header_limit;
+      const bool tooLarge = error == http::error::body_limit || error == http::error::header_limit;
       respond(*s, tooLarge ? http::status::payload_too_large : http::status::bad_request,
-              tooLarge ? "request too large\n" : "malformed request: " + error.message() + "\n",
-              11, false);
+              tooLarge ? "request too large\n" : "malformed request: " + error.message() + "\n", 11,
+              false);
       return;
     }
     http::request<http::string_body> req = parser_->release();
@@ -379,14 +378,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void upgrade(WebServer::Shared& s, http::request<http::string_body> req) {
     const unsigned version = req.version();
     if (!websocket::is_upgrade(req)) {
-      respond(s, http::status::upgrade_required, "this path is the viewer's WebSocket\n",
-              version, false);
+      respond(s, http::status::upgrade_required, "this path is the viewer's WebSocket\n", version,
+              false);
       return;
     }
     const auto origin = req[http::field::origin];
     if (!origin.empty() &&
-        !iequals(sv(origin),
-                 "http://" + std::string(sv(req[http::field::host])))) {
+        !iequals(sv(origin), "http://" + std::string(sv(req[http::field::host])))) {
       respond(s, http::status::forbidden, "WebSocket from another origin refused\n", version,
               false);
       return;
@@ -475,27 +473,27 @@ void WebServer::Shared::closed(ConnectionId id) {
 namespace {
 
 void acceptLoop(const std::shared_ptr<WebServer::Shared>& shared) {
-  shared->acceptor.async_accept(
-      [weak = std::weak_ptr<WebServer::Shared>(shared)](beast::error_code error,
-                                                         tcp::socket socket) {
-        auto s = weak.lock();
-        if (!s || s->stopped || !s->acceptor.is_open()) return;
-        if (!error) {
-          beast::error_code ignored;
-          socket.set_option(tcp::no_delay(true), ignored);
-          auto session = std::make_shared<HttpSession>(std::move(socket), weak);
-          std::erase_if(s->http, [](const std::weak_ptr<HttpSession>& w) { return w.expired(); });
-          s->http.push_back(session);
-          session->run();
-        }
-        acceptLoop(s);
-      });
+  shared->acceptor.async_accept([weak = std::weak_ptr<WebServer::Shared>(shared)](
+                                    beast::error_code error, tcp::socket socket) {
+    auto s = weak.lock();
+    if (!s || s->stopped || !s->acceptor.is_open()) return;
+    if (!error) {
+      beast::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);
+      auto session = std::make_shared<HttpSession>(std::move(socket), weak);
+      std::erase_if(s->http, [](const std::weak_ptr<HttpSession>& w) { return w.expired(); });
+      s->http.push_back(session);
+      session->run();
+    }
+    acceptLoop(s);
+  });
 }
 
 }  // namespace
 
 WebServer::WebServer(io::RealtimeRunner& runner, WebServerConfig config)
-    : runner_(runner), config_(std::move(config)),
+    : runner_(runner),
+      config_(std::move(config)),
       shared_(std::make_shared<Shared>(runner_, config_)) {}
 
 WebServer::~WebServer() {
@@ -512,7 +510,8 @@ Status WebServer::start() {
   beast::error_code error;
   const auto address = boost::asio::ip::make_address(
       config_.address == "localhost" ? std::string("127.0.0.1") : config_.address, error);
-  if (error) return {Errc::InvalidArgument, "viewer: '" + config_.address + "' is not an IP address"};
+  if (error)
+    return {Errc::InvalidArgument, "viewer: '" + config_.address + "' is not an IP address"};
   if (shared_->acceptor.is_open() || shared_->stopped)
     return {Errc::Busy, "viewer: start() once per server"};
   tcp::acceptor& acceptor = shared_->acceptor;

@@ -55,9 +55,9 @@ using Message = std::shared_ptr<const std::string>;
 inline constexpr std::size_t kLatestSlots = 4;
 
 struct WebServerConfig {
-  std::string address = "127.0.0.1";  ///< loopback unless told otherwise
-  std::uint16_t port = 0;             ///< 0: any free port (see port())
-  std::filesystem::path root;         ///< the files to serve
+  std::string address = "127.0.0.1";   ///< loopback unless told otherwise
+  std::uint16_t port = 0;              ///< 0: any free port (see port())
+  std::filesystem::path root;          ///< the files to serve
   std::string streamPath = "/stream";  ///< the WebSocket's path
   std::size_t maxConnections = 32;     ///< WebSocket connections; more are refused (503)
   std::size_t maxQueuedMessages = 1024;
@@ -71,7 +71,7 @@ struct WebServerConfig {
 
 struct WebServerStats {
   std::uint64_t httpRequests = 0;
-  std::uint64_t httpRefused = 0;  ///< answered 4xx/5xx
+  std::uint64_t httpRefused = 0;          ///< answered 4xx/5xx
   std::uint64_t connectionsAccepted = 0;  ///< WebSocket handshakes that succeeded
   std::uint64_t connectionsRefused = 0;
   std::size_t connectionsOpen = 0;
@@ -131,8 +131,8 @@ class WebServer {
 [[nodiscard]] std::string_view mimeTypeOf(std::string_view path);
 /// The file under `root` a request target names, or nullopt when the
 /// target is refused ("/" → index.html; the query string is ignored).
-[[nodiscard]] std::optional<std::filesystem::path> resolveTarget(
-    const std::filesystem::path& root, std::string_view target);
+[[nodiscard]] std::optional<std::filesystem::path> resolveTarget(const std::filesystem::path& root,
+                                                                 std::string_view target);
 /// True for "localhost", "127.x.x.x", "[::1]" with or without ":port".
 [[nodiscard]] bool isLoopbackHost(std::string_view host);
 

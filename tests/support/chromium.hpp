@@ -44,9 +44,9 @@ class Chromium {
   /// it runs (error() why not).
   Chromium(io::RealtimeRunner& runner, const std::filesystem::path& logFile)
       : runner_(runner), in_(runner.context()), out_(runner.context()) {
-    profile_ = std::filesystem::temp_directory_path() /
-               ("director-chromium-" + std::to_string(getpid()) + "-" +
-                std::to_string(counter()++));
+    profile_ =
+        std::filesystem::temp_directory_path() /
+        ("director-chromium-" + std::to_string(getpid()) + "-" + std::to_string(counter()++));
     std::filesystem::remove_all(profile_);
     std::filesystem::create_directories(profile_);
     int toBrowser[2];
@@ -75,9 +75,8 @@ class Chromium {
             "--disable-background-networking", "--disable-component-update", "--disable-sync",
             "--disable-extensions", "--disable-default-apps", "--mute-audio",
             "--no-default-browser-check", "--password-store=basic", "--use-mock-keychain",
-            "--disable-features=Translate,MediaRouter,OptimizationHints",
-            "--window-size=1400,900", "--remote-debugging-pipe", profile.c_str(), "about:blank",
-            static_cast<char*>(nullptr));
+            "--disable-features=Translate,MediaRouter,OptimizationHints", "--window-size=1400,900",
+            "--remote-debugging-pipe", profile.c_str(), "about:blank", static_cast<char*>(nullptr));
       _exit(127);
     }
     if (log >= 0) close(log);
@@ -202,7 +201,9 @@ class Chromium {
   }
   /// Presses and releases Enter in the focused element.
   bool pressEnter() {
-    Json key{{"key", "Enter"}, {"code", "Enter"}, {"windowsVirtualKeyCode", 13},
+    Json key{{"key", "Enter"},
+             {"code", "Enter"},
+             {"windowsVirtualKeyCode", 13},
              {"nativeVirtualKeyCode", 13}};
     Json down = key;
     down["type"] = "keyDown";
@@ -235,12 +236,18 @@ class Chromium {
     int bits = -8;
     for (const unsigned char c : in) {
       int d;
-      if (c >= 'A' && c <= 'Z') d = c - 'A';
-      else if (c >= 'a' && c <= 'z') d = c - 'a' + 26;
-      else if (c >= '0' && c <= '9') d = c - '0' + 52;
-      else if (c == '+') d = 62;
-      else if (c == '/') d = 63;
-      else continue;  // '=' padding, line breaks
+      if (c >= 'A' && c <= 'Z')
+        d = c - 'A';
+      else if (c >= 'a' && c <= 'z')
+        d = c - 'a' + 26;
+      else if (c >= '0' && c <= '9')
+        d = c - '0' + 52;
+      else if (c == '+')
+        d = 62;
+      else if (c == '/')
+        d = 63;
+      else
+        continue;  // '=' padding, line breaks
       value = (value << 6) | static_cast<unsigned>(d);
       bits += 6;
       if (bits >= 0) {
@@ -263,20 +270,19 @@ class Chromium {
   }
 
   void read() {
-    boost::asio::async_read_until(in_, buffer_, '\0',
-                                  [this](const boost::system::error_code& e, std::size_t n) {
-                                    if (e) {
-                                      closed_ = true;
-                                      return;
-                                    }
-                                    std::string text(
-                                        boost::asio::buffers_begin(buffer_.data()),
-                                        boost::asio::buffers_begin(buffer_.data()) +
-                                            static_cast<std::ptrdiff_t>(n) - 1);
-                                    buffer_.consume(n);
-                                    onMessage(text);
-                                    read();
-                                  });
+    boost::asio::async_read_until(
+        in_, buffer_, '\0', [this](const boost::system::error_code& e, std::size_t n) {
+          if (e) {
+            closed_ = true;
+            return;
+          }
+          std::string text(
+              boost::asio::buffers_begin(buffer_.data()),
+              boost::asio::buffers_begin(buffer_.data()) + static_cast<std::ptrdiff_t>(n) - 1);
+          buffer_.consume(n);
+          onMessage(text);
+          read();
+        });
   }
 
   void onMessage(const std::string& text) {

@@ -128,8 +128,8 @@ TEST(Figure, TheGazeFollowsTheEyeAngles) {
   const Figure ahead = figureOf(frameOf(p));
   ASSERT_TRUE(ahead.gazeValid);
   EXPECT_NEAR(ahead.gazeDirection.x(), 1.0, 1e-9);  // the head faces +X
-  p.angle(Dof::EyeAzimuth) = 20.0;                   // + to the left (C.4)
-  p.angle(Dof::EyeElevation) = -10.0;                // down
+  p.angle(Dof::EyeAzimuth) = 20.0;                  // + to the left (C.4)
+  p.angle(Dof::EyeElevation) = -10.0;               // down
   const BodyFrame f = frameOf(p);
   const Figure fig = figureOf(f);
   EXPECT_EQ(fig.gazeFromCm, f.position(Point::EyeCenter));

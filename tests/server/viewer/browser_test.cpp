@@ -47,16 +47,21 @@ std::string joined(const std::vector<std::string>& lines) {
 Json eval(Chromium& browser, const std::string& js, std::chrono::milliseconds timeout = 10s) {
   std::string why;
   auto v = browser.evaluate(js, timeout, &why);
-  EXPECT_TRUE(v.has_value()) << js << "\n  -> " << why << "\n  console:" << joined(browser.console());
+  EXPECT_TRUE(v.has_value()) << js << "\n  -> " << why
+                             << "\n  console:" << joined(browser.console());
   return v.value_or(Json());
 }
 
 /// min and max of a drawn quantity over `ms` of the page's animation frames.
 std::string rangeOver(const std::string& expr, int ms) {
   return "new Promise(resolve => { let lo = Infinity, hi = -Infinity; const t0 = performance.now();"
-         " function f() { const a = " + expr + "; if (a !== null && a !== undefined) {"
+         " function f() { const a = " +
+         expr +
+         "; if (a !== null && a !== undefined) {"
          " lo = Math.min(lo, a); hi = Math.max(hi, a); }"
-         " if (performance.now() - t0 < " + std::to_string(ms) + ") requestAnimationFrame(f);"
+         " if (performance.now() - t0 < " +
+         std::to_string(ms) +
+         ") requestAnimationFrame(f);"
          " else resolve({lo, hi}); } f(); })";
 }
 
@@ -74,22 +79,26 @@ TEST(ViewerBrowser, LiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTextBox) {
   ASSERT_TRUE(browser.ok()) << browser.error();
   std::string why;
   ASSERT_TRUE(browser.open(view.url(), 30s, &why)) << why;
-  ASSERT_EQ(eval(browser, "directorViewer.waitFor(() => directorViewer.framesDrawn > 30, 15000)"
-                          ".then(() => directorViewer.hello.protocol)", 20s),
+  ASSERT_EQ(eval(browser,
+                 "directorViewer.waitFor(() => directorViewer.framesDrawn > 30, 15000)"
+                 ".then(() => directorViewer.hello.protocol)",
+                 20s),
             "director-viewer");
 
   // Frames at 60 Hz ± 10 %, counted as they arrive over three seconds,
   // after a second for the page to settle (its first frames arrive while
   // the scripts load).
-  const Json rate = eval(browser, "new Promise(r => setTimeout(() => r(directorViewer.rate(3000)), 4050))");
+  const Json rate =
+      eval(browser, "new Promise(r => setTimeout(() => r(directorViewer.rate(3000)), 4050))");
   EXPECT_NEAR(rate.get<double>(), 60.0, 6.0);
 
   // The subject flaps its arms (±30° at 2 Hz): the drawn shoulder angle
   // moves, and it is the frame's own shoulder elevation.
   const Json shoulder = eval(browser, rangeOver("directorViewer.drawn.shoulderDeg.left", 1000));
   EXPECT_GT(shoulder["hi"].get<double>() - shoulder["lo"].get<double>(), 30.0) << shoulder;
-  const Json same = eval(browser, "[directorViewer.drawn.shoulderDeg.left, "
-                                  "directorViewer.drawnFrame.subject.angles[0]]");
+  const Json same = eval(browser,
+                         "[directorViewer.drawn.shoulderDeg.left, "
+                         "directorViewer.drawnFrame.subject.angles[0]]");
   EXPECT_NEAR(same[0].get<double>(), same[1].get<double>(), 0.5);
   // Flapping shoulders are the loudest pair: the upper arms are drawn red.
   EXPECT_GT(eval(browser, "directorViewer.drawn.colors['left.upperarm']").get<double>(), 0.3);
@@ -104,11 +113,13 @@ TEST(ViewerBrowser, LiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTextBox) {
   ASSERT_TRUE(browser.pressEnter());
   ASSERT_TRUE(runner.runUntil([&] { return !live.typed.empty(); }, 5s)) << "no utterance arrived";
   EXPECT_EQ(live.typed.front().text, "fly");
-  EXPECT_EQ(eval(browser, "directorViewer.waitFor(() => directorViewer.events.find(e => "
-                          "e.kind === 'command' && e.text.startsWith('fly')), 5000).then(e => e.text)"),
+  EXPECT_EQ(eval(browser,
+                 "directorViewer.waitFor(() => directorViewer.events.find(e => "
+                 "e.kind === 'command' && e.text.startsWith('fly')), 5000).then(e => e.text)"),
             "fly 30 0.5 0.5 0.5 0.5");
-  EXPECT_EQ(eval(browser, "directorViewer.waitFor(() => directorViewer.replies.find(r => "
-                          "r.request === 'utterance'), 5000).then(r => r.ok)"),
+  EXPECT_EQ(eval(browser,
+                 "directorViewer.waitFor(() => directorViewer.replies.find(r => "
+                 "r.request === 'utterance'), 5000).then(r => r.ok)"),
             true);
   // The bee flies: its drawn wings flap (±30° at 2.25 Hz).
   const Json wings = eval(browser, rangeOver("directorViewer.drawn.wingDeg.left", 1000));
@@ -131,7 +142,8 @@ double expectedColour(const LoadedRecording& rec, segment::AttentionModel model,
   c.model = model;
   segment::Segmenter s(c);
   for (std::size_t i = 0; i <= frame; ++i) s.push(rec.frames[i]);
-  const double v = s.last().channelFiltered[static_cast<std::size_t>(pair)][static_cast<std::size_t>(side)];
+  const double v =
+      s.last().channelFiltered[static_cast<std::size_t>(pair)][static_cast<std::size_t>(side)];
   return std::clamp(v / c.thresholdValue(), 0.0, 1.0);
 }
 
@@ -153,13 +165,14 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
   {
     // Record 7 s of the emulated rig as a user would.
     DirectorProcess serve({"serve", "--rig", DIRECTOR_SOURCE_DIR "/scenarios/rig-thesis.yaml",
-                                    "--emulate", "--motion", motion.string(), "--listen",
-                                    "127.0.0.1:0", "--status", "0"});
+                           "--emulate", "--motion", motion.string(), "--listen", "127.0.0.1:0",
+                           "--status", "0"});
     const auto listening = serve.readLine(20s);
-    ASSERT_TRUE(listening && listening->rfind("listening ", 0) == 0) << listening.value_or("(none)");
+    ASSERT_TRUE(listening && listening->rfind("listening ", 0) == 0)
+        << listening.value_or("(none)");
     const std::string address = listening->substr(10);
-    DirectorProcess record({"record", "--connect", address, "--rate", "100",
-                                     "--duration", "7", "-o", recording.string()});
+    DirectorProcess record({"record", "--connect", address, "--rate", "100", "--duration", "7",
+                            "-o", recording.string()});
     EXPECT_EQ(record.wait(), 0);
     serve.stop(SIGINT);
   }
@@ -176,10 +189,13 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
   ASSERT_TRUE(browser.ok()) << browser.error();
   std::string why;
   ASSERT_TRUE(browser.open(url->substr(7), 30s, &why)) << why;
-  ASSERT_EQ(eval(browser, "directorViewer.waitFor(() => directorViewer.dataview && "
-                          "directorViewer.drawnFrame, 15000).then(() => directorViewer.mode)", 20s),
+  ASSERT_EQ(eval(browser,
+                 "directorViewer.waitFor(() => directorViewer.dataview && "
+                 "directorViewer.drawnFrame, 15000).then(() => directorViewer.mode)",
+                 20s),
             "dataview");
-  EXPECT_NEAR(eval(browser, "directorViewer.dataview.duration").get<double>(), rec.durationS(), 1e-3);
+  EXPECT_NEAR(eval(browser, "directorViewer.dataview.duration").get<double>(), rec.durationS(),
+              1e-3);
 
   // Where the left shoulder's energy is quietest and loudest in the recording.
   segment::SegmenterConfig ke;
@@ -200,12 +216,15 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
   // that instant, coloured by its kinetic energy.
   const auto seekTo = [&](double seconds) {
     eval(browser, "(() => { const s = document.getElementById('seek'); s.value = '" +
-                      std::to_string(seconds) + "'; s.dispatchEvent(new Event('change')); return true; })()");
-    return eval(browser, "directorViewer.waitFor(() => Math.abs(directorViewer.drawnPosition - " +
-                             std::to_string(seconds) + ") < 0.011 && directorViewer.drawnFrame, 5000)"
-                             ".then(f => ({t: f.subject.t, shoulder: directorViewer.drawn.shoulderDeg.left,"
-                             " colour: directorViewer.drawn.colors['left.upperarm'],"
-                             " elevation: f.subject.angles[0]}))");
+                      std::to_string(seconds) +
+                      "'; s.dispatchEvent(new Event('change')); return true; })()");
+    return eval(browser,
+                "directorViewer.waitFor(() => Math.abs(directorViewer.drawnPosition - " +
+                    std::to_string(seconds) +
+                    ") < 0.011 && directorViewer.drawnFrame, 5000)"
+                    ".then(f => ({t: f.subject.t, shoulder: directorViewer.drawn.shoulderDeg.left,"
+                    " colour: directorViewer.drawn.colors['left.upperarm'],"
+                    " elevation: f.subject.angles[0]}))");
   };
   // Seek positions on the slider's 0.01 s steps, at or before the update.
   const auto step = [&](std::size_t i) { return std::floor(rec.seconds(i) * 100.0) / 100.0; };
@@ -216,10 +235,12 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
     EXPECT_NEAR(at["t"].get<double>(), rec.seconds(shown), 1e-5) << "seek " << t;
     EXPECT_NEAR(at["shoulder"].get<double>(),
                 rec.frames[shown].angle(body::Dof::LeftShoulderElevation), 0.5)
-        << "seek " << t << " (update " << shown << ", stale " << rec.frames[shown].stale << "): " << at;
-    EXPECT_NEAR(at["colour"].get<double>(),
-                expectedColour(rec, ke.model, shown, segment::JointPair::Shoulder, segment::Side::Left),
-                0.01);
+        << "seek " << t << " (update " << shown << ", stale " << rec.frames[shown].stale
+        << "): " << at;
+    EXPECT_NEAR(
+        at["colour"].get<double>(),
+        expectedColour(rec, ke.model, shown, segment::JointPair::Shoulder, segment::Side::Left),
+        0.01);
   }
   const Json quietShown = seekTo(step(quiet));
   EXPECT_LT(quietShown["colour"].get<double>(), 0.2);
@@ -228,11 +249,13 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
   ASSERT_TRUE(browser.screenshot(dir / "viewer-dataview.png", &why)) << why;
 
   // Another attention model from the page: the colouring follows it.
-  eval(browser, "(() => { const m = document.getElementById('model'); m.value = 'momentum';"
-                " m.dispatchEvent(new Event('change')); return true; })()");
-  const Json momentum = eval(browser, "directorViewer.waitFor(() => directorViewer.drawnFrame && "
-                                      "directorViewer.drawnFrame.energy.model === 'momentum', 5000)"
-                                      ".then(() => directorViewer.drawn.colors['left.upperarm'])");
+  eval(browser,
+       "(() => { const m = document.getElementById('model'); m.value = 'momentum';"
+       " m.dispatchEvent(new Event('change')); return true; })()");
+  const Json momentum = eval(browser,
+                             "directorViewer.waitFor(() => directorViewer.drawnFrame && "
+                             "directorViewer.drawnFrame.energy.model === 'momentum', 5000)"
+                             ".then(() => directorViewer.drawn.colors['left.upperarm'])");
   EXPECT_NEAR(momentum.get<double>(),
               expectedColour(rec, segment::AttentionModel::Momentum, frameAt(rec, loudT),
                              segment::JointPair::Shoulder, segment::Side::Left),
@@ -240,8 +263,9 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
 
   // Play at 2× and at 0.5×: the drawn position moves at that speed.
   const auto speedOver = [&](const std::string& factor) {
-    eval(browser, "(() => { if (directorViewer.dataview.playing) document.getElementById('play').click();"
-                  " return directorViewer.waitFor(() => !directorViewer.dataview.playing, 5000); })()");
+    eval(browser,
+         "(() => { if (directorViewer.dataview.playing) document.getElementById('play').click();"
+         " return directorViewer.waitFor(() => !directorViewer.dataview.playing, 5000); })()");
     seekTo(0.5);
     eval(browser, "(() => { const s = document.getElementById('speed'); s.value = '" + factor +
                       "'; s.dispatchEvent(new Event('change')); return true; })()");
@@ -249,14 +273,17 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
     // The drawn position against the page's clock on every animation frame
     // for 2.5 s, and the slope of a least-squares line through them.
     return eval(browser,
-                "directorViewer.waitFor(() => directorViewer.dataview.playing, 5000).then(() => new Promise(r => {"
+                "directorViewer.waitFor(() => directorViewer.dataview.playing, 5000).then(() => "
+                "new Promise(r => {"
                 " const xs = [], ys = [], t0 = performance.now();"
                 " function f() { const now = performance.now();"
                 "  xs.push((now - t0) / 1000); ys.push(directorViewer.drawnPosition);"
                 "  if (now - t0 < 2500) { requestAnimationFrame(f); return; }"
-                "  const n = xs.length, mx = xs.reduce((a, b) => a + b) / n, my = ys.reduce((a, b) => a + b) / n;"
+                "  const n = xs.length, mx = xs.reduce((a, b) => a + b) / n, my = ys.reduce((a, b) "
+                "=> a + b) / n;"
                 "  let sxy = 0, sxx = 0;"
-                "  for (let i = 0; i < n; ++i) { sxy += (xs[i] - mx) * (ys[i] - my); sxx += (xs[i] - mx) ** 2; }"
+                "  for (let i = 0; i < n; ++i) { sxy += (xs[i] - mx) * (ys[i] - my); sxx += (xs[i] "
+                "- mx) ** 2; }"
                 "  r(sxy / sxx); }"
                 " requestAnimationFrame(f); }))")
         .get<double>();

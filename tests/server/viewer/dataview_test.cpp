@@ -148,7 +148,7 @@ TEST(DataView, StartsWithTheSegmentsTheStateAndTheFirstFrame) {
   ASSERT_EQ(f.played.segmentLists.size(), 1U);
   EXPECT_EQ(f.played.segmentLists[0].first, AttentionModel::KineticEnergy);
   EXPECT_EQ(f.played.segmentLists[0].second, 1U);  // the one flap
-  EXPECT_EQ(f.played.trackPoints, 800U);            // every update (fewer than kTrackPoints)
+  EXPECT_EQ(f.played.trackPoints, 800U);           // every update (fewer than kTrackPoints)
   double peak = 0.0;
   for (const auto& e : f.player->track().at) peak = std::max(peak, e.sample.filtered[0]);
   EXPECT_DOUBLE_EQ(f.played.trackPeak, peak);
@@ -242,8 +242,7 @@ TEST(DataView, TheColouringIsTheSelectedModelsEnergyOfThatFrame) {
   EXPECT_LT(track.segments[0].startS, 2.6);
   segment::Segmenter reference;
   for (std::size_t i = 0; i <= 400; ++i) reference.push(f.player->recording().frames[i]);
-  EXPECT_DOUBLE_EQ(colourAt(4.0),
-                   reference.last().channelFiltered[0][0] / 20.0);
+  EXPECT_DOUBLE_EQ(colourAt(4.0), reference.last().channelFiltered[0][0] / 20.0);
   // Another model: its own threshold and segments, a new segment list.
   ASSERT_TRUE(f.player->control(f.req(Request::Type::Model, 0, false, AttentionModel::Momentum)));
   EXPECT_EQ(f.played.segmentLists.back().first, AttentionModel::Momentum);

@@ -53,7 +53,8 @@ class LiveLike {
       feed_.onDecision(d);
     });
     controller_.setSegmentSink([this](const segment::Segment& s) { feed_.onSegment(s); });
-    animator_.setFrameSink([this](const creatures::AnimationFrame& f) { feed_.onAnimationFrame(f); });
+    animator_.setFrameSink(
+        [this](const creatures::AnimationFrame& f) { feed_.onAnimationFrame(f); });
     viewer_.setUtteranceHandler([this](const TypedUtterance& t) { return onTyped(t); });
   }
 
@@ -61,9 +62,8 @@ class LiveLike {
     const Instant first = runner_.now();
     bodyTimer_.startHz(first, options_.bodyRateHz, [this](std::int64_t, Instant at) { body(at); });
     animator_.start(runner_, first);
-    statusTimer_.startHz(first + std::chrono::seconds(1), 1.0, [this](std::int64_t, Instant at) {
-      status(at);
-    });
+    statusTimer_.startHz(first + std::chrono::seconds(1), 1.0,
+                         [this](std::int64_t, Instant at) { status(at); });
   }
   void stop() {
     bodyTimer_.stop();

@@ -113,7 +113,8 @@ TEST(Stream, AFrameCarriesTheFigureColouredByEnergyAndTheCreatures) {
   EXPECT_NEAR((*arm)["to"][2].get<double>(), f.position(body::Point::LeftElbow).z(), 0.005);
   // Red intensity = the side's stream / threshold, clamped.
   EXPECT_DOUBLE_EQ((*arm)["energy"].get<double>(), 0.5);
-  EXPECT_DOUBLE_EQ((*findNamed(subject["segments"], "right.upperarm"))["energy"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ((*findNamed(subject["segments"], "right.upperarm"))["energy"].get<double>(),
+                   1.0);
   EXPECT_DOUBLE_EQ((*findNamed(subject["segments"], "left.fore.2"))["energy"].get<double>(), 0.25);
   EXPECT_DOUBLE_EQ((*findNamed(subject["segments"], "spine"))["energy"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ((*findNamed(subject["segments"], "left.forearm"))["energy"].get<double>(), 0.0);
@@ -134,7 +135,8 @@ TEST(Stream, AFrameCarriesTheFigureColouredByEnergyAndTheCreatures) {
 
 TEST(Stream, MissingPartsAreLeftOutAndStalePartsNamed) {
   body::BodyFrame f = standingFrame();
-  f.position(body::Point::RightElbow) = body::Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  f.position(body::Point::RightElbow) =
+      body::Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   f.stale = body::kMaskRA | body::kMaskEYE;
   FrameInputs in;
   in.body = &f;

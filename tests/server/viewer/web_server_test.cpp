@@ -78,11 +78,10 @@ class Client {
           [origin](websocket::request_type& r) { r.set(http::field::origin, origin); }));
     }
     bool done = false;
-    ws_.async_handshake("127.0.0.1:" + std::to_string(port), "/stream",
-                        [&](beast::error_code e) {
-                          handshake = e;
-                          done = true;
-                        });
+    ws_.async_handshake("127.0.0.1:" + std::to_string(port), "/stream", [&](beast::error_code e) {
+      handshake = e;
+      done = true;
+    });
     runner_.runUntil([&] { return done; }, 5s);
     if (!handshake && reading_) read();
   }
@@ -193,8 +192,9 @@ TEST(ViewerServer, ServesThePageAndItsLibrariesWithTheirTypesAndPolicy) {
 
 TEST(ViewerServer, RefusesPathsMethodsAndHostsItDoesNotServe) {
   Served s;
-  for (const char* target : {"/../CMakeLists.txt", "/%2e%2e/x.js", "/.hidden.js", "/lib//three.module.js",
-                             "/nothing.js", "/index", "/lib/", "relative.js"}) {
+  for (const char* target :
+       {"/../CMakeLists.txt", "/%2e%2e/x.js", "/.hidden.js", "/lib//three.module.js", "/nothing.js",
+        "/index", "/lib/", "relative.js"}) {
     EXPECT_EQ(request(s.runner, s.port(), http::verb::get, target).response.result(),
               http::status::not_found)
         << target;
