@@ -288,11 +288,15 @@ std::string encodeStatus(Instant at, std::span<const DeviceStatusView> devices) 
     w.key("state").string(d.state);
     w.key("rateHz").number(d.rateHz, 2);
     w.key("nominalHz").number(d.nominalHz, 2);
-    w.key("records").integer(static_cast<std::int64_t>(d.records));
-    w.key("lost").integer(static_cast<std::int64_t>(d.lost));
-    w.key("resyncs").integer(static_cast<std::int64_t>(d.resyncs));
-    w.key("discardedBytes").integer(static_cast<std::int64_t>(d.discardedBytes));
-    w.key("resets").integer(static_cast<std::int64_t>(d.resets));
+    const auto count = [&](const char* key, std::uint64_t v) {
+      w.key(key).integer(static_cast<std::int64_t>(v));
+    };
+    count("records", d.counters.records);
+    count("lost", d.counters.recordsLost);
+    count("resyncs", d.counters.resyncs);
+    count("discardedBytes", d.counters.bytesDiscarded);
+    count("resets", d.counters.reinitialisations);
+    count("watchdog", d.counters.watchdogExpiries);
     w.key("stale").boolean(d.stale);
     w.endObject();
   }

@@ -25,6 +25,7 @@
 
 #include "core/body/skeleton.hpp"
 #include "core/creatures/animation.hpp"
+#include "core/device/vocabulary.hpp"
 #include "core/director/controller.hpp"
 #include "core/segment/segmenter.hpp"
 #include "core/status.hpp"
@@ -48,17 +49,13 @@ struct HelloInfo {
 };
 
 /// One device's line of the status message: what the device layer reports
-/// (rig::DeviceStatus), without device knowledge.
+/// (rig::DeviceStatus) in the one device vocabulary, without device knowledge.
 struct DeviceStatusView {
   std::string name;        ///< "flock", "glove-left", ...
-  std::string state;       ///< the driver session's state
+  std::string state;       ///< the driver's own state name
   double rateHz = 0.0;     ///< records per second delivered over the last window
   double nominalHz = 0.0;  ///< what the device should deliver (0: unknown)
-  std::uint64_t records = 0;
-  std::uint64_t lost = 0;  ///< records the driver estimates it missed
-  std::uint64_t resyncs = 0;
-  std::uint64_t discardedBytes = 0;
-  std::uint64_t resets = 0;
+  device::Counters counters;
   bool stale = false;
 };
 

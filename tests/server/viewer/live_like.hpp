@@ -111,7 +111,7 @@ class LiveLike {
     s.state = "streaming";
     s.rateHz = static_cast<double>(bodyFrames - lastCount_);
     s.nominalHz = options_.bodyRateHz;
-    s.records = bodyFrames;
+    s.counters.records = bodyFrames;
     lastCount_ = bodyFrames;
     feed_.onStatus(at, std::span<const DeviceStatusView>(&s, 1));
   }

@@ -153,16 +153,23 @@ TEST(Stream, MissingPartsAreLeftOutAndStalePartsNamed) {
 }
 
 TEST(Stream, StatusEventsDataViewAndSegments) {
-  const std::vector<DeviceStatusView> devices{
-      {"flock", "Running", 99.5, 100, 1000, 2, 1, 5, 0, false},
-      {"glove-left", "streaming", 0, 85, 10, 0, 0, 0, 3, true}};
+  std::vector<DeviceStatusView> devices(2);
+  devices[0] = {"flock", "running", 99.5, 100, {}, false};
+  devices[0].counters.records = 1000;
+  devices[0].counters.recordsLost = 2;
+  devices[0].counters.resyncs = 1;
+  devices[1] = {"glove-left", "streaming", 0, 85, {}, true};
+  devices[1].counters.reinitialisations = 3;
+  devices[1].counters.watchdogExpiries = 1;
   const Json s = parsed(encodeStatus(kTimeZero + std::chrono::seconds(3), devices));
   EXPECT_EQ(s["type"], "status");
   ASSERT_EQ(s["devices"].size(), 2U);
   EXPECT_EQ(s["devices"][0]["name"], "flock");
   EXPECT_DOUBLE_EQ(s["devices"][0]["rateHz"].get<double>(), 99.5);
   EXPECT_EQ(s["devices"][0]["lost"], 2);
+  EXPECT_EQ(s["devices"][0]["resyncs"], 1);
   EXPECT_EQ(s["devices"][1]["resets"], 3);
+  EXPECT_EQ(s["devices"][1]["watchdog"], 1);
   EXPECT_EQ(s["devices"][1]["stale"], true);
 
   control::Decision d;

@@ -293,7 +293,7 @@ TEST(ViewerServer, ALateJoinerGetsTheHelloRecentEventsStatusAndLatestFrame) {
   e.kind = StripEvent::Kind::Command;
   e.text = "fly 30 0.5 0.5 0.5 0.5";
   s.viewer->publishEvent(e);
-  const DeviceStatusView d{"flock", "Running", 100, 100, 10, 0, 0, 0, 0, false};
+  const DeviceStatusView d{"flock", "running", 100, 100, {}, false};
   s.viewer->publishStatus(kTimeZero, std::span<const DeviceStatusView>(&d, 1));
   FrameInputs f;
   f.at = kTimeZero + 1s;
