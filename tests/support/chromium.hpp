@@ -75,7 +75,7 @@ class Chromium {
             "--disable-background-networking", "--disable-component-update", "--disable-sync",
             "--disable-extensions", "--disable-default-apps", "--mute-audio",
             "--no-default-browser-check", "--password-store=basic", "--use-mock-keychain",
-            "--disable-features=Translate,MediaRouter,OptimizationHints", "--window-size=1400,900",
+            "--disable-features=Translate,MediaRouter,OptimizationHints", "--window-size=1280,800",
             "--remote-debugging-pipe", profile.c_str(), "about:blank", static_cast<char*>(nullptr));
       _exit(127);
     }
