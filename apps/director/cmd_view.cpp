@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director view RECORDING.bodydata [--view HOST:PORT]`: DataView (thesis
-// 3.4.2). Plays a body-data recording on the graphical body in the browser,
-// coloured by the selected attention model's energy, with play, pause,
-// seek, speed, loop and the model chosen from the page. Prints
-// `viewer http://HOST:PORT/` and serves until SIGINT/SIGTERM.
+/// @file
+/// @brief `director view RECORDING.bodydata [--view HOST:PORT]`: DataView (thesis 3.4.2). Plays a
+///        body-data recording on the graphical body in the browser, coloured by the selected
+///        attention model's energy, with play, pause, seek, speed, loop and the model chosen from
+///        the page. Prints `viewer http://HOST:PORT/` and serves until SIGINT/SIGTERM.
 #include <iostream>
 #include <memory>
 

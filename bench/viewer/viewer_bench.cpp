@@ -1,21 +1,21 @@
 // SPDX-License-Identifier: MIT
-// The viewer's frame stream under load: the emulated subject flapping its
-// arms, its body-model update at 60 Hz feeding the controller (body mapped,
-// colour motion map on) and the bee (flying), one viewer frame per update
-// (the animation engine cycled synchronously on it, thesis 3.3.3), sent to
-// N browser-like WebSocket connections that read and parse every frame
-// (JSON, as a page does) on another thread.
-//
-//   bench_viewer [--seconds S] [--clients N] [--rate HZ]
-//
-// Figures (docs/performance.md, § "Viewer stream (issue 17)"):
-// - update → written: the body-model update's instant to the completion of
-//   each connection's WebSocket write (the frame handed to the kernel),
-//   per frame per connection;
-// - update → parsed: to the client's JSON parse, same clock (CLOCK_MONOTONIC);
-// - publish: building and encoding one frame (figure, energy, creatures);
-// - frames/s each connection received, frames replaced (dropped) for it,
-//   bytes per frame, the server thread's CPU per frame.
+/// @file
+/// @brief The viewer's frame stream under load: the emulated subject flapping its arms, its
+///        body-model update at 60 Hz feeding the controller (body mapped, colour motion map on) and
+///        the bee (flying), one viewer frame per update (the animation engine cycled synchronously
+///        on it, thesis 3.3.3), sent to N browser-like WebSocket connections that read and parse
+///        every frame (JSON, as a page does) on another thread.
+///
+///   bench_viewer [--seconds S] [--clients N] [--rate HZ]
+///
+/// Figures (docs/performance.md, § "Viewer stream (issue 17)"):
+/// - update → written: the body-model update's instant to the completion of
+///   each connection's WebSocket write (the frame handed to the kernel),
+///   per frame per connection;
+/// - update → parsed: to the client's JSON parse, same clock (CLOCK_MONOTONIC);
+/// - publish: building and encoding one frame (figure, energy, creatures);
+/// - frames/s each connection received, frames replaced (dropped) for it,
+///   bytes per frame, the server thread's CPU per frame.
 #include <sys/resource.h>
 #include <unistd.h>
 

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Segment ends in the world frame from one BodyFrame: the kinematic chains walked from the
+///        trunk out, each finger's joints, the eye's line of sight (figure.hpp).
 #include "core/body/figure.hpp"
 
 #include <cmath>

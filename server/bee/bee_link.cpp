@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The TCP BeeLink: commands written as bee-protocol lines with bounded queues, replies and
+///        animation frames read back and parsed (bee_link.hpp, docs/bee-protocol.md).
 #include "server/bee/bee_link.hpp"
 
 #include "core/creatures/bee_protocol.hpp"

@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The DataView player: the recording's frames on the playback clock,
+///        play/pause/seek/speed/loop requests, and the attention model's per-segment energy turned
+///        into red intensities (dataview.hpp).
 #include "server/viewer/dataview.hpp"
 
 #include <algorithm>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief A running system's body frames, animation frames, decisions, segments, utterances and
+///        device status turned into viewer frames and strip events (live_feed.hpp).
 #include "server/viewer/live_feed.hpp"
 
 #include "server/bee/bee_link.hpp"

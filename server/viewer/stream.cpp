@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Encoding the viewer's frame messages as JSON and parsing the page's requests, each bad
+///        request named with its reason (stream.hpp, docs/viewer-stream.md).
 #include "server/viewer/stream.hpp"
 
 #include <algorithm>

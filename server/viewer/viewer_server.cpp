@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The viewer server: frames, status, DataView state and events published to every page
+///        (latest wins per slot, recent events replayed to a page that connects late), typed
+///        utterances and player controls routed to their handlers (viewer_server.hpp).
 #include "server/viewer/viewer_server.hpp"
 
 #include "server/bms_client.hpp"

@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The Beast HTTP and WebSocket server: the page's static files with their types, the stream
+///        path upgraded, one write in flight per connection with an ordered bounded queue and
+///        latest-wins slots (web_server.hpp).
 #include "server/viewer/web_server.hpp"
 
 #include <algorithm>

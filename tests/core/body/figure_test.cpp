@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The body model as drawn (core/body/figure.hpp): segments end at the
-// frame's own points, the hand and fingers hang off the palm frame with the
-// thumb forward, finger angles bend the phalanges toward the palm, the
-// shoulder's elevation is the drawn upper arm's angle from hanging, the
-// gaze follows the eye angles, and missing or stale parts are marked.
+/// @file
+/// @brief The body model as drawn (core/body/figure.hpp): segments end at the frame's own points,
+///        the hand and fingers hang off the palm frame with the thumb forward, finger angles bend
+///        the phalanges toward the palm, the shoulder's elevation is the drawn upper arm's angle
+///        from hanging, the gaze follows the eye angles, and missing or stale parts are marked.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The TCP BeeLink against a `director bee --listen` process, as `director
-// live --bee tcp:HOST:PORT` uses it: replies come back as statuses, lines
-// without a reply are not sent, `frames` is refused, the master controller
-// drives the remote bee through it (its frames, read by BeeFrameFeed, show
-// the program running), `quit` and a restarted bee are reconnected, and a
-// bee that does not answer is a timeout, never a hang.
+/// @file
+/// @brief The TCP BeeLink against a `director bee --listen` process, as `director live --bee
+///        tcp:HOST:PORT` uses it: replies come back as statuses, lines without a reply are not
+///        sent, `frames` is refused, the master controller drives the remote bee through it (its
+///        frames, read by BeeFrameFeed, show the program running), `quit` and a restarted bee are
+///        reconnected, and a bee that does not answer is a timeout, never a hang.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MIT
-// The viewer page in a real browser (Debian's headless Chromium over the
-// DevTools protocol, tests/support/chromium.hpp), label `browser`:
-// - live: the emulated subject flapping in real time, the bee in process:
-//   no console error, frames at 60 Hz ± 10 %, the drawn shoulder angle
-//   moves with the subject, "fly" typed in the text box reaches the server
-//   callback and makes the bee fly (its drawn wings move), a screenshot;
-// - DataView: `director view` on a recording `director record` made from
-//   `director serve --emulate` in this test: seeking shows that instant,
-//   the colouring is the selected attention model's energy at that frame,
-//   the speed sets how fast the position moves, a screenshot.
-// Screenshots: build/test-output/ (docs/images/ has one of each).
+/// @file
+/// @brief The viewer page in a real browser (Debian's headless Chromium over the DevTools protocol,
+///        tests/support/chromium.hpp), label `browser`: - live: the emulated subject flapping in
+///        real time, the bee in process: no console error, frames at 60 Hz ± 10 %, the drawn
+///        shoulder angle moves with the subject, "fly" typed in the text box reaches the server
+///        callback and makes the bee fly (its drawn wings move), a screenshot; - DataView:
+///        `director view` on a recording `director record` made from `director serve --emulate` in
+///        this test: seeking shows that instant, the colouring is the selected attention model's
+///        energy at that frame, the speed sets how fast the position moves, a screenshot.
+///        Screenshots: build/test-output/ (docs/images/ has one of each).
 #include <gtest/gtest.h>
 
 #include <filesystem>

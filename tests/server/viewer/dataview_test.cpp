@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// DataView's player in virtual time: a recording read whole; play at the
-// chosen speed, pause, seek, loop and the end of the recording; the energy
-// of the selected attention model behind every frame, the same as the
-// segmenter run over the recording; bad requests refused with a reason.
+/// @file
+/// @brief DataView's player in virtual time: a recording read whole; play at the chosen speed,
+///        pause, seek, loop and the end of the recording; the energy of the selected attention
+///        model behind every frame, the same as the segmenter run over the recording; bad requests
+///        refused with a reason.
 #include <gtest/gtest.h>
 
 #include <fstream>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The frame stream's messages (docs/viewer-stream.md), read back with an
-// independent JSON parser: the hello names the protocol and the vocabulary,
-// a frame carries the subject's figure coloured by the segmenter's streams,
-// the energy block, the creatures of every animation engine; status, strip
-// events, DataView's state and segment list; requests parsed with a reason
-// for each bad field.
+/// @file
+/// @brief The frame stream's messages (docs/viewer-stream.md), read back with an independent JSON
+///        parser: the hello names the protocol and the vocabulary, a frame carries the subject's
+///        figure coloured by the segmenter's streams, the energy block, the creatures of every
+///        animation engine; status, strip events, DataView's state and segment list; requests
+///        parsed with a reason for each bad field.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The viewer's HTTP and WebSocket server on loopback, with Beast clients on
-// the same runner: the page's files with their types and policy, paths and
-// hosts refused, the hello and a late joiner's catch-up, requests answered
-// (and bad ones refused while the connection goes on), typed utterances to
-// the callback, and a reader that stops reading getting the newest frame,
-// never a backlog. Waits on events with deadlines.
+/// @file
+/// @brief The viewer's HTTP and WebSocket server on loopback, with Beast clients on the same
+///        runner: the page's files with their types and policy, paths and hosts refused, the hello
+///        and a late joiner's catch-up, requests answered (and bad ones refused while the
+///        connection goes on), typed utterances to the callback, and a reader that stops reading
+///        getting the newest frame, never a backlog. Waits on events with deadlines.
 #include <gtest/gtest.h>
 
 #include <deque>
