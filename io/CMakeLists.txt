@@ -1,9 +1,10 @@
-# io/: the OS seam. Pty pairs, serial ports, TCP, files, the real-time
-# runner. No protocol knowledge lives here.
+# io/: the OS seam. Pty pairs, serial ports, TCP and RFC 2217 (its codec is
+# core/link's), USB-serial discovery and hot-plug, files, the real-time
+# runner. No device protocol knowledge lives here.
 director_add_library(io
   SOURCES file.cpp runner.cpp termios.cpp paced_channel.cpp device_link.cpp pty.cpp tcp.cpp link_spec.cpp
-          signals.cpp capture_file.cpp ports.cpp
-          serial_port.cpp asio_impl.cpp
+          signals.cpp capture_file.cpp ports.cpp dir_watch.cpp port_watch.cpp
+          serial_port.cpp rfc2217.cpp asio_impl.cpp
   DEPENDS director::capture director::link Boost::headers Threads::Threads util
   PRIVATE_DEPENDS spdlog::spdlog)
 # Asio is compiled once, in asio_impl.cpp; everything that links io sees

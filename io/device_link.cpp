@@ -14,8 +14,9 @@ DeviceLink::DeviceLink(RealtimeRunner& runner, const link::LineSettings& setting
       gate_(runner, options.receiveBuffer, counters_),
       toHost_(
           runner, link::Direction::DeviceToHost,
-          [this](std::span<const std::uint8_t> bytes, Instant, std::uint64_t) {
+          [this](std::span<const std::uint8_t> bytes, Instant, std::uint64_t errors) {
             sendToHost(bytes);
+            if (errors > 0) garbledTowardHost(errors);
           },
           [this](const std::string& reason) { hangupByFault(reason); }),
       toDevice_(

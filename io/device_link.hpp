@@ -95,6 +95,10 @@ class DeviceLink : public link::DeviceEnd {
 
   /// Hands bytes the device has put on the line to the OS.
   virtual void sendToHost(std::span<const std::uint8_t> bytes) = 0;
+  /// Characters toward the host that a UART at the host's settings received
+  /// garbled (a baud or framing mismatch); a link that can report line
+  /// errors to the host (RFC 2217's NOTIFY-LINESTATE) does.
+  virtual void garbledTowardHost(std::uint64_t characters) { (void)characters; }
   /// Closes the OS side because a hang-up fault fired.
   virtual void closeTransport() = 0;
 
@@ -109,6 +113,12 @@ class DeviceLink : public link::DeviceEnd {
   void finalHangup(const std::string& reason);
   /// Re-reads the host's settings and re-arms garbling if they changed.
   void refreshLineModel();
+  /// Drops the host's bytes still on their way to the device (a purge of
+  /// the server's transmit buffer); returns how many.
+  std::size_t purgeTowardDevice() { return toDevice_.reset(); }
+  /// The device's bytes a host threw away unsent (a purge of the server's
+  /// receive buffer): counted as discarded.
+  void countDiscarded(std::size_t bytes) { counters_.bytesDiscardedNoPeer += bytes; }
   [[nodiscard]] const DeviceLinkOptions& options() const { return options_; }
   [[nodiscard]] RealtimeRunner& runner() { return runner_; }
   void markClosed() {

@@ -2,6 +2,7 @@
 #include "io/serial_port.hpp"
 
 #include <fcntl.h>
+#include <linux/serial.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <termios.h>
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <utility>
 
+#include "io/ports.hpp"
 #include "io/termios.hpp"
 
 namespace director::io {
@@ -55,6 +57,7 @@ std::unique_ptr<SerialPortHostEnd> SerialPortHostEnd::open(RealtimeRunner& runne
   if (::ioctl(fd, TIOCMGET, &bits) == 0) {
     end->modem_ = {(bits & TIOCM_RTS) != 0, (bits & TIOCM_DTR) != 0};
   }
+  if (!end->pty_) end->lowerAdapterLatency(options.sysfsRoot);
   // What the device sent before we opened is stale.
   ::tcflush(fd, TCIFLUSH);
   end->startRead();
@@ -69,6 +72,26 @@ SerialPortHostEnd::SerialPortHostEnd(RealtimeRunner& runner, std::string path,
 std::string SerialPortHostEnd::peerClosedReason(const std::string& error) const {
   return std::string(pty_ ? "the emulator closed the pty " : "the device went away from ") + name_ +
          " (read: " + error + ")";
+}
+
+void SerialPortHostEnd::lowerAdapterLatency(const std::string& sysfsRoot) {
+  const int fd = stream_.native_handle();
+  serial_struct info{};
+  if (::ioctl(fd, TIOCGSERIAL, &info) == 0) {
+    lowLatency_ = (info.flags & ASYNC_LOW_LATENCY) != 0;
+    if (!*lowLatency_) {
+      info.flags |= ASYNC_LOW_LATENCY;
+      if (::ioctl(fd, TIOCSSERIAL, &info) == 0) {
+        lowLatency_ = true;
+      } else {
+        warn(name_ + ": the driver refused ASYNC_LOW_LATENCY (TIOCSSERIAL: " + errnoText(errno) +
+             ")");
+      }
+    }
+  }
+  const LatencyTuning t = tuneLatencyTimer(sysfsRoot, ttyNameOf(name_), name_);
+  latencyTimerMs_ = t.afterMs;
+  if (!t.warning.empty()) warn(t.warning);
 }
 
 link::Capabilities SerialPortHostEnd::capabilities() const {

@@ -13,9 +13,16 @@
 /// the pty (never a crash). flushInput() is tcflush(TCIFLUSH). Every read is
 /// stamped with the runner's now() when it completes; EOF or EIO on a read
 /// (the device side closed, the adapter was unplugged) is a Hangup.
+///
+/// Latency (docs/links.md § Adapter latency): on a real port, open sets
+/// ASYNC_LOW_LATENCY (TIOCSSERIAL; on an FTDI adapter ftdi_sio then runs
+/// the chip's latency timer at 1 ms) and, where the adapter has a latency
+/// timer above 1 ms, writes 1 to it in sysfs. Where neither may be done it
+/// warns (HostLinkOptions::onWarning) with the fix: the udev rule.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "io/stream_host_end.hpp"
@@ -42,16 +49,24 @@ class SerialPortHostEnd final : public detail::StreamHostEnd<boost::asio::serial
 
   /// True when the device node is a pty slave (no modem lines).
   [[nodiscard]] bool isPty() const { return pty_; }
+  /// ASYNC_LOW_LATENCY after open; nullopt where the driver has no such
+  /// flag (a pty).
+  [[nodiscard]] std::optional<bool> lowLatency() const { return lowLatency_; }
+  /// The adapter's latency timer after open (FTDI only).
+  [[nodiscard]] std::optional<int> latencyTimerMs() const { return latencyTimerMs_; }
 
  private:
   SerialPortHostEnd(RealtimeRunner& runner, std::string path, const HostLinkOptions& options);
   [[nodiscard]] std::string peerClosedReason(const std::string& error) const override;
   Status configure(const link::LineSettings& settings);
   Status setModemBit(int bit, bool asserted, const char* line);
+  void lowerAdapterLatency(const std::string& sysfsRoot);
 
   link::LineSettings settings_;
   link::ModemControl modem_{};
   bool pty_ = false;
+  std::optional<bool> lowLatency_;
+  std::optional<int> latencyTimerMs_;
 };
 
 }  // namespace director::io

@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cerrno>
+#include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -22,6 +24,20 @@ struct HostLinkOptions {
   /// Bytes that wait while setReceiving(false) (an OS tty buffer); beyond
   /// that they are dropped and counted.
   std::size_t receiveBuffer = 4096;
+  /// What the link wants the user to know but that does not stop it: an
+  /// adapter left at a 16 ms latency timer, an RFC 2217 server that keeps
+  /// RTS to itself. Called in a task of the runner, never inside a call on
+  /// the end. Unset: the warning is dropped.
+  std::function<void(const std::string&)> onWarning;
+  /// RFC 2217: how long to wait for the server to answer a request. A
+  /// request left unanswered is taken as refused (ser2net does not answer a
+  /// value its port cannot take).
+  std::chrono::nanoseconds rfc2217ReplyTimeout = std::chrono::seconds(1);
+  /// Where sysfs is (the adapter's latency timer, usb: link specs); tests
+  /// point it at a fixture tree.
+  std::string sysfsRoot = "/sys";
+  /// Where device nodes are (usb: link specs name /dev/ttyUSB<n> under it).
+  std::string devRoot = "/dev";
 };
 
 namespace detail {
@@ -49,7 +65,7 @@ class StreamHostEnd : public link::HostEnd {
     }
     burstCount_ += static_cast<std::int64_t>(bytes.size());
     txFreeAt_ = lineSettings().charactersEnd(burstStart_, burstCount_);
-    writer_.send(bytes);
+    transmit(bytes);
   }
   [[nodiscard]] Instant transmitIdleAt() const override { return txFreeAt_; }
   void onReceive(link::ReceiveHandler handler) override { gate_.onReceive(std::move(handler)); }
@@ -68,6 +84,7 @@ class StreamHostEnd : public link::HostEnd {
   StreamHostEnd(RealtimeRunner& runner, std::string name, const HostLinkOptions& options)
       : runner_(runner),
         name_(std::move(name)),
+        onWarning_(options.onWarning),
         gate_(runner, options.receiveBuffer, counters_),
         stream_(runner.context()),
         writer_(stream_, [this](const boost::system::error_code& error) {
@@ -76,6 +93,14 @@ class StreamHostEnd : public link::HostEnd {
 
   /// The reason given when a read hits EOF or EIO.
   [[nodiscard]] virtual std::string peerClosedReason(const std::string& error) const = 0;
+  /// Hands written bytes to the stream (a protocol end encodes them first).
+  virtual void transmit(std::span<const std::uint8_t> bytes) { writer_.send(bytes); }
+  /// Tells the user something through HostLinkOptions::onWarning, in a task
+  /// of its own.
+  void warn(std::string text) {
+    if (!onWarning_) return;
+    runner_.post([warning = onWarning_, text = std::move(text)] { warning(text); });
+  }
 
   void startRead() {
     stream_.async_read_some(
@@ -109,6 +134,7 @@ class StreamHostEnd : public link::HostEnd {
 
   RealtimeRunner& runner_;
   std::string name_;
+  std::function<void(const std::string&)> onWarning_;
   bool open_ = true;
   link::EndCounters counters_;
   detail::ReceiveGate gate_;

@@ -23,6 +23,30 @@ Status noLineSettings(const std::string& what) {
 
 }  // namespace
 
+namespace detail {
+
+std::string hostPortText(const std::string& host, std::uint16_t port) {
+  const bool v6 = host.find(':') != std::string::npos;
+  return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
+}
+
+Status connectTcp(RealtimeRunner& runner, ip::tcp::socket& socket, const std::string& host,
+                  std::uint16_t port) {
+  boost::system::error_code error;
+  ip::tcp::resolver resolver(runner.context());
+  const auto endpoints = resolver.resolve(host, std::to_string(port), error);
+  if (error) return {Errc::IoError, "cannot resolve " + host + ": " + error.message()};
+  boost::asio::connect(socket, endpoints, error);
+  if (error) {
+    return {Errc::IoError,
+            "cannot connect to " + hostPortText(host, port) + ": " + error.message()};
+  }
+  socket.set_option(ip::tcp::no_delay(true), error);
+  return Status::ok();
+}
+
+}  // namespace detail
+
 // --- host end -------------------------------------------------------------
 
 TcpHostEnd::TcpHostEnd(RealtimeRunner& runner, std::string name, const link::LineSettings& settings,
@@ -33,21 +57,10 @@ std::unique_ptr<TcpHostEnd> TcpHostEnd::connect(RealtimeRunner& runner, const st
                                                 std::uint16_t port,
                                                 const link::LineSettings& settings, Status& status,
                                                 const HostLinkOptions& options) {
-  const std::string where = host + ":" + std::to_string(port);
-  std::unique_ptr<TcpHostEnd> end(new TcpHostEnd(runner, where, settings, options));
-  boost::system::error_code error;
-  ip::tcp::resolver resolver(runner.context());
-  const auto endpoints = resolver.resolve(host, std::to_string(port), error);
-  if (error) {
-    status = {Errc::IoError, "cannot resolve " + host + ": " + error.message()};
-    return nullptr;
-  }
-  boost::asio::connect(end->stream_, endpoints, error);
-  if (error) {
-    status = {Errc::IoError, "cannot connect to " + where + ": " + error.message()};
-    return nullptr;
-  }
-  end->stream_.set_option(ip::tcp::no_delay(true), error);
+  std::unique_ptr<TcpHostEnd> end(
+      new TcpHostEnd(runner, detail::hostPortText(host, port), settings, options));
+  status = detail::connectTcp(runner, end->stream_, host, port);
+  if (!status) return nullptr;
   end->startRead();
   status = Status::ok();
   return end;
@@ -83,17 +96,15 @@ Status TcpHostEnd::flushInput() {
 
 // --- device end -----------------------------------------------------------
 
-std::unique_ptr<TcpDeviceLink> TcpDeviceLink::listen(RealtimeRunner& runner,
-                                                     const std::string& host, std::uint16_t port,
-                                                     const link::LineSettings& settings,
-                                                     const DeviceLinkOptions& options,
-                                                     Status& status) {
+std::optional<ip::tcp::acceptor> TcpDeviceLink::bindAcceptor(RealtimeRunner& runner,
+                                                             const std::string& host,
+                                                             std::uint16_t port, Status& status) {
   boost::system::error_code error;
   const ip::address address = ip::make_address(host.empty() ? "0.0.0.0" : host, error);
   if (error) {
     status = {Errc::InvalidArgument,
               "'" + host + "' is not an IP address to listen on (use 127.0.0.1 or 0.0.0.0)"};
-    return nullptr;
+    return std::nullopt;
   }
   ip::tcp::acceptor acceptor(runner.context());
   const ip::tcp::endpoint endpoint(address, port);
@@ -103,11 +114,23 @@ std::unique_ptr<TcpDeviceLink> TcpDeviceLink::listen(RealtimeRunner& runner,
   if (!error) acceptor.listen(boost::asio::socket_base::max_listen_connections, error);
   if (error) {
     status = {Errc::IoError, "cannot listen on " + endpointText(endpoint) + ": " + error.message()};
-    return nullptr;
+    return std::nullopt;
   }
   status = Status::ok();
-  return std::unique_ptr<TcpDeviceLink>(
-      new TcpDeviceLink(runner, settings, options, std::move(acceptor)));
+  return acceptor;
+}
+
+std::unique_ptr<TcpDeviceLink> TcpDeviceLink::listen(RealtimeRunner& runner,
+                                                     const std::string& host, std::uint16_t port,
+                                                     const link::LineSettings& settings,
+                                                     const DeviceLinkOptions& options,
+                                                     Status& status) {
+  auto acceptor = bindAcceptor(runner, host, port, status);
+  if (!acceptor) return nullptr;
+  std::unique_ptr<TcpDeviceLink> link(
+      new TcpDeviceLink(runner, settings, options, std::move(*acceptor)));
+  link->accept();
+  return link;
 }
 
 TcpDeviceLink::TcpDeviceLink(RealtimeRunner& runner, const link::LineSettings& settings,
@@ -121,7 +144,6 @@ TcpDeviceLink::TcpDeviceLink(RealtimeRunner& runner, const link::LineSettings& s
   const ip::tcp::endpoint local = acceptor_.local_endpoint();
   host_ = local.address().to_string();
   port_ = local.port();
-  accept();
 }
 
 TcpDeviceLink::~TcpDeviceLink() {
@@ -146,6 +168,7 @@ void TcpDeviceLink::accept() {
         socket_.set_option(ip::tcp::no_delay(true), ignored);
         const auto remote = socket_.remote_endpoint(ignored);
         peer_ = ignored ? std::string("a client") : endpointText(remote);
+        connectionOpened();
         hostArrived();
         startRead();
       });
@@ -156,15 +179,16 @@ void TcpDeviceLink::startRead() {
       boost::asio::buffer(readBuffer_), [this, alive = std::weak_ptr<int>(alive_)](
                                             const boost::system::error_code& error, std::size_t n) {
         if (alive.expired() || error == boost::asio::error::operation_aborted) return;
-        if (n > 0) fromHost(std::span<const std::uint8_t>(readBuffer_.data(), n));
+        if (n > 0) connectionBytes(std::span<const std::uint8_t>(readBuffer_.data(), n));
         if (!error) {
-          startRead();
+          if (socket_.is_open()) startRead();
           return;
         }
         const std::string reason =
             "host " + peer_ + " disconnected from " + path() + " (" + error.message() + ")";
         dropConnection();
         hostLeft(reason);
+        connectionClosed();
         if (isOpen()) {
           accept();
         } else {
@@ -179,7 +203,7 @@ void TcpDeviceLink::dropConnection() {
   socket_.close(ignored);
 }
 
-void TcpDeviceLink::sendToHost(std::span<const std::uint8_t> bytes) {
+void TcpDeviceLink::sendRaw(std::span<const std::uint8_t> bytes) {
   if (socket_.is_open()) writer_.send(bytes);
 }
 

@@ -19,12 +19,22 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "io/device_link.hpp"
 #include "io/stream_host_end.hpp"
 
 namespace director::io {
+
+namespace detail {
+/// Resolves host and connects `socket` (blocking), with TCP_NODELAY so
+/// small records are not held back. `where` names the peer in reasons.
+Status connectTcp(RealtimeRunner& runner, boost::asio::ip::tcp::socket& socket,
+                  const std::string& host, std::uint16_t port);
+/// "host:port", an IPv6 host in brackets.
+[[nodiscard]] std::string hostPortText(const std::string& host, std::uint16_t port);
+}  // namespace detail
 
 class TcpHostEnd final : public detail::StreamHostEnd<boost::asio::ip::tcp::socket> {
  public:
@@ -55,7 +65,9 @@ class TcpHostEnd final : public detail::StreamHostEnd<boost::asio::ip::tcp::sock
   link::LineSettings settings_;
 };
 
-class TcpDeviceLink final : public DeviceLink {
+/// An emulator's TCP server. RFC 2217's server (io/rfc2217.hpp) is this
+/// server with a protocol on the connection: the hooks below.
+class TcpDeviceLink : public DeviceLink {
  public:
   /// Listens on host:port (port 0: any free port; path() tells which).
   static std::unique_ptr<TcpDeviceLink> listen(RealtimeRunner& runner, const std::string& host,
@@ -75,12 +87,33 @@ class TcpDeviceLink final : public DeviceLink {
   }
   void close() override;
 
- private:
+ protected:
   TcpDeviceLink(RealtimeRunner& runner, const link::LineSettings& settings,
                 const DeviceLinkOptions& options, boost::asio::ip::tcp::acceptor acceptor);
-  void sendToHost(std::span<const std::uint8_t> bytes) override;
-  void closeTransport() override;
+  /// Binds and listens; nullopt with the reason in `status` on failure.
+  static std::optional<boost::asio::ip::tcp::acceptor> bindAcceptor(RealtimeRunner& runner,
+                                                                    const std::string& host,
+                                                                    std::uint16_t port,
+                                                                    Status& status);
+  /// Starts accepting; a subclass calls it once constructed.
   void accept();
+
+  /// A host connected (before hostArrived()).
+  virtual void connectionOpened() {}
+  /// Bytes read from the connection; raw TCP hands them to the device.
+  virtual void connectionBytes(std::span<const std::uint8_t> bytes) { fromHost(bytes); }
+  /// The host went away (after hostLeft()).
+  virtual void connectionClosed() {}
+  /// Writes bytes to the connection as they are.
+  void sendRaw(std::span<const std::uint8_t> bytes);
+  /// Forgets what waits to be written to the connection; returns how many.
+  std::size_t discardUnsent() { return writer_.discard(); }
+  [[nodiscard]] const std::string& peer() const { return peer_; }
+
+  void sendToHost(std::span<const std::uint8_t> bytes) override { sendRaw(bytes); }
+
+ private:
+  void closeTransport() override;
   void startRead();
   void dropConnection();
 

@@ -749,6 +749,9 @@ Status runLive(const LoadedScenario& l, const RunOptions& o, RunResult& r) {
   rig::LiveRigOptions lo;
   lo.server.port = 0;
   lo.seed = r.seed;
+  lo.onLinkWarning = [&r](const std::string& device, const std::string& warning) {
+    r.notes.push_back("link " + device + ": " + warning);
+  };
   rig::LiveRig live(runner, l.rig, subject, l.calibration, lo);
   const bool scripted = o.mode != RunMode::AgainstRig;
   if (const Status s = live.start(); !s) return s;

@@ -170,7 +170,7 @@ void registerEmulateEyeCommand(CLI::App& emulate, Action& action) {
       ->capture_default_str();
   eye->add_option("--baud", o->baud, "Line speed (8N1); default 115200 (iscan) or 57600 (asl)");
   eye->add_option("--link", o->link,
-                  std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
+                  std::string("Where to serve: ") + std::string(io::kDeviceLinkSpecHelp))
       ->capture_default_str();
   eye->add_option("--raw-motion", o->rawMotion,
                   "Raw eye script (docs/eyetracker.md, 'Raw motion scripts'); default: a "

@@ -59,7 +59,9 @@ io::LinkSpec specForPort(io::LinkSpec spec, int index, int address, bool several
   if (!several) return spec;
   if (spec.kind == io::LinkSpec::Kind::Pty && !spec.path.empty())
     spec.path += std::to_string(address);
-  if (spec.kind == io::LinkSpec::Kind::Tcp && spec.port != 0) {
+  const bool tcp =
+      spec.kind == io::LinkSpec::Kind::Tcp || spec.kind == io::LinkSpec::Kind::Rfc2217Server;
+  if (tcp && spec.port != 0) {
     spec.port = static_cast<std::uint16_t>(spec.port + index);
   }
   return spec;
@@ -78,8 +80,8 @@ std::string statusLine(const fob::emu::DeviceStatus& s) {
   const auto& c = s.counters;
   line +=
       "; commands " + std::to_string(c.commands) + " (invalid " +
-      std::to_string(c.invalidCommands) + "), cycles skipped (line busy) " +
-      std::to_string(c.cyclesSkippedLineBusy) +
+      std::to_string(c.invalidCommands) + "), RTS resets " + std::to_string(c.rtsResets) +
+      ", cycles skipped (line busy) " + std::to_string(c.cyclesSkippedLineBusy) +
       (s.lineSaturated ? " [LINE SATURATED: the baud cannot carry formats x birds x rate]" : "");
   return line;
 }
@@ -92,8 +94,9 @@ int runEmulateFlock(const FlockOptions& o) {
     spdlog::error("--link: {}", error);
     return kExitUsage;
   }
-  if (spec->kind == io::LinkSpec::Kind::Serial) {
-    spdlog::error("--link: an emulator serves a pty or a TCP port, not a serial port");
+  if (spec->kind == io::LinkSpec::Kind::Serial || spec->kind == io::LinkSpec::Kind::Usb ||
+      spec->kind == io::LinkSpec::Kind::Rfc2217) {
+    spdlog::error("--link {}: an emulator serves {}", o.link, io::kDeviceLinkSpecHelp);
     return kExitUsage;
   }
   AddressingMode addressing = AddressingMode::Normal;
@@ -219,7 +222,8 @@ void registerEmulateFlockCommand(CLI::App& emulate, Action& action) {
   flock
       ->add_option(
           "--link", o->link,
-          "pty, pty:LINKPATH or tcp:HOST:PORT (with several ports: LINKPATH<address>, PORT+i)")
+          "pty, pty:LINKPATH, tcp:HOST:PORT or rfc2217-server:HOST:PORT (with several ports: "
+          "LINKPATH<address>, PORT+i)")
       ->capture_default_str();
   flock->add_option("--addressing", o->addressing, "FBB addressing mode (§1.3)")
       ->check(CLI::IsMember({"normal", "expanded", "super-expanded"}))

@@ -152,7 +152,7 @@ void registerEmulateGloveCommand(CLI::App& emulate, Action& action) {
       ->capture_default_str();
   glove
       ->add_option("--link", o->link,
-                   std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
+                   std::string("Where to serve: ") + std::string(io::kDeviceLinkSpecHelp))
       ->capture_default_str();
   glove->add_option("--motion", o->motion,
                     "Body motion: a built-in (`director motion list`) or a motion-script file, "

@@ -107,6 +107,9 @@ int runServe(const ServeOptions& o) {
   options.server.port = endpoint->second;
   options.server.maxClients = o.maxClients;
   options.seed = o.seed;
+  options.onLinkWarning = [](const std::string& device, const std::string& warning) {
+    spdlog::warn("{}: {}", device, warning);
+  };
   rig::LiveRig live(runner, rigFile, subject, calibration, options);
   if (Status s = live.start(); !s) {
     spdlog::error("{}", s.reason());

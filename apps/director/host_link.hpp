@@ -30,7 +30,10 @@ inline std::unique_ptr<link::HostEnd> openHostLinkOrExplain(io::RealtimeRunner& 
     return nullptr;
   }
   Status status;
-  auto end = io::openHostLink(runner, *spec, line, status);
+  io::HostLinkOptions options;
+  // The adapter's latency timer, modem lines an RFC 2217 server keeps, ...
+  options.onWarning = [](const std::string& warning) { spdlog::warn("{}", warning); };
+  auto end = io::openHostLink(runner, *spec, line, status, options);
   if (!end) {
     spdlog::error("{}: {}", text, status.reason());
     exitCode = kExitCheckFailed;

@@ -347,6 +347,13 @@ std::uint64_t ClientProtocol::send(const Message& request, std::vector<std::uint
   return id;
 }
 
+void ClientProtocol::sendUnawaited(const Message& message, std::vector<std::uint8_t>& wire) {
+  Message m = message;
+  m.fromServer = false;
+  appendMessage(wire, m);
+  ++counters_.requests;
+}
+
 bool ClientProtocol::isPending(std::uint64_t id) const {
   return std::any_of(pending_.begin(), pending_.end(),
                      [id](const Pending& p) { return p.id == id; });

@@ -149,11 +149,14 @@ struct Port {
   bool xoff = false;
   bool dtr = true;  ///< §1.1: pulled up, so an unconnected pin means "go"
   bool rtsHeld = false;
-  /// With modem lines the device hands the link one byte at a time, each
-  /// when the previous has left, so DTR low stops output at once (§1.4).
-  /// Without (a pty, TCP: no DTR) it hands whole records as they are made
-  /// and the link paces them; XOFF then takes effect after the records
-  /// already handed over (at most one record set).
+  /// With modem lines on a link that paces in the executor's own time
+  /// (SimWire) the device hands the link one byte at a time, each when the
+  /// previous has left, so DTR low stops output at once (§1.4). Otherwise
+  /// (a pty or TCP: no DTR; RFC 2217: DTR, but in real time, where a timer
+  /// per byte runs late under load and would starve the line) it hands
+  /// whole records as they are made and the link paces them; XOFF and DTR
+  /// then take effect after the records already handed over (at most one
+  /// record set).
   bool byteByByte = true;
   Instant streamLineFree{};  ///< byteByByte off: when the last stream set ends, from its cycle's
                              ///< instant
@@ -580,6 +583,7 @@ struct FlockDevice::Impl {
       holdReset(owner);
     } else if (!mc.rts && p.rtsHeld) {
       p.rtsHeld = false;
+      ++counters.rtsResets;
       startBoot(owner);  // §11.1: power-up sequence on release
     }
     p.dtr = mc.dtr;
@@ -1317,7 +1321,7 @@ Status FlockDevice::attach(int fbbAddress, link::DeviceEnd& end) {
   Port& p = *port;
   p.end = &end;
   p.owner = s.indexOf(*u);
-  p.byteByByte = end.capabilities().modemLines;
+  p.byteByByte = end.capabilities().modemLines && end.capabilities().kind == "sim";
   u->port = static_cast<int>(s.ports.size());
   s.ports.push_back(std::move(port));
 

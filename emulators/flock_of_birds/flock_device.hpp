@@ -107,6 +107,8 @@ struct DeviceCounters {
   std::uint64_t cyclesSkippedLineBusy = 0;
   std::uint64_t cyclesSuppressed = 0;  ///< stream cycles not sent: XOFF, DTR low or silence
   std::uint64_t resets = 0;            ///< power-ups after RTS, FBB RESET or a reset fault
+  std::uint64_t rtsResets =
+      0;  ///< §1.1: power-ups because the host dropped RTS after holding it high
   std::uint64_t autoConfigs = 0;
   std::uint64_t faultsFired = 0;
 };

@@ -51,7 +51,13 @@ Status LiveRig::openLinks() {
       ll.path = hostSpec.toString();
     }
     Status s;
-    auto he = io::openHostLink(runner_, hostSpec, line, s);
+    io::HostLinkOptions hostOptions;
+    if (options_.onLinkWarning) {
+      hostOptions.onWarning = [warn = options_.onLinkWarning, device](const std::string& w) {
+        warn(device, w);
+      };
+    }
+    auto he = io::openHostLink(runner_, hostSpec, line, s, hostOptions);
     if (!he) return {s.code(), device + ": " + ll.path + ": " + s.reason()};
     *host = he.get();
     hostLinks_.push_back(std::move(he));

@@ -30,6 +30,9 @@ struct LiveRigOptions {
   server::ServerConfig server;
   bool serve = true;       ///< false: no BMS server (device layer only)
   std::uint64_t seed = 1;  ///< the emulators' noise
+  /// What a link wants the user to know (io::HostLinkOptions::onWarning):
+  /// an adapter's latency timer, modem lines an RFC 2217 server keeps.
+  std::function<void(const std::string& device, const std::string& warning)> onLinkWarning;
 };
 
 /// One device link as opened: for printing `link <device> <path>`.

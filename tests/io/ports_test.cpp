@@ -1,58 +1,21 @@
 // SPDX-License-Identifier: MIT
 // `director ports` parsing against a fake sysfs tree laid out as Linux 6.x
 // does: an FTDI adapter (ttyUSB), a CDC-ACM board (ttyACM), a PNP 16550
-// behind the serial-base bus, an empty 8250 slot, and a virtual console.
+// behind the serial-base bus, an empty 8250 slot, and a virtual console;
+// udev's /dev/serial/by-id links; FTDI latency timers; finding an adapter
+// by its USB identity (usb: link specs).
 #include "io/ports.hpp"
-
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
-#include <fstream>
+#include <cerrno>
+
+#include "tests/io/fake_sysfs.hpp"
 
 namespace director::io {
 namespace {
 namespace fs = std::filesystem;
-
-class FakeSysfs : public ::testing::Test {
- protected:
-  void SetUp() override {
-    root = fs::temp_directory_path() / ("director-sysfs-" + std::to_string(::getpid()));
-    fs::remove_all(root);
-    fs::create_directories(root / "class" / "tty");
-    for (const char* bus : {"usb", "usb-serial", "pnp", "serial-base", "platform"}) {
-      fs::create_directories(root / "bus" / bus / "drivers");
-    }
-  }
-  void TearDown() override { fs::remove_all(root); }
-
-  void write(const fs::path& file, const std::string& text) {
-    fs::create_directories(file.parent_path());
-    std::ofstream(file) << text << "\n";
-  }
-  /// A device node with its subsystem and (optionally) driver links.
-  fs::path node(const fs::path& path, const std::string& subsystem,
-                const std::string& driver = {}) {
-    const fs::path dir = root / "devices" / path;
-    fs::create_directories(dir);
-    fs::create_directory_symlink(root / "bus" / subsystem, dir / "subsystem");
-    if (!driver.empty()) {
-      fs::create_directories(root / "bus" / subsystem / "drivers" / driver);
-      fs::create_directory_symlink(root / "bus" / subsystem / "drivers" / driver, dir / "driver");
-    }
-    return dir;
-  }
-  /// The tty class entry for `name`, its device link pointing at `device`.
-  void tty(const std::string& name, const fs::path& device, const std::string& type = {}) {
-    const fs::path dir = device / "tty" / name;
-    fs::create_directories(dir);
-    fs::create_directory_symlink(device, dir / "device");
-    if (!type.empty()) write(dir / "type", type);
-    fs::create_directory_symlink(dir, root / "class" / "tty" / name);
-  }
-
-  fs::path root;
-};
+using test::FakeSysfs;
 
 TEST_F(FakeSysfs, ListsUsbSerialAcmAndPnpPortsWithTheirIdentity) {
   const fs::path ftdi = node("pci0000:00/0000:00:14.0/usb1/1-1", "usb", "usb");
@@ -121,6 +84,86 @@ TEST_F(FakeSysfs, ListsUsbSerialAcmAndPnpPortsWithTheirIdentity) {
   EXPECT_EQ(all[2].device, "/dev/ttyS1");
   EXPECT_TRUE(all[2].placeholder);
   EXPECT_EQ(all[2].driver, "serial8250");
+}
+
+TEST_F(FakeSysfs, ShowsByIdNamesLatencyTimersAndLowLatencyFlags) {
+  ftdi("1-1", "A50285BI", 0, 16);
+  ftdi("1-2", "A7004XYZ", 1, 1);
+  node("pnp0/00:00", "pnp", "serial");
+  const fs::path uart = node("pnp0/00:00/00:00:0.0", "serial-base", "port");
+  tty("ttyS0", uart, "4");
+  write(root / "class" / "tty" / "ttyS0" / "flags", "0x10002040");  // UPF_LOW_LATENCY: 0x2000
+
+  const auto ports = listSerialPorts(root, dev);
+  ASSERT_EQ(ports.size(), 3U);
+  EXPECT_EQ(ports[0].name, "ttyS0");
+  EXPECT_EQ(ports[0].lowLatency, true);
+  EXPECT_EQ(ports[0].latencyTimerMs, std::nullopt);
+  EXPECT_EQ(ports[1].latencyTimerMs, 16);
+  EXPECT_EQ(ports[1].lowLatency, std::nullopt);  // USB-serial: only by opening it
+  ASSERT_EQ(ports[1].byId.size(), 1U);
+  EXPECT_EQ(ports[1].byId[0],
+            (dev / "serial" / "by-id" / "usb-FTDI_FT232R_USB_UART_A50285BI-if00-port0").string());
+  EXPECT_EQ(ports[2].latencyTimerMs, 1);
+  EXPECT_EQ(ports[1].describe(),
+            dev.string() +
+                "/ttyUSB0  driver ftdi_sio  usb 0403:6001  \"FTDI\"  \"FT232R USB UART\"  serial "
+                "A50285BI  at 1-1  latency_timer 16 ms (up to 16 ms per record)\n    " +
+                ports[1].byId[0]);
+  EXPECT_NE(ports[0].describe().find("low_latency on"), std::string::npos);
+}
+
+TEST_F(FakeSysfs, FindsAnAdapterByItsUsbIdentity) {
+  ftdi("1-1", "A50285BI", 0);
+  ftdi("1-2", "A7004XYZ", 1);
+  Status status;
+  EXPECT_EQ(findUsbSerialPort({"0403", "6001", "A7004XYZ"}, root, dev, status),
+            (dev / "ttyUSB1").string());
+  EXPECT_TRUE(status);
+  // Two FT232Rs: the serial number must say which.
+  EXPECT_EQ(findUsbSerialPort({"0403", "6001", ""}, root, dev, status), std::nullopt);
+  EXPECT_EQ(status.code(), Errc::InvalidArgument);
+  EXPECT_NE(status.reason().find("matches 2 ports"), std::string::npos) << status.reason();
+  EXPECT_NE(status.reason().find("usb-FTDI_FT232R_USB_UART_A50285BI-if00-port0"),
+            std::string::npos);
+  EXPECT_NE(status.reason().find("add the serial number"), std::string::npos);
+  // Not plugged in: say what is.
+  EXPECT_EQ(findUsbSerialPort({"067b", "2303", ""}, root, dev, status), std::nullopt);
+  EXPECT_EQ(status.code(), Errc::IoError);
+  EXPECT_NE(status.reason().find("no USB-serial adapter usb 067b:2303 is plugged in"),
+            std::string::npos)
+      << status.reason();
+  EXPECT_NE(status.reason().find("serial A50285BI"), std::string::npos);
+}
+
+TEST_F(FakeSysfs, LatencyTimerIsSetTo1msOrTheFixIsShown) {
+  ftdi("1-1", "A50285BI", 0, 16);
+  // Writable (root, or a udev rule that made it so): set, and read back.
+  LatencyTuning t = tuneLatencyTimer(root, "ttyUSB0", "/dev/ttyUSB0");
+  EXPECT_EQ(t.beforeMs, 16);
+  EXPECT_EQ(t.afterMs, 1);
+  EXPECT_TRUE(t.warning.empty()) << t.warning;
+  // Refused (no root, no rule): a warning with the one-off command and the rule.
+  write(root / "bus" / "usb-serial" / "devices" / "ttyUSB0" / "latency_timer", "16");
+  const SysfsWriter refuse = [](const fs::path&, const std::string&) { return EACCES; };
+  t = tuneLatencyTimer(root, "ttyUSB0", "/dev/ttyUSB0", refuse);
+  EXPECT_EQ(t.afterMs, 16);
+  EXPECT_NE(t.warning.find("/dev/ttyUSB0: the FTDI adapter's latency timer is 16 ms"),
+            std::string::npos)
+      << t.warning;
+  EXPECT_NE(t.warning.find("Permission denied"), std::string::npos);
+  EXPECT_NE(t.warning.find("echo 1 > " +
+                           (root / "bus/usb-serial/devices/ttyUSB0/latency_timer").string()),
+            std::string::npos);
+  EXPECT_NE(t.warning.find(std::string(kLatencyUdevRule)), std::string::npos);
+  // Already 1 ms, or no latency timer at all: nothing to do.
+  write(root / "bus" / "usb-serial" / "devices" / "ttyUSB0" / "latency_timer", "1");
+  t = tuneLatencyTimer(root, "ttyUSB0", "/dev/ttyUSB0", refuse);
+  EXPECT_EQ(t.afterMs, 1);
+  EXPECT_TRUE(t.warning.empty());
+  t = tuneLatencyTimer(root, "ttyACM0", "/dev/ttyACM0", refuse);
+  EXPECT_EQ(t.beforeMs, std::nullopt);
+  EXPECT_TRUE(t.warning.empty());
 }
 
 TEST_F(FakeSysfs, NoPortsIsAnEmptyList) {

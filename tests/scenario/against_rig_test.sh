@@ -34,14 +34,4 @@ RIG
 rc=$?
 echo "director bench exited $rc"
 [ $rc -le 1 ] || exit 1
-python3 - "$work/report/report.json" <<'PY' || exit 1
-import json, sys
-j = json.load(open(sys.argv[1]))
-assert j["mode"] == "against-rig", j["mode"]
-names = {c["name"]: c for c in j["assertions"]}
-assert names["angles"]["skipped"], "angles should be skipped against a rig"
-assert not names["rate glove-left"]["skipped"] and not names["rate eye"]["skipped"]
-assert [d["name"] for d in j["devices"]] == ["glove-left", "eye"], j["devices"]
-assert all(d["received"] > 0 for d in j["devices"]), "every real device delivered"
-print("against-rig report ok:", {k: ("skip" if c["skipped"] else c["pass"]) for k, c in names.items()})
-PY
+python3 "$(dirname "$0")/against_rig_report.py" "$work/report/report.json" glove-left eye

@@ -20,3 +20,16 @@ add_test(NAME DirectorReadCli.EyeReadsTheEmulatedTracker
           "^[0-9.]+ eye #[0-9]+ (pupil_px|LOSS-OF-TRACK)" --duration 1.5)
 set_tests_properties(DirectorReadCli.GloveReadsTheEmulatedGlove DirectorReadCli.EyeReadsTheEmulatedTracker
   PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 30)
+
+# Devices on another machine (docs/rig.md): the drivers and the bench reach
+# emulated devices through ser2net (installed by ci/setup) and RFC 2217;
+# the Flock through ser2net's own RFC 2217 client to `emulate flock --link
+# rfc2217-server`, so its reset by RTS crosses the network.
+add_test(NAME Ser2net.DriversReadThroughSer2net
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ser2net_test.sh $<TARGET_FILE:director> drivers
+          ${CMAKE_CURRENT_BINARY_DIR}/ser2net-drivers)
+add_test(NAME Ser2net.BenchAgainstARigBehindSer2net
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ser2net_test.sh $<TARGET_FILE:director> bench
+          ${CMAKE_CURRENT_BINARY_DIR}/ser2net-bench ${PROJECT_SOURCE_DIR}/tests/scenario/data/against-rig.yaml)
+set_tests_properties(Ser2net.DriversReadThroughSer2net Ser2net.BenchAgainstARigBehindSer2net
+  PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 60)

@@ -287,6 +287,7 @@ void runVrJuggler(int birds) {
   h.wait(50ms);
   EXPECT_TRUE(f.device.status().sleeping);
   EXPECT_EQ(f.device.counters().invalidCommands, 0u);
+  EXPECT_EQ(f.device.counters().rtsResets, 2u);  // RTS dropped twice after being high
 }
 
 TEST(FobConformanceVrJuggler, Standalone) {
