@@ -4,7 +4,7 @@
 director_add_library(io
   SOURCES file.cpp runner.cpp termios.cpp paced_channel.cpp device_link.cpp pty.cpp tcp.cpp link_spec.cpp
           signals.cpp capture_file.cpp ports.cpp dir_watch.cpp port_watch.cpp
-          serial_port.cpp rfc2217.cpp asio_impl.cpp
+          serial_port.cpp rfc2217.cpp reopening_host_end.cpp asio_impl.cpp
   DEPENDS director::capture director::link Boost::headers Threads::Threads util
   PRIVATE_DEPENDS spdlog::spdlog)
 # Asio is compiled once, in asio_impl.cpp; everything that links io sees

@@ -16,23 +16,23 @@
 
 namespace director::io {
 
-std::unique_ptr<PtyDeviceLink> PtyDeviceLink::open(RealtimeRunner& runner,
-                                                   const link::LineSettings& settings,
-                                                   const std::string& symlinkPath,
-                                                   const DeviceLinkOptions& options,
-                                                   Status& status) {
+namespace {
+
+/// A raw pty pair at `settings`; the slave is closed again (the host opens
+/// it by path). The master is non-blocking and close-on-exec.
+bool openPair(const link::LineSettings& settings, int& master, std::string& slavePath,
+              Status& status) {
   termios raw{};
   makeRaw(raw);
   if (Status s = applyLineSettings(raw, settings); !s) {
     status = std::move(s);
-    return nullptr;
+    return false;
   }
-  int master = -1;
   int slave = -1;
   char name[256] = {};
   if (::openpty(&master, &slave, name, &raw, nullptr) != 0) {
     status = {Errc::IoError, "openpty failed: " + errnoText(errno)};
-    return nullptr;
+    return false;
   }
   // The slave is only held long enough to configure it: the host opens it
   // by path, and our closing it is what lets the master see the host leave.
@@ -40,23 +40,41 @@ std::unique_ptr<PtyDeviceLink> PtyDeviceLink::open(RealtimeRunner& runner,
   ::close(slave);
   ::fcntl(master, F_SETFD, FD_CLOEXEC);
   ::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+  slavePath = name;
+  return true;
+}
 
-  if (!symlinkPath.empty()) {
-    struct stat st {};
-    if (::lstat(symlinkPath.c_str(), &st) == 0) {
-      if (!S_ISLNK(st.st_mode)) {
-        ::close(master);
-        status = {Errc::InvalidArgument,
-                  symlinkPath + " exists and is not a symlink; choose another pty link path"};
-        return nullptr;
-      }
-      ::unlink(symlinkPath.c_str());
+/// Points `symlinkPath` at `target`, replacing a symlink already there.
+Status pointSymlink(const std::string& symlinkPath, const std::string& target) {
+  struct stat st {};
+  if (::lstat(symlinkPath.c_str(), &st) == 0) {
+    if (!S_ISLNK(st.st_mode)) {
+      return {Errc::InvalidArgument,
+              symlinkPath + " exists and is not a symlink; choose another pty link path"};
     }
-    if (::symlink(name, symlinkPath.c_str()) != 0) {
-      const int error = errno;
+    ::unlink(symlinkPath.c_str());
+  }
+  if (::symlink(target.c_str(), symlinkPath.c_str()) != 0) {
+    return {Errc::IoError,
+            "cannot create symlink " + symlinkPath + " -> " + target + ": " + errnoText(errno)};
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
+std::unique_ptr<PtyDeviceLink> PtyDeviceLink::open(RealtimeRunner& runner,
+                                                   const link::LineSettings& settings,
+                                                   const std::string& symlinkPath,
+                                                   const DeviceLinkOptions& options,
+                                                   Status& status) {
+  int master = -1;
+  std::string name;
+  if (!openPair(settings, master, name, status)) return nullptr;
+  if (!symlinkPath.empty()) {
+    if (Status s = pointSymlink(symlinkPath, name); !s) {
       ::close(master);
-      status = {Errc::IoError,
-                "cannot create symlink " + symlinkPath + " -> " + name + ": " + errnoText(error)};
+      status = std::move(s);
       return nullptr;
     }
   }
@@ -73,6 +91,7 @@ PtyDeviceLink::PtyDeviceLink(RealtimeRunner& runner, const link::LineSettings& s
       slavePath_(std::move(slavePath)),
       symlinkPath_(std::move(symlinkPath)),
       probeTimer_(runner),
+      replugTimer_(runner),
       master_(runner.context(), masterFd),
       writer_(master_, [](const boost::system::error_code&) {
         // A failed write means the host left; the read side reports it.
@@ -197,8 +216,37 @@ void PtyDeviceLink::removeSymlink() {
   }
 }
 
+void PtyDeviceLink::unplugFor(Duration away) {
+  if (fd_ < 0 || !isOpen()) return;
+  hostLeft("the adapter of " + path() + " was unplugged");
+  closeMaster();  // the host's reads fail; the symlink goes
+  replugTimer_.armAfter(away, [this] {
+    if (!isOpen()) return;
+    int master = -1;
+    std::string name;
+    Status status;
+    // openpty may give another /dev/pts/N: the symlink says where it is.
+    if (!openPair(lineSettings(), master, name, status)) {
+      finalHangup("the adapter could not come back: " + status.reason());
+      return;
+    }
+    if (!symlinkPath_.empty()) {
+      if (Status s = pointSymlink(symlinkPath_, name); !s) {
+        ::close(master);
+        finalHangup("the adapter could not come back: " + s.reason());
+        return;
+      }
+    }
+    master_.assign(master);
+    fd_ = master;
+    slavePath_ = name;
+    probe();
+  });
+}
+
 void PtyDeviceLink::close() {
   if (!isOpen()) return;
+  replugTimer_.cancel();
   markClosed();
   removeSymlink();  // nobody new should find a pty that is going away
   drainThenClose(runner().now());

@@ -67,6 +67,15 @@ class PtyDeviceLink final : public DeviceLink {
   [[nodiscard]] std::optional<link::LineSettings> hostLineSettings() const override;
   void close() override;
 
+  /// The pty's adapter is pulled out for `away` and plugged in again, with
+  /// the device still attached and powered (as a USB-serial adapter
+  /// between a host and a device): the master closes (the host's reads
+  /// fail: a hang-up), the symlink goes, and after `away` a new pty pair
+  /// appears under the same symlink (perhaps another /dev/pts/N). What the
+  /// device writes meanwhile is discarded and counted. Needs
+  /// waitForReconnect (the emulators' default).
+  void unplugFor(Duration away);
+
  private:
   PtyDeviceLink(RealtimeRunner& runner, const link::LineSettings& settings,
                 const DeviceLinkOptions& options, int masterFd, std::string slavePath,
@@ -88,6 +97,7 @@ class PtyDeviceLink final : public DeviceLink {
   mutable std::optional<link::LineSettings> lastHostSettings_;
   std::array<std::uint8_t, 4096> readBuffer_{};
   Timer probeTimer_;
+  Timer replugTimer_;
   boost::asio::posix::stream_descriptor master_;
   detail::AsyncWriter<boost::asio::posix::stream_descriptor> writer_;
   std::shared_ptr<int> alive_ = std::make_shared<int>(0);

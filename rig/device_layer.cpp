@@ -274,6 +274,15 @@ void DeviceLayer::stop() {
   }
 }
 
+Status DeviceLayer::restart(std::string_view name) {
+  const std::size_t i = impl_->indexOf(name);
+  if (i == kNone || !impl_->slots[i].session) {
+    return {Errc::InvalidArgument, "no device '" + std::string(name) + "' in this rig"};
+  }
+  if (!impl_->running) return Status::ok();  // start() will
+  return impl_->slots[i].session->start();
+}
+
 bool DeviceLayer::running() const { return impl_->running; }
 bms::FrameHub& DeviceLayer::frames() { return impl_->hub; }
 const body::BodyModel& DeviceLayer::model() const { return impl_->model; }

@@ -104,6 +104,11 @@ class DeviceLayer {
   Status start();
   /// Stops streaming on every device and the update cycle.
   void stop();
+  /// Starts one device's session again (its ordinary initialisation): what
+  /// a live rig does when a link that went away is back. The session counts
+  /// it as a reconnection when the link had hung up. An error for a device
+  /// the layer does not run.
+  Status restart(std::string_view name);
   [[nodiscard]] bool running() const;
 
   /// The body frames, one per update cycle (a bms::FrameSource; the hub

@@ -248,6 +248,7 @@ void Observer::finish(Instant end, const std::vector<std::uint64_t>& emitted) {
     d.lost = c.recordsLost;
     d.resyncs = c.resyncs;
     d.resets = c.reinitialisations;
+    d.reconnections = c.reconnections;
     if (i < emitted.size()) {
       const std::uint64_t before = i < emittedAtStart_.size() ? emittedAtStart_[i] : 0;
       d.emitted = emitted[i] - std::min(emitted[i], before);

@@ -94,6 +94,7 @@ std::string reportJson(const RunResult& r) {
                        {"explained_loss", d.explainedLoss},
                        {"resyncs", d.resyncs},
                        {"resets", d.resets},
+                       {"reconnections", d.reconnections},
                        {"stale_frames", d.staleFrames},
                        {"inter_arrival_ms", distributionJson(distributionOf(d.interArrivalMs))},
                        {"rate_series", seriesJson(d.rateSeries)}});

@@ -50,6 +50,7 @@ struct DeviceFigures {
   std::uint64_t lost = 0;        ///< the driver's own loss count (sequence gaps)
   std::uint64_t resyncs = 0;
   std::uint64_t resets = 0;
+  std::uint64_t reconnections = 0;  ///< its link went away and came back (device::Counters)
   std::uint64_t staleFrames = 0;
   /// Records the faults account for (bytes they destroyed or silence they caused).
   std::uint64_t explainedLoss = 0;

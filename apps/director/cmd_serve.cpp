@@ -38,10 +38,10 @@ struct ServeOptions {
 std::string statusLine(const rig::DeviceStatus& s) {
   const device::Counters& c = s.counters;
   return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
-                     "lost {}, watchdog {}",
+                     "lost {}, watchdog {}, reconnections {}",
                      s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
                      c.records, c.resyncs, c.bytesDiscarded, c.reinitialisations, c.recordsLost,
-                     c.watchdogExpiries);
+                     c.watchdogExpiries, c.reconnections);
 }
 
 int runServe(const ServeOptions& o) {

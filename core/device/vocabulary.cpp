@@ -37,6 +37,8 @@ std::string_view eventKindName(EventKind k) {
     case EventKind::Warning: return "warning";
     case EventKind::Stale: return "stale";
     case EventKind::Fresh: return "fresh";
+    case EventKind::Disconnected: return "disconnected";
+    case EventKind::Reconnected: return "reconnected";
   }
   return "?";
 }
@@ -69,6 +71,7 @@ Counters Counters::since(const Counters& earlier) const {
   d.resyncs = minus(resyncs, earlier.resyncs);
   d.reinitialisations = minus(reinitialisations, earlier.reinitialisations);
   d.watchdogExpiries = minus(watchdogExpiries, earlier.watchdogExpiries);
+  d.reconnections = minus(reconnections, earlier.reconnections);
   return d;
 }
 

@@ -55,6 +55,13 @@ enum class EventKind : std::uint8_t {
   Warning,   ///< something odd that does not stop the device
   Stale,     ///< (device layer) the device's parts went stale
   Fresh,     ///< (device layer) data again after Stale, or the first data
+  /// The link went away (an adapter unplugged, a connection dropped): the
+  /// session keeps its configuration and counters and waits to be started
+  /// again once the link is back (rig/live reopens it).
+  Disconnected,
+  /// Started again on a link that had gone away: the ordinary
+  /// initialisation follows; counted in Counters::reconnections.
+  Reconnected,
 };
 [[nodiscard]] std::string_view eventKindName(EventKind k);
 
@@ -107,9 +114,31 @@ struct Counters {
   /// step, device restart).
   std::uint64_t reinitialisations = 0;
   std::uint64_t watchdogExpiries = 0;  ///< no record within the watchdog timeout
+  /// Starts on a link that had gone away and come back (an adapter
+  /// unplugged and plugged in again): each is also a Reconnected event.
+  std::uint64_t reconnections = 0;
 
   /// Field by field difference (for figures over a span); saturates at 0.
   [[nodiscard]] Counters since(const Counters& earlier) const;
+};
+
+/// What every session does the same way when its link goes away and comes
+/// back: a hang-up marks the link lost; the next start() counts the
+/// reconnection (and says so, with the session's own Reconnected event).
+class LinkLoss {
+ public:
+  void hungUp() { lost_ = true; }
+  [[nodiscard]] bool lost() const { return lost_; }
+  /// At start(): true, counted in `counters`, if the link had gone away.
+  bool reconnecting(Counters& counters) {
+    if (!lost_) return false;
+    lost_ = false;
+    ++counters.reconnections;
+    return true;
+  }
+
+ private:
+  bool lost_ = false;
 };
 
 /// The start/stop contract every driver session keeps. Samples are the

@@ -64,7 +64,9 @@ const device::EventSpec& eventSpec(EventCode code) {
       {std::uint16_t(C::Reinitialising), "reinitialising", EventKind::Reset, Severity::Info},
       {std::uint16_t(C::HandMismatch), "hand-mismatch", EventKind::Error, Severity::Error},
       {std::uint16_t(C::AttemptFailed), "attempt-failed", EventKind::Error, Severity::Error},
-      {std::uint16_t(C::LinkHungUp), "link-hung-up", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::LinkHungUp), "link-hung-up", EventKind::Disconnected,
+       Severity::Warning},
+      {std::uint16_t(C::Reconnected), "reconnected", EventKind::Reconnected, Severity::Info},
   };
   return kTable[static_cast<std::size_t>(code)];
 }
@@ -106,6 +108,7 @@ Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
     pollTimeout_.cancel();
     steps_.clear();
     active_.reset();
+    linkLoss_.hungUp();
     emit(EventCode::LinkHungUp, h.reason);
     setState(SessionState::Idle);
   });
@@ -178,6 +181,9 @@ Status Session::start() {
     return Status::ok();
   }
   target_ = wanted;
+  if (linkLoss_.reconnecting(counters_)) {
+    emit(EventCode::Reconnected, host_.name() + " is back; initialising the glove again");
+  }
   const Status s = host_.setLineSettings(config_.line);
   if (!s && s.code() != Errc::Unsupported) {
     emit(EventCode::AttemptFailed,

@@ -151,7 +151,8 @@ enum class EventCode : std::uint16_t {
   Reinitialising,
   HandMismatch,
   AttemptFailed,  ///< an initialisation attempt failed; the text says why
-  LinkHungUp,     ///< the port went away; the session is Idle
+  LinkHungUp,     ///< the port went away; the session is Idle until started again
+  Reconnected,    ///< started again on a port that had gone away and come back
 };
 [[nodiscard]] const device::EventSpec& eventSpec(EventCode code);
 [[nodiscard]] inline bool is(const device::Event& e, EventCode code) {
@@ -285,6 +286,7 @@ class Session final : public device::Session {
   std::deque<std::pair<std::uint64_t, Duration>> offsetWindow_;
 
   ProtocolCounters counters_;
+  device::LinkLoss linkLoss_;
   device::StreamLossMeter loss_;  ///< streaming: records lost by time
   std::uint64_t sequence_ = 0;
 };

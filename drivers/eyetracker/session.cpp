@@ -22,7 +22,8 @@ const device::EventSpec& eventSpec(EventCode code) {
        Severity::Warning},
       {std::uint16_t(C::LayoutMismatch), "layout-mismatch", EventKind::Error, Severity::Error},
       {std::uint16_t(C::LinkWarning), "link-warning", EventKind::Warning, Severity::Warning},
-      {std::uint16_t(C::HungUp), "hung-up", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::HungUp), "hung-up", EventKind::Disconnected, Severity::Warning},
+      {std::uint16_t(C::Reconnected), "reconnected", EventKind::Reconnected, Severity::Info},
   };
   return kTable[static_cast<std::size_t>(code)];
 }
@@ -38,6 +39,7 @@ Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
   host_.onHangup([this](const link::Hangup& h) {
     started_ = false;
     hungUp_ = true;
+    linkLoss_.hungUp();
     watchdog_.cancel();
     loss_.pause();
     emitEvent(EventCode::HungUp, h.reason);
@@ -106,6 +108,9 @@ Status Session::writeByte(std::uint8_t value) {
 Status Session::start() {
   if (Status s = validate(config_); !s) return s;
   if (!host_.isOpen()) return {Errc::Closed, "the eye tracker link is closed"};
+  if (linkLoss_.reconnecting(counters_)) {
+    emitEvent(EventCode::Reconnected, host_.name() + " is back; starting the tracker again");
+  }
   if (Status s = host_.setLineSettings(lineSettings()); !s) {
     if (s.code() != Errc::Unsupported) return s;
     // A TCP link has no UART to set; the far end's serial server does.

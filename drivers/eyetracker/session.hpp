@@ -71,7 +71,8 @@ enum class EventCode : std::uint16_t {
   FrameDiscontinuity,  ///< ASL frame number jumped by more than maxFrameGap
   LayoutMismatch,      ///< ISCAN headers recur at a spacing that is not the layout's
   LinkWarning,         ///< the link refused something the session could do without
-  HungUp,              ///< the link went down
+  HungUp,              ///< the link went down; the session waits to be started again
+  Reconnected,         ///< started again on a link that had gone away and come back
 };
 [[nodiscard]] const device::EventSpec& eventSpec(EventCode code);
 [[nodiscard]] inline bool is(const device::Event& e, EventCode code) {
@@ -154,6 +155,7 @@ class Session final : public device::Session {
   EventHandler eventHandler_;
   Timer watchdog_;
   ProtocolCounters counters_;
+  device::LinkLoss linkLoss_;
   device::StreamLossMeter loss_;  ///< ISCAN with a known rate: records lost by time
   bool started_ = false;
   bool hungUp_ = false;

@@ -58,6 +58,9 @@ const device::EventSpec& eventSpec(EventCode code) {
       {std::uint16_t(C::Recovered), "recovered", EventKind::Reset, Severity::Info},
       {std::uint16_t(C::StepFailed), "step-failed", EventKind::Error, Severity::Error},
       {std::uint16_t(C::Warning), "warning", EventKind::Warning, Severity::Warning},
+      {std::uint16_t(C::LinkHungUp), "link-hung-up", EventKind::Disconnected,
+       Severity::Warning},
+      {std::uint16_t(C::Reconnected), "reconnected", EventKind::Reconnected, Severity::Info},
   };
   return kTable[static_cast<std::size_t>(code)];
 }
@@ -232,6 +235,7 @@ struct Session::Impl {
 
   FlockInfo info;
   ProtocolCounters c;
+  device::LinkLoss linkLoss;
   std::vector<std::function<std::vector<Step>()>> pending;
 
   // --- configuration ---
@@ -907,7 +911,8 @@ Session::Session(Executor& executor, std::vector<link::HostEnd*> ports, SessionC
     s.ports[i].end->onHangup([&s](const link::Hangup& h) {
       s.abortProgram();
       s.stopTimers();
-      s.emit(EventCode::Warning, "link closed: " + h.reason);
+      s.linkLoss.hungUp();
+      s.emit(EventCode::LinkHungUp, h.reason);
       s.setState(SessionState::Failed);
     });
   }
@@ -937,6 +942,9 @@ Status Session::start() {
   }
   s.stopTimers();
   s.recoveringSince.reset();
+  if (s.linkLoss.reconnecting(s.c)) {
+    s.emit(EventCode::Reconnected, "the flock's ports are back; resetting and initialising it");
+  }
   s.setState(SessionState::Starting);
   s.startProgram(s.fullPlan());
   return Status::ok();

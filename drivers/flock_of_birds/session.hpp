@@ -108,6 +108,8 @@ enum class EventCode : std::uint16_t {
   Recovered,     ///< running again after a watchdog, with the time it took
   StepFailed,    ///< a step failed (no reply, bad reply); the session retries
   Warning,       ///< something odd that does not stop the session
+  LinkHungUp,    ///< a port went away; the session is Failed until started again
+  Reconnected,   ///< started again on ports that had gone away and come back
 };
 [[nodiscard]] const device::EventSpec& eventSpec(EventCode code);
 [[nodiscard]] inline bool is(const device::Event& e, EventCode code) {

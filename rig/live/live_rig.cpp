@@ -6,6 +6,7 @@
 #include "rig/live/live_rig.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "io/link_spec.hpp"
 #include "server/bms_client.hpp"
@@ -41,7 +42,8 @@ LiveRig::~LiveRig() {
   deviceLinks_.clear();
 }
 
-Status LiveRig::openLink(const LinkPlan& plan, link::HostEnd** host, link::DeviceEnd** device) {
+Status LiveRig::openLink(const std::string& device, const LinkPlan& plan, link::HostEnd** host,
+                         link::DeviceEnd** deviceEnd) {
   LiveLink ll{plan.name, plan.spec, {}, isEmulator(plan.spec)};
   io::LinkSpec hostSpec;
   if (ll.emulated) {
@@ -51,7 +53,7 @@ Status LiveRig::openLink(const LinkPlan& plan, link::HostEnd** host, link::Devic
     pty.kind = io::LinkSpec::Kind::Pty;
     auto dl = io::openDeviceLink(runner_, pty, plan.line, s);
     if (!dl) return {s.code(), plan.name + ": emulator pty: " + s.reason()};
-    *device = &dl->device();
+    *deviceEnd = &dl->device();
     ll.path = dl->path();
     hostSpec.kind = io::LinkSpec::Kind::Serial;
     hostSpec.path = ll.path;
@@ -69,7 +71,32 @@ Status LiveRig::openLink(const LinkPlan& plan, link::HostEnd** host, link::Devic
     hostOptions.onWarning = [warn = options_.onLinkWarning,
                              name = plan.name](const std::string& w) { warn(name, w); };
   }
-  auto he = io::openHostLink(runner_, hostSpec, plan.line, s, hostOptions);
+  std::unique_ptr<link::HostEnd> he;
+  const bool port =
+      hostSpec.kind == io::LinkSpec::Kind::Serial || hostSpec.kind == io::LinkSpec::Kind::Usb;
+  if (port && !ll.emulated) {
+    // A port that can be unplugged: opened again when it is back. Its
+    // directory changes then (/dev/serial/by-id/..., /dev/ttyUSB0).
+    io::ReopeningHostEnd::Options reopen;
+    if (hostSpec.kind == io::LinkSpec::Kind::Usb) {
+      reopen.watch = {hostOptions.devRoot, std::filesystem::path(hostOptions.devRoot) / "serial" / "by-id"};
+    } else {
+      reopen.watch = {std::filesystem::path(hostSpec.path).parent_path()};
+    }
+    auto opener = [this, hostSpec, hostOptions](const link::LineSettings& line, Status& st) {
+      return io::openHostLink(runner_, hostSpec, line, st, hostOptions);
+    };
+    const std::string name =
+        hostSpec.kind == io::LinkSpec::Kind::Serial ? hostSpec.path : hostSpec.toString();
+    auto r = io::ReopeningHostEnd::open(runner_, name, opener, plan.line, reopen, s);
+    if (r) {
+      r->onReopen([this, device](Instant) { reopened(device); });
+      reopening_[device].push_back(r.get());
+      he = std::move(r);
+    }
+  } else {
+    he = io::openHostLink(runner_, hostSpec, plan.line, s, hostOptions);
+  }
   if (!he) return {s.code(), plan.name + ": " + ll.path + ": " + s.reason()};
   *host = he.get();
   hostLinks_.push_back(std::move(he));
@@ -86,7 +113,7 @@ Status LiveRig::openLinks() {
     for (const LinkPlan& plan : adapter->links()) {
       link::HostEnd* h = nullptr;
       link::DeviceEnd* d = nullptr;
-      if (Status s = openLink(plan, &h, &d); !s) return s;
+      if (Status s = openLink(adapter->name(), plan, &h, &d); !s) return s;
       hosts.back().push_back(h);
       devices.back().push_back(d);
     }
@@ -97,10 +124,18 @@ Status LiveRig::openLinks() {
   return Status::ok();
 }
 
+void LiveRig::reopened(const std::string& device) {
+  const auto& ports = reopening_[device];
+  const bool all = std::all_of(ports.begin(), ports.end(),
+                               [](const io::ReopeningHostEnd* p) { return p->present(); });
+  if (all && layer_) (void)layer_->restart(device);
+}
+
 Status LiveRig::start() {
   if (layer_) return Status::ok();
   if (Status s = openLinks(); !s) {
     emulated_.reset();
+    reopening_.clear();
     hostLinks_.clear();
     deviceLinks_.clear();
     links_.clear();
@@ -156,8 +191,6 @@ std::unique_ptr<BmsConnection> LiveRig::connect(const bms::SessionConfig& config
   return std::make_unique<TcpBms>(std::move(client));
 }
 
-std::string LiveRig::endpoint() const {
-  return server_ ? server_->endpoint() : std::string();
-}
+std::string LiveRig::endpoint() const { return server_ ? server_->endpoint() : std::string(); }
 
 }  // namespace director::rig

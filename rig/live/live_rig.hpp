@@ -5,12 +5,24 @@
 /// For each device of the RigFile: link `emulator` → an io pty DeviceLink
 /// with the EmulatedRig's device on it, and the driver opens the pty's
 /// slave with io::openHostLink like any serial port; any other link string
-/// (io::LinkSpec: `/dev/ttyUSB0`, `serial:PATH`, `tcp:HOST:PORT`) → the
-/// driver opens it directly. Owns the DeviceLayer and a
-/// server::BodyModelServer serving the layer's frames.
+/// (io::LinkSpec: `/dev/ttyUSB0`, `serial:PATH`, `usb:VID:PID`,
+/// `rfc2217:HOST:PORT`, `tcp:HOST:PORT`) → the driver opens it directly.
+/// Owns the DeviceLayer and a server::BodyModelServer serving the layer's
+/// frames.
+///
+/// A serial port the rig names (a path or `usb:`) is opened through an
+/// io::ReopeningHostEnd: when the adapter is unplugged the driver reports
+/// the hang-up (a Disconnected event) and keeps its state; when the port
+/// is back (inotify on its directory, io/dir_watch.hpp) it is opened again
+/// and the device's session started again, its ordinary initialisation,
+/// which counts the reconnection (device::Counters::reconnections, a
+/// Reconnected event). Network links are not reopened: connecting may
+/// block for as long as the host takes to refuse, and that belongs to the
+/// user (restart `director serve`).
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,6 +30,7 @@
 
 #include "core/motion/scripted_subject.hpp"
 #include "io/device_link.hpp"
+#include "io/reopening_host_end.hpp"
 #include "io/runner.hpp"
 #include "rig/device_layer.hpp"
 #include "rig/emulated_rig.hpp"
@@ -87,7 +100,10 @@ class LiveRig final : public RigFacade {
 
  private:
   Status openLinks();
-  Status openLink(const LinkPlan& plan, link::HostEnd** host, link::DeviceEnd** device);
+  Status openLink(const std::string& device, const LinkPlan& plan, link::HostEnd** host,
+                  link::DeviceEnd** deviceEnd);
+  /// A port of `device` was opened again: restart it once all its ports are.
+  void reopened(const std::string& device);
 
   io::RealtimeRunner& runner_;
   RigFile rig_;
@@ -96,6 +112,8 @@ class LiveRig final : public RigFacade {
   LiveRigOptions options_;
   std::vector<std::unique_ptr<io::DeviceLink>> deviceLinks_;
   std::vector<std::unique_ptr<link::HostEnd>> hostLinks_;
+  /// The ports that are opened again after a hang-up, by device.
+  std::map<std::string, std::vector<io::ReopeningHostEnd*>> reopening_;
   std::vector<LiveLink> links_;
   std::unique_ptr<EmulatedRig> emulated_;
   std::unique_ptr<DeviceLayer> layer_;

@@ -11,3 +11,9 @@ director_add_test(rig_realtime
 add_dependencies(test_rig_realtime director)
 target_compile_definitions(test_rig_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>"
                            DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Ring 3: the live rig end to end over ptys (an adapter unplugged and back).
+director_add_test(rig_live_realtime
+  SOURCES live_reconnect_test.cpp
+  DEPENDS director::rig_live director::glove_emulator
+  LABELS realtime)
