@@ -18,6 +18,11 @@ using r::Command;
 using r::Message;
 
 constexpr std::size_t kHeldForHostLimit = 64 * 1024;
+/// The wait for answers ends this long after the last answer came (or
+/// kQuietRoundTrips times the first answer's delay, if longer) when some
+/// requests stay unanswered.
+constexpr Duration kQuietAfterAnswers = std::chrono::milliseconds(100);
+constexpr int kQuietRoundTrips = 8;
 
 bool wouldBlock(const boost::system::error_code& error) {
   return error == boost::asio::error::would_block || error == boost::asio::error::try_again;
@@ -85,8 +90,9 @@ Status Rfc2217HostEnd::handshake(const link::LineSettings& settings) {
   std::vector<std::uint8_t> wire;
   protocol_.open(wire);
   send(wire);
+  const Instant latest = runner_.now() + replyTimeout_;
   if (!waitUntil([this] { return protocol_.comPort() != r::ComPortState::Negotiating; },
-                 runner_.now() + replyTimeout_)) {
+                 [latest] { return latest; })) {
     return {Errc::IoError, "the server at " + name_ + " closed the connection while negotiating"};
   }
   if (protocol_.comPort() != r::ComPortState::Agreed) {
@@ -165,7 +171,6 @@ Status Rfc2217HostEnd::handshake(const link::LineSettings& settings) {
 Status Rfc2217HostEnd::refusal(const Message& asked, const std::optional<Message>& answered) const {
   if (!answered) {
     return {Errc::Unsupported, "the server at " + name_ + " did not answer " + r::describe(asked) +
-                                   " within " + millis(replyTimeout_) +
                                    " (ser2net leaves a value its port cannot take unanswered)"};
   }
   return {Errc::Unsupported, "the server at " + name_ + " answered " + r::describe(*answered) +
@@ -186,12 +191,27 @@ bool Rfc2217HostEnd::exchange(const std::vector<Message>& requests,
     }
   }
   send(wire);
+  // A server answers the commands it takes in about one round trip, in the
+  // order they came; one it will not take it may never answer (ser2net).
+  // So once some answers are in, a quiet spell after the last of them,
+  // several times the first one's delay, ends the wait early; the reply
+  // timeout bounds it in any case.
+  const Instant sent = runner_.now();
+  const Instant latest = sent + replyTimeout_;
+  firstAnswerAt_.reset();
+  lastAnswerAt_.reset();
+  const auto deadline = [&] {
+    if (!firstAnswerAt_) return latest;
+    const Duration quiet =
+        std::max<Duration>(kQuietAfterAnswers, kQuietRoundTrips * (*firstAnswerAt_ - sent));
+    return std::min(latest, *lastAnswerAt_ + quiet);
+  };
   waitUntil(
       [this] {
         return std::all_of(answered_.begin(), answered_.end(),
                            [](const auto& a) { return a.has_value(); });
       },
-      runner_.now() + replyTimeout_);
+      deadline);
   for (std::size_t i = 0; i < awaited_.size(); ++i) {
     if (answered_[i]) continue;
     protocol_.abandon(awaited_[i]);
@@ -206,10 +226,12 @@ bool Rfc2217HostEnd::exchange(const std::vector<Message>& requests,
   return open_;
 }
 
-bool Rfc2217HostEnd::waitUntil(const std::function<bool()>& done, Instant deadline) {
+bool Rfc2217HostEnd::waitUntil(const std::function<bool()>& done,
+                               const std::function<Instant()>& deadlineNow) {
   const bool outer = waiting_;
   waiting_ = true;
   while (open_ && !done()) {
+    const Instant deadline = deadlineNow();
     if (!flushOutbox(deadline)) break;
     const Instant now = runner_.now();
     if (now >= deadline) break;
@@ -326,7 +348,10 @@ void Rfc2217HostEnd::ingest(std::span<const std::uint8_t> bytes, Instant at) {
           purging_ = false;
         }
         for (std::size_t i = 0; i < awaited_.size(); ++i) {
-          if (awaited_[i] == e.id) answered_[i] = std::move(e.message);
+          if (awaited_[i] != e.id) continue;
+          answered_[i] = std::move(e.message);
+          if (!firstAnswerAt_) firstAnswerAt_ = at;
+          lastAnswerAt_ = at;
         }
         break;
       case Kind::Unsolicited: {

@@ -19,8 +19,10 @@
 /// modem lines, such as a pty), and `connect` fails when the server keeps
 /// other line settings than asked (a local tcsetattr failing). Later calls
 /// that change the port (setLineSettings, setRts, setDtr, flushInput) wait
-/// for the server's answer, up to HostLinkOptions::rfc2217ReplyTimeout,
-/// so each returns the server's verdict as a local call would; bytes that
+/// for the server's answer, up to HostLinkOptions::rfc2217ReplyTimeout
+/// (or, once the server has answered the others sent with a request, a
+/// quiet 100 ms, or 8 times the first answer's delay, after its last
+/// answer), so each returns the server's verdict as a local call would; bytes that
 /// arrive meanwhile are delivered in a later task, in order. flushInput is
 /// PURGE-DATA (the server's receive buffer): every byte that reached us
 /// before the server's answer was sent before the purge and is dropped.
@@ -120,9 +122,9 @@ class Rfc2217HostEnd final : public detail::StreamHostEnd<boost::asio::ip::tcp::
   /// `answers[i]` is the answer to requests[i], nullopt if none came.
   bool exchange(const std::vector<link::rfc2217::Message>& requests,
                 std::vector<std::optional<link::rfc2217::Message>>& answers);
-  /// Reads and handles until `done()` or the deadline; false if the
-  /// connection ended.
-  bool waitUntil(const std::function<bool()>& done, Instant deadline);
+  /// Reads and handles until `done()` or the deadline (asked again after
+  /// each read); false if the connection ended.
+  bool waitUntil(const std::function<bool()>& done, const std::function<Instant()>& deadline);
   Status setModemLine(bool rts, bool asserted);
   [[nodiscard]] Status refusal(const link::rfc2217::Message& asked,
                                const std::optional<link::rfc2217::Message>& answered) const;
@@ -161,6 +163,8 @@ class Rfc2217HostEnd final : public detail::StreamHostEnd<boost::asio::ip::tcp::
   std::vector<link::rfc2217::ClientProtocol::Event> events_;
   std::vector<std::uint64_t> awaited_;
   std::vector<std::optional<link::rfc2217::Message>> answered_;
+  std::optional<Instant> firstAnswerAt_;  ///< of the exchange in progress
+  std::optional<Instant> lastAnswerAt_;
 };
 
 class Rfc2217DeviceLink final : public TcpDeviceLink {

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Real-time figures: pty round-trip latency (host writes one byte, the
-// device end echoes it, the host receives it) and RealtimeRunner timer
-// lateness at 100 Hz and 1 kHz. Prints median, p90, p99 and max.
+// device end echoes it, the host receives it), the same over RFC 2217 on
+// loopback (our client, our server on a thread of its own) with the time a
+// SET-CONTROL RTS takes to be answered, and RealtimeRunner timer lateness
+// at 100 Hz and 1 kHz. Prints median, p90, p99 and max.
 //
 //   build/bin/bench_link_latency [ROUND_TRIPS] [SECONDS_PER_RATE]
 #include <algorithm>
@@ -10,7 +12,11 @@
 #include <string>
 #include <vector>
 
+#include <future>
+#include <thread>
+
 #include "io/pty.hpp"
+#include "io/rfc2217.hpp"
 #include "io/serial_port.hpp"
 
 namespace director {
@@ -65,6 +71,65 @@ int ptyRoundTrips(int count, std::uint32_t baud) {
   return 0;
 }
 
+/// The client waits for its server's answers inside its calls, so the
+/// server has a runner and a thread of its own.
+int rfc2217RoundTrips(int count, std::uint32_t baud) {
+  const auto settings = link::serial8N1(baud);
+  io::RealtimeRunner serverRunner;
+  std::unique_ptr<io::Rfc2217DeviceLink> server;
+  std::promise<std::uint16_t> port;
+  std::thread serverThread([&] {
+    Status status;
+    server = io::Rfc2217DeviceLink::listen(serverRunner, "127.0.0.1", 0, settings, {}, status);
+    if (!server) {
+      port.set_value(0);
+      return;
+    }
+    server->device().onReceive(
+        [&](std::span<const std::uint8_t> b, Instant) { server->device().write(b); });
+    port.set_value(server->port());
+    serverRunner.run();
+    server.reset();
+  });
+  const std::uint16_t p = port.get_future().get();
+  int rc = 1;
+  if (p != 0) {
+    io::RealtimeRunner runner;
+    Status status;
+    auto client = io::Rfc2217HostEnd::connect(runner, "127.0.0.1", p, settings, status);
+    if (client) {
+      std::vector<Duration> samples;
+      Instant sentAt{};
+      const std::uint8_t probe = 0xFF;  // doubled both ways
+      client->onReceive([&](std::span<const std::uint8_t>, Instant at) {
+        samples.push_back(at - sentAt);
+        if (static_cast<int>(samples.size()) < count) {
+          sentAt = runner.now();
+          client->write(std::span<const std::uint8_t>(&probe, 1));
+        }
+      });
+      sentAt = runner.now();
+      client->write(std::span<const std::uint8_t>(&probe, 1));
+      if (runner.runUntil([&] { return static_cast<int>(samples.size()) >= count; }, 120s)) {
+        report(("rfc2217 round trip, 1 byte @" + std::to_string(baud)).c_str(), samples);
+        std::vector<Duration> rts;
+        for (int i = 0; i < count / 10; ++i) {
+          const Instant t0 = runner.now();
+          if (!client->setRts(i % 2 == 0)) break;
+          rts.push_back(runner.now() - t0);
+        }
+        if (!rts.empty()) report("rfc2217 SET-CONTROL RTS answered", rts);
+        rc = rts.size() == static_cast<std::size_t>(count / 10) ? 0 : 1;
+      }
+    } else {
+      std::fprintf(stderr, "%s\n", status.toString().c_str());
+    }
+  }
+  serverRunner.postFromAnyThread([&] { serverRunner.stop(); });
+  serverThread.join();
+  return rc;
+}
+
 int timerLateness(double hz, double seconds) {
   io::RealtimeRunner runner;
   PeriodicTimer timer(runner);
@@ -94,6 +159,7 @@ int main(int argc, char** argv) {
   int failed = 0;
   failed |= director::ptyRoundTrips(roundTrips, 4000000);
   failed |= director::ptyRoundTrips(roundTrips / 10, 115200);
+  failed |= director::rfc2217RoundTrips(roundTrips / 10, 4000000);
   failed |= director::timerLateness(100.0, seconds);
   failed |= director::timerLateness(1000.0, seconds);
   return failed;

@@ -13,6 +13,8 @@
 #
 #   ser2net_test.sh DIRECTOR drivers WORKDIR           flock and glove `read` commands
 #   ser2net_test.sh DIRECTOR bench WORKDIR SCENARIO    `bench --against-rig` on a rig behind ser2net
+# SER2NET_CHARDELAY=true keeps ser2net's default character delay (for the
+# latency figures of docs/performance.md; the tests turn it off).
 set -u
 director=$1 mode=$2 work=$3 scenario=${4:-}
 rm -rf "$work" && mkdir -p "$work"
@@ -51,7 +53,7 @@ connection: &$1
   accepter: telnet(rfc2217),tcp,127.0.0.1,${port[$1]}
   connector: $2
   options:
-    chardelay: false
+    chardelay: ${SER2NET_CHARDELAY:-false}
 YAML
 }
 # An emulated flock behind ser2net's RFC 2217 client.
@@ -77,10 +79,19 @@ drivers)
   flock_behind_ser2net 2
   pty_behind_ser2net glove glove --hand right
   start_ser2net
-  # The flock: RTS reset over the network, init, streaming.
-  # The reset holds RTS 1 s and waits 1 s (§8), the init takes 1.5 s more.
+  # Both at once. The flock: RTS reset over the network (RTS held 1 s, then
+  # 1 s to boot, §8), init (1.5 s), streaming. The glove: its driver's init
+  # sequence and stream through ser2net and a pty.
   "$director" --log-level info flock read --link "rfc2217:127.0.0.1:${port[flock]}" --birds 2 \
-    --duration 5 >"$work/flock-read.out" 2>"$work/flock-read.log"
+    --duration 5 >"$work/flock-read.out" 2>"$work/flock-read.log" &
+  flock_read=$!
+  "$director" --log-level warn glove read --link "rfc2217:127.0.0.1:${port[glove]}" --hand right \
+    --duration 1.5 >"$work/glove-read.out" 2>"$work/glove-read.log"
+  rc=$?
+  samples=$(grep -cE "^[0-9.]+ glove right #[0-9]+ raw( [0-9]+){18}" "$work/glove-read.out")
+  echo "glove read exited $rc with $samples samples"
+  [ $rc -eq 0 ] && [ "$samples" -ge 50 ] || { cat "$work/glove-read.log"; exit 1; }
+  wait $flock_read
   rc=$?
   samples=$(grep -c "^[0-9.]* bird [12] pos_in" "$work/flock-read.out")
   echo "flock read exited $rc with $samples samples"
@@ -93,13 +104,6 @@ drivers)
   kill -TERM "${emulator[flock]}"; wait "${emulator[flock]}" 2>/dev/null
   grep -q "RTS resets 1," "$work/flock.log" ||
     { echo "the emulated flock saw no RTS:"; cat "$work/flock.log"; exit 1; }
-  # The glove: its driver's init sequence and stream through ser2net and a pty.
-  "$director" --log-level warn glove read --link "rfc2217:127.0.0.1:${port[glove]}" --hand right \
-    --duration 1.5 >"$work/glove-read.out" 2>"$work/glove-read.log"
-  rc=$?
-  samples=$(grep -cE "^[0-9.]+ glove right #[0-9]+ raw( [0-9]+){18}" "$work/glove-read.out")
-  echo "glove read exited $rc with $samples samples"
-  [ $rc -eq 0 ] && [ "$samples" -ge 50 ] || { cat "$work/glove-read.log"; exit 1; }
   ;;
 bench)
   flock_behind_ser2net 4
