@@ -132,12 +132,10 @@ Status Rfc2217HostEnd::handshake(const link::LineSettings& settings) {
     return {Errc::IoError, "the server at " + name_ + " closed the connection while negotiating"};
   }
 
-  link::LineSettings inUse = settings;
   Status line = Status::ok();
-  for (std::size_t i = 0; i < flow; ++i) {
-    if (answers[i] && answers[i]->value == requests[i].value) continue;
-    if (answers[i]) r::applyAnswer(*answers[i], inUse);
-    if (line) line = refusal(requests[i], answers[i]);
+  for (std::size_t i = 0; i < flow && line; ++i) {
+    if (!answers[i] || answers[i]->value != requests[i].value)
+      line = refusal(requests[i], answers[i]);
   }
   if (!line) {
     return {Errc::Unsupported, line.reason() + " (asked for " + settings.toString() + ")"};
