@@ -116,7 +116,8 @@ Status Rfc2217HostEnd::handshake(const link::LineSettings& settings) {
   requests.push_back(r::setControl(kDtrOn));  // a local open raises DTR and RTS
   const std::size_t rts = requests.size();
   requests.push_back(r::setControl(kRtsOn));
-  // Not waited for: ser2net answers neither mask; the signature is for logs.
+  // Not waited for: ser2net meets each mask with a notification, not its
+  // answer; the signature is for logs.
   std::vector<std::uint8_t> notices;
   protocol_.sendUnawaited(
       r::setLineStateMask(r::linestate::kBreakDetect | r::linestate::kFramingError |

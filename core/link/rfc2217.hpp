@@ -222,8 +222,8 @@ class ClientProtocol {
   /// Sends a request (a command 1..12, or a SIGNATURE query) and keeps it
   /// until its answer; returns its id.
   std::uint64_t send(const Message& request, std::vector<std::uint8_t>& wire);
-  /// Sends a message nobody waits for the answer to (ser2net answers
-  /// neither mask); an answer that comes is Unsolicited.
+  /// Sends a message nobody waits for the answer to (ser2net meets the
+  /// masks with a notification instead); an answer that comes is Unsolicited.
   void sendUnawaited(const Message& message, std::vector<std::uint8_t>& wire);
   [[nodiscard]] const std::deque<Pending>& pending() const { return pending_; }
   [[nodiscard]] bool isPending(std::uint64_t id) const;
