@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief inotify on a set of directories, each watched through its nearest existing ancestor until
+///        it exists, one callback per burst of changes on the real-time runner (dir_watch.hpp).
 #include "io/dir_watch.hpp"
 
 #include <sys/inotify.h>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Port arrivals and departures: a rescan of the serial ports on every directory change,
+///        diffed by identity into PortEvents (port_watch.hpp).
 #include "io/port_watch.hpp"
 
 #include <map>

@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The host end that outlives its port: a hang-up reported, the port's directory watched,
+///        the port opened again under its name and adopted, counters summed across openings
+///        (reopening_host_end.hpp).
 #include "io/reopening_host_end.hpp"
 
 #include <utility>

@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief RFC 2217 over TCP: the driver's end (connect, the line-settings handshake with its
+///        quiet-spell rule, settings and modem lines as link capabilities) and the emulator's
+///        served port (rfc2217.hpp).
 #include "io/rfc2217.hpp"
 
 #include <poll.h>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `director ports`: the serial ports a device can be plugged into, their
-// adapters' latency, and (with --watch) adapters arriving and departing.
+/// @file
+/// @brief `director ports`: the serial ports a device can be plugged into, their adapters' latency,
+///        and (with --watch) adapters arriving and departing.
 #include <iostream>
 #include <memory>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Real-time figures: pty round-trip latency (host writes one byte, the
-// device end echoes it, the host receives it), the same over RFC 2217 on
-// loopback (our client, our server on a thread of its own) with the time a
-// SET-CONTROL RTS takes to be answered, and RealtimeRunner timer lateness
-// at 100 Hz and 1 kHz. Prints median, p90, p99 and max.
-//
-//   build/bin/bench_link_latency [ROUND_TRIPS] [SECONDS_PER_RATE]
+/// @file
+/// @brief Real-time figures: pty round-trip latency (host writes one byte, the device end echoes
+///        it, the host receives it), the same over RFC 2217 on loopback (our client, our server on
+///        a thread of its own) with the time a SET-CONTROL RTS takes to be answered, and
+///        RealtimeRunner timer lateness at 100 Hz and 1 kHz. Prints median, p90, p99 and max.
+///
+///   build/bin/bench_link_latency [ROUND_TRIPS] [SECONDS_PER_RATE]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>

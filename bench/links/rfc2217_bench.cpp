@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The RFC 2217 codec's CPU cost (core/link/rfc2217.hpp): a Flock stream
-// (every byte value, so 0xFF is doubled once in 256) encoded by the server
-// and decoded by the client, in 1 KiB reads; and one SET-CONTROL request
-// with its answer. Instruction counts are load-independent:
-//   valgrind --tool=callgrind build/bin/bench_links --benchmark_filter=Rfc2217 ...
+/// @file
+/// @brief The RFC 2217 codec's CPU cost (core/link/rfc2217.hpp): a Flock stream (every byte value,
+///        so 0xFF is doubled once in 256) encoded by the server and decoded by the client, in 1 KiB
+///        reads; and one SET-CONTROL request with its answer. Instruction counts are
+///        load-independent: valgrind --tool=callgrind build/bin/bench_links
+///        --benchmark_filter=Rfc2217 ...
 #include <benchmark/benchmark.h>
 
 #include <vector>

@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The RFC 2217 codec: each command's value length and name, encoding and parsing
+///        COM-PORT-OPTION messages, which answer accepts which request, and the client's and access
+///        server's Telnet policies (rfc2217.hpp).
 #include "core/link/rfc2217.hpp"
 
 #include <algorithm>

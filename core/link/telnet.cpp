@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief The Telnet codec: IAC escaping of data, negotiation by the Q method of RFC 1143,
+///        subnegotiations parsed out of the byte stream (telnet.hpp).
 #include "core/link/telnet.hpp"
 
 namespace director::link::telnet {

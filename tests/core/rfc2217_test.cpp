@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 1: RFC 2217 messages and the client's and server's protocol state,
-// on the RFC's message layouts and on a transcript of what ser2net 4.3.11
-// (Debian 12) sends, replayed at every chunk size.
+/// @file
+/// @brief Ring 1: RFC 2217 messages and the client's and server's protocol state, on the RFC's
+///        message layouts and on a transcript of what ser2net 4.3.11 (Debian 12) sends, replayed at
+///        every chunk size.
 #include "core/link/rfc2217.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Ring 1: the Telnet codec (core/link/telnet.hpp) on the RFCs' own
-// examples, replayed at every chunk size, and RFC 1143's negotiation rules.
+/// @file
+/// @brief Ring 1: the Telnet codec (core/link/telnet.hpp) on the RFCs' own examples, replayed at
+///        every chunk size, and RFC 1143's negotiation rules.
 #include "core/link/telnet.hpp"
 
 #include <gtest/gtest.h>

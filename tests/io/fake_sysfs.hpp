@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// A fake sysfs tree (and /dev) laid out as Linux 6.x does, for the port
-// listing, USB identity, latency-timer and hot-plug tests.
+/// @file
+/// @brief A fake sysfs tree (and /dev) laid out as Linux 6.x does, for the port listing, USB
+///        identity, latency-timer and hot-plug tests.
 #pragma once
 
 #include <unistd.h>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// USB-serial hot-plug: `director ports --watch`'s logic on a fake sysfs
-// tree and /dev, with inotify seeing the fake /dev change; and usb: link
-// specs resolving to the tty an adapter has now.
+/// @file
+/// @brief USB-serial hot-plug: `director ports --watch`'s logic on a fake sysfs tree and /dev, with
+///        inotify seeing the fake /dev change; and usb: link specs resolving to the tty an adapter
+///        has now.
 #include "io/port_watch.hpp"
 
 #include <gtest/gtest.h>

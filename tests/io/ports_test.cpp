@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director ports` parsing against a fake sysfs tree laid out as Linux 6.x
-// does: an FTDI adapter (ttyUSB), a CDC-ACM board (ttyACM), a PNP 16550
-// behind the serial-base bus, an empty 8250 slot, and a virtual console;
-// udev's /dev/serial/by-id links; FTDI latency timers; finding an adapter
-// by its USB identity (usb: link specs).
+/// @file
+/// @brief `director ports` parsing against a fake sysfs tree laid out as Linux 6.x does: an FTDI
+///        adapter (ttyUSB), a CDC-ACM board (ttyACM), a PNP 16550 behind the serial-base bus, an
+///        empty 8250 slot, and a virtual console; udev's /dev/serial/by-id links; FTDI latency
+///        timers; finding an adapter by its USB identity (usb: link specs).
 #include "io/ports.hpp"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: the RFC 2217 client (Rfc2217HostEnd) against the RFC 2217 server
-// (Rfc2217DeviceLink) on loopback: negotiation, transparent bytes, line
-// settings and modem lines seen at the device end, refusals reported with
-// their reason, purges, and a server that does not speak Telnet at all.
+/// @file
+/// @brief Ring 3: the RFC 2217 client (Rfc2217HostEnd) against the RFC 2217 server
+///        (Rfc2217DeviceLink) on loopback: negotiation, transparent bytes, line settings and modem
+///        lines seen at the device end, refusals reported with their reason, purges, and a server
+///        that does not speak Telnet at all.
 #include "io/rfc2217.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// A ser2net (Debian 12: 4.3.11) started and ended by a test, on a free
-// loopback port, with the YAML configuration a test gives it.
+/// @file
+/// @brief A ser2net (Debian 12: 4.3.11) started and ended by a test, on a free loopback port, with
+///        the YAML configuration a test gives it.
 #pragma once
 
 #include <fcntl.h>

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-// Interop: ser2net (Debian 12's 4.3.11) between our RFC 2217 client and our
-// device ends.
-//
-//   pty:    Rfc2217HostEnd ─ TCP ─ ser2net telnet(rfc2217) ─ serialdev ─ pty slave ═ PtyDeviceLink
-//   chain:  Rfc2217HostEnd ─ TCP ─ ser2net telnet(rfc2217) ─ telnet(rfc2217) client ─ TCP ─
-//   Rfc2217DeviceLink
-//
-// The first is ser2net serving a port the way it serves a real one (here a
-// pty: no modem lines). The second is ser2net's own RFC 2217 client side
-// against our server: RTS and DTR go all the way through.
+/// @file
+/// @brief Interop: ser2net (Debian 12's 4.3.11) between our RFC 2217 client and our device ends.
+///
+///   pty:    Rfc2217HostEnd ─ TCP ─ ser2net telnet(rfc2217) ─ serialdev ─ pty slave ═ PtyDeviceLink
+///   chain:  Rfc2217HostEnd ─ TCP ─ ser2net telnet(rfc2217) ─ telnet(rfc2217) client ─ TCP ─
+///   Rfc2217DeviceLink
+///
+/// The first is ser2net serving a port the way it serves a real one (here a
+/// pty: no modem lines). The second is ser2net's own RFC 2217 client side
+/// against our server: RTS and DTR go all the way through.
 #include <gtest/gtest.h>
 
 #include <algorithm>

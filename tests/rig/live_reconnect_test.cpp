@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Ring 3, end to end: a glove whose USB-serial adapter is pulled out for
-// 2 s while `director serve`'s engine (LiveRig) reads it. The "adapter" is
-// a pty under a /dev/serial/by-id style symlink; it goes away (the host's
-// reads fail, the symlink is removed) and comes back as another pty under
-// the same name, the emulated glove still powered behind it. The driver
-// reports the hang-up, keeps its state, and resumes by itself once the
-// port is back: one reconnection, counted and reported.
+/// @file
+/// @brief Ring 3, end to end: a glove whose USB-serial adapter is pulled out for 2 s while
+///        `director serve`'s engine (LiveRig) reads it. The "adapter" is a pty under a
+///        /dev/serial/by-id style symlink; it goes away (the host's reads fail, the symlink is
+///        removed) and comes back as another pty under the same name, the emulated glove still
+///        powered behind it. The driver reports the hang-up, keeps its state, and resumes by itself
+///        once the port is back: one reconnection, counted and reported.
 #include <unistd.h>
 
 #include <gtest/gtest.h>
