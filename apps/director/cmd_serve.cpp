@@ -37,10 +37,10 @@ struct ServeOptions {
 std::string statusLine(const rig::DeviceStatus& s) {
   const device::Counters& c = s.counters;
   return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
-                     "lost {}, watchdog {}",
+                     "lost {}, watchdog {}, reconnections {}",
                      s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
                      c.records, c.resyncs, c.bytesDiscarded, c.reinitialisations, c.recordsLost,
-                     c.watchdogExpiries);
+                     c.watchdogExpiries, c.reconnections);
 }
 
 int runServe(const ServeOptions& o) {
@@ -71,7 +71,7 @@ int runServe(const ServeOptions& o) {
   motion::MotionScript script;
   std::string motionName;
   if (!loadMotionScript(o.motion, &script, &motionName)) return kExitUsage;
-  const motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
+  motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
 
   // The calibration the body model uses: --calibration, else the rig
   // file's, else (emulated devices) the emulated subject's own, else the
@@ -104,11 +104,17 @@ int runServe(const ServeOptions& o) {
   }
 
   io::RealtimeRunner runner;
+  // The script's time 0 is now, so `start: 5` in a motion script is 5 s
+  // after the server starts (not 5 s after the machine booted).
+  subject.setStart(runner.now());
   rig::LiveRigOptions options;
   options.server.address = endpoint->first;
   options.server.port = endpoint->second;
   options.server.maxClients = o.maxClients;
   options.seed = o.seed;
+  options.onLinkWarning = [](const std::string& device, const std::string& warning) {
+    spdlog::warn("{}: {}", device, warning);
+  };
   rig::LiveRig live(runner, rigFile, subject, calibration, options);
   if (Status s = live.start(); !s) {
     spdlog::error("{}", s.reason());
