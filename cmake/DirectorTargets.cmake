@@ -95,7 +95,10 @@ endfunction()
 # (an error under DIRECTOR_WERROR) makes a test whose flags stop matching
 # fail loudly instead of silently parsing everything again.
 if(DIRECTOR_PCH)
-  file(WRITE ${PROJECT_BINARY_DIR}/director_test_pch.cpp "// the precompiled header's own translation unit\n")
+  # file(CONFIGURE) writes only when the text changes: file(WRITE) touched it
+  # at every re-configure, and the header was precompiled again each time.
+  file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/director_test_pch.cpp
+       CONTENT "// the precompiled header's own translation unit\n")
   add_library(director_test_pch OBJECT ${PROJECT_BINARY_DIR}/director_test_pch.cpp)
   target_link_libraries(director_test_pch PRIVATE GTest::gtest GTest::gmock Eigen3::Eigen)
   target_compile_features(director_test_pch PRIVATE cxx_std_20)

@@ -21,6 +21,7 @@ void registerClientCommand(CLI::App& root, Action& action);   // cmd_client.cpp
 void registerRecordCommand(CLI::App& root, Action& action);   // cmd_client.cpp
 void registerPlayCommand(CLI::App& root, Action& action);     // cmd_play.cpp
 void registerConvertCommand(CLI::App& root, Action& action);  // cmd_convert.cpp
+void registerCalibrateCommand(CLI::App& root, Action& action);  // cmd_calibrate.cpp
 void registerServeCommand(CLI::App& root, Action& action);    // cmd_serve.cpp
 void registerBenchCommand(CLI::App& root, Action& action);    // cmd_bench.cpp
 void registerViewCommand(CLI::App& root, Action& action);     // cmd_view.cpp

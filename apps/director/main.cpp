@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   registerRecordCommand(app, action);
   registerPlayCommand(app, action);
   registerConvertCommand(app, action);
+  registerCalibrateCommand(app, action);
   registerServeCommand(app, action);
   registerBenchCommand(app, action);
   registerViewCommand(app, action);

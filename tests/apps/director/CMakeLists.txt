@@ -33,3 +33,9 @@ add_test(NAME Ser2net.BenchAgainstARigBehindSer2net
           ${CMAKE_CURRENT_BINARY_DIR}/ser2net-bench ${PROJECT_SOURCE_DIR}/tests/scenario/data/against-rig.yaml)
 set_tests_properties(Ser2net.DriversReadThroughSer2net Ser2net.BenchAgainstARigBehindSer2net
   PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 60)
+
+# `director calibrate body --emulate --virtual`: the scripted subject performs the poses.
+add_test(NAME DirectorCalibrateCli.BodyOfAnEmulatedPerson
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli_test.sh $<TARGET_FILE:director>
+          ${PROJECT_SOURCE_DIR}/scenarios/rig-thesis.yaml)
+set_tests_properties(DirectorCalibrateCli.BodyOfAnEmulatedPerson PROPERTIES LABELS scenario TIMEOUT 60)
