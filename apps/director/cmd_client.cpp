@@ -10,9 +10,11 @@
 #include <optional>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "core/bms/features.hpp"
 #include "io/signals.hpp"
 #include "core/bms/values.hpp"
 #include "server/bms_client.hpp"
@@ -85,7 +87,14 @@ int runClient(const ClientCommand& options) {
   }
   const auto mode = bms::parseMode(options.mode);
   const auto format = server::parseSampleFormat(options.format);
-  const auto level = bms::parseLevel(options.level);
+  // The feature level (thesis footnote 8): fixations and nods detected from the raw values.
+  const bool features = options.level == "features";
+  const auto level = features ? std::optional<bms::Level>(bms::Level::Raw)
+                              : bms::parseLevel(options.level);
+  if (features && (*mask & (body::kMaskEYE | body::kMaskHED)) == 0) {
+    spdlog::error("--level features detects eye fixations (EYE) and head nods (HED): add one");
+    return kExitUsage;
+  }
   const auto speed = parseSpeed(options.speed);
   if (!mode || !format || !level || !speed) {
     spdlog::error("bad --mode, --format, --level or --speed");
@@ -140,6 +149,27 @@ int runClient(const ClientCommand& options) {
   PeriodicTimer poller(runner);
   bool badCsv = false;
 
+  bms::FeatureDetector detector;
+  std::optional<Instant> firstUpdate;
+  const auto printFeature = [&](const bms::Feature& f) {
+    const Instant origin = firstUpdate.value_or(kTimeZero);
+    if (*format == server::SampleFormat::Json) {
+      nlohmann::json j{{"feature", bms::featureKindName(f.kind)},
+                       {"start_s", toSeconds(f.start - origin)},
+                       {"end_s", toSeconds(f.end - origin)}};
+      if (f.kind == bms::Feature::Kind::Fixation) {
+        j["azimuth_deg"] = f.azimuthDeg;
+        j["elevation_deg"] = f.elevationDeg;
+        j["dispersion_deg"] = f.amplitudeDeg;
+      } else {
+        j["amplitude_deg"] = f.amplitudeDeg;
+      }
+      std::cout << j.dump() << '\n';
+    } else {
+      std::cout << bms::describe(f, origin) << '\n';
+    }
+  };
+
   server::BodyModelClient::Handlers handlers;
   handlers.welcome = [&](const bms::Welcome& w) {
     spdlog::info("connected to {} (session {}, protocol {}, rig '{}', subject '{}', model {} Hz)",
@@ -158,7 +188,7 @@ int runClient(const ClientCommand& options) {
       poller.startHz(runner.now(), options.rateHz > 0 ? options.rateHz : 10.0,
                      [&](std::int64_t, Instant) { client->poll(); });
     }
-    if (!options.print) return;
+    if (!options.print || features) return;
     const auto text = formatter->calibration(c);
     if (!text) {
       spdlog::error("the parts changed mid-session; one CSV holds one set of columns");
@@ -175,7 +205,12 @@ int runClient(const ClientCommand& options) {
       latency = s.receivedAt - s.record.modelUpdatedAt;
       latencies.push_back(*latency);
     }
-    if (options.print) std::cout << formatter->sample(s, latency) << '\n';
+    if (features) {
+      if (!firstUpdate) firstUpdate = s.record.modelUpdatedAt;
+      for (const bms::Feature& f : detector.add(s)) printFeature(f);
+    } else if (options.print) {
+      std::cout << formatter->sample(s, latency) << '\n';
+    }
     if (options.count > 0 && received >= options.count) runner.stop();
   };
   handlers.ended = [&](const Status& s) {
@@ -197,6 +232,9 @@ int runClient(const ClientCommand& options) {
   runner.run();
   poller.stop();
   client->close();
+  if (features) {
+    for (const bms::Feature& f : detector.finish()) printFeature(f);
+  }
   std::cout.flush();
 
   int exit = kExitOk;
@@ -261,8 +299,10 @@ void registerClientCommand(CLI::App& root, Action& action) {
       ->check(CLI::IsMember({"text", "csv", "json"}))
       ->capture_default_str();
   sub->add_option("--level", o->level,
-                  "raw values, or their first (velocity) or second (acceleration) derivative")
-      ->check(CLI::IsMember({"raw", "velocity", "acceleration"}))
+                  "raw values, their first (velocity) or second (acceleration) derivative, or "
+                  "features: eye fixations and head nods detected from the stream, one per line "
+                  "(text or json)")
+      ->check(CLI::IsMember({"raw", "velocity", "acceleration", "features"}))
       ->capture_default_str();
   sub->add_option("--latency", o->latency,
                   "Print latency (received - model updated): yes, no, or auto (a loopback server "

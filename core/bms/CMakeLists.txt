@@ -3,4 +3,5 @@
 # client sessions, the stream scheduling rule, body-data recordings.
 director_add_library(bms
   SOURCES wire.cpp values.cpp frame_source.cpp pacer.cpp session.cpp client_session.cpp recording.cpp
+          features.cpp
   DEPENDS director::body director::core)

@@ -1,6 +1,6 @@
 director_add_test(rig
   SOURCES rig_file_test.cpp sim_rig_test.cpp calibration_test.cpp recorded_motion_test.cpp
-          calibration_session_test.cpp
+          calibration_session_test.cpp features_test.cpp
   DEPENDS director::rig)
 target_compile_definitions(test_rig PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
