@@ -154,7 +154,7 @@ int runClient(const ClientCommand& options) {
   const auto printFeature = [&](const bms::Feature& f) {
     const Instant origin = firstUpdate.value_or(kTimeZero);
     if (*format == server::SampleFormat::Json) {
-      nlohmann::json j{{"feature", bms::featureKindName(f.kind)},
+      nlohmann::json j{{"feature", std::string(bms::featureKindName(f.kind))},
                        {"start_s", toSeconds(f.start - origin)},
                        {"end_s", toSeconds(f.end - origin)}};
       if (f.kind == bms::Feature::Kind::Fixation) {

@@ -43,7 +43,9 @@ void appendJoint(std::string& out, const Hierarchy& h, const std::vector<std::ve
   const JointSegment& s = h.segment(index);
   out += pad + (s.parent < 0 ? "ROOT " : "JOINT ") + s.name + "\n" + pad + "{\n";
   out += pad + "  OFFSET";
-  appendVector(out, s.parent < 0 ? Eigen::Vector3d::Zero() : s.jointOffsetCm);
+  const Eigen::Vector3d offset =
+      s.parent < 0 ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : s.jointOffsetCm;
+  appendVector(out, offset);
   out += "\n" + pad + "  CHANNELS " +
          (s.parent < 0 ? "6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
                        : "3 Zrotation Xrotation Yrotation\n");
@@ -140,8 +142,8 @@ BvhText formatBvh(std::span<const body::BodyFrame> frames, double frameSeconds) 
         const Eigen::Vector3d p = world[static_cast<std::size_t>(j)].translation();
         for (int k = 0; k < 3; ++k) line[c++] = p[k];
       }
-      const Eigen::Matrix3d r =
-          j == root ? world[static_cast<std::size_t>(j)].linear() : h.jointRotation(j);
+      Eigen::Matrix3d r = h.jointRotation(j);
+      if (j == root) r = world[static_cast<std::size_t>(j)].linear();
       const Eigen::Vector3d e = zxyEuler(r);
       for (int k = 0; k < 3; ++k) {
         double v = e[k];

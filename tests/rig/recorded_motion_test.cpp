@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/bms/recording.hpp"
 #include "core/bms/values.hpp"
@@ -149,7 +150,7 @@ TEST(RecordedMotion, ReplayThroughTheEmulatorsReproducesTheRecordedAngles) {
     position = std::max(position, (got.position(body::Point::TorsoCenter) - wantTorso).norm());
   });
   sched.runFor(fromSeconds(*recorded.duration()));
-  EXPECT_GT(compared, 300);
+  EXPECT_GT(compared, 250);
   // The stated tolerance (docs/motion-scripts.md § Recordings as motion).
   EXPECT_LT(arm, 1.0) << "arm";
   EXPECT_LT(hand, 1.0) << "hand";

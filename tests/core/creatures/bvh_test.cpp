@@ -232,7 +232,9 @@ TEST(Bvh, AStrictReaderFindsTheGraphicalBodyAndEveryFrame) {
       EXPECT_EQ(b.channels.size(), 3u) << s.name;
       EXPECT_LT((b.offset - s.jointOffsetCm).norm(), 1e-9) << s.name;
     }
-    if (b.endSite) EXPECT_LT((*b.endSite - s.boneCm).norm(), 1e-9) << s.name;
+    if (b.endSite) {
+      EXPECT_LT((*b.endSite - s.boneCm).norm(), 1e-9) << s.name;
+    }
   }
   EXPECT_EQ(bvh.channelCount(), out.channels);
   EXPECT_EQ(out.channels, 6 + 3 * (segments.size() - 1));
