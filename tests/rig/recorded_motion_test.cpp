@@ -45,7 +45,7 @@ periodic:
 check_ranges: false
 )";
 
-motion::MotionScript script(std::string_view text) {
+motion::MotionScript parsedScript(std::string_view text) {
   motion::MotionScript m;
   const Status s = motion::MotionScript::parse(text, &m);
   EXPECT_TRUE(s.isOk()) << s.toString();
@@ -84,9 +84,9 @@ std::string record(const motion::MotionScript& performance, double seconds,
 
 TEST(RecordedMotion, AScriptOfARecordingPassesThroughEveryRecordedValue) {
   std::vector<body::BodyFrame> frames;
-  const std::string file = record(script(kPerformance), 2.0, &frames);
+  const std::string file = record(parsedScript(kPerformance), 2.0, &frames);
   ASSERT_GT(frames.size(), 150u);
-  const motion::MotionScript m = script(file);
+  const motion::MotionScript m = parsedScript(file);
   EXPECT_TRUE(m.torsoAbsolute);
   ASSERT_TRUE(m.duration());
   EXPECT_NEAR(*m.duration(), toSeconds(frames.back().updatedAt - frames.front().updatedAt), 1e-9);
@@ -116,8 +116,8 @@ TEST(RecordedMotion, AScriptOfARecordingPassesThroughEveryRecordedValue) {
 }
 
 TEST(RecordedMotion, ReplayThroughTheEmulatorsReproducesTheRecordedAngles) {
-  const std::string file = record(script(kPerformance), 6.0);
-  const motion::MotionScript recorded = script(file);
+  const std::string file = record(parsedScript(kPerformance), 6.0);
+  const motion::MotionScript recorded = parsedScript(file);
 
   VirtualScheduler sched;
   const RigFile rigFile = thesisRig();

@@ -44,7 +44,7 @@ bms::DataRecord data(std::uint32_t n, body::PartMask mask, body::PartMask stale 
 }
 
 nlohmann::json readWithScipy(const fs::path& mat) {
-  const std::string command = std::string("python3 ") + DIRECTOR_SOURCE_DIR +
+  const std::string command = std::string(DIRECTOR_PYTHON3) + " " + DIRECTOR_SOURCE_DIR +
                               "/tests/server/read_mat.py " + mat.string();
   FILE* pipe = ::popen(command.c_str(), "r");
   EXPECT_NE(pipe, nullptr);
@@ -83,7 +83,9 @@ TEST(MatExport, ScipyReadsEveryPartWithNamesUnitsAndValues) {
   EXPECT_NE(got["header"].get<std::string>().find("MATLAB 5.0 MAT-file"), std::string::npos);
   EXPECT_EQ(got["variables"], nlohmann::json({"EYE", "RA", "info", "time"}));
   EXPECT_EQ(got["time"]["shape"], nlohmann::json({4, 1}));
-  EXPECT_EQ(got["time"]["values"], nlohmann::json({0.0, 0.01, 0.02, 0.03}));
+  ASSERT_EQ(got["time"]["values"].size(), 4u);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(got["time"]["values"][i].get<double>(), 0.01 * i, 1e-12) << i;
 
   const auto& ra = got["parts"]["RA"];
   const std::size_t k = body::fieldCount(body::kMaskRA);

@@ -21,7 +21,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class RampSource final : public SensorSource {
+class ReplayRampSource final : public SensorSource {
  public:
   SensorFrame read(Instant t) override {
     SensorFrame f;
@@ -48,16 +48,16 @@ SessionConfig sessionConfig() {
   return sc;
 }
 
-struct Run {
+struct GloveRun {
   std::vector<Sample> samples;
   GloveInfo info;
   SessionState state{};
 };
 
 // The real thing: the emulated glove, the session through a tap.
-Run recordSession(capture::MemorySink& sink, Duration length) {
+GloveRun recordSession(capture::MemorySink& sink, Duration length) {
   VirtualScheduler sched;
-  RampSource source;
+  ReplayRampSource source;
   link::SimWire wire(sched, wireConfig());
   DeviceConfig dc;
   dc.sensors = 22;
@@ -65,7 +65,7 @@ Run recordSession(capture::MemorySink& sink, Duration length) {
   dc.baud = 115200;
   GloveDevice device(sched, wire.device(), source, dc);
   capture::TapHostEnd tap(wire.host(), sched, sink);
-  Run run;
+  GloveRun run;
   Session session(sched, tap, sessionConfig());
   session.onSample([&](const Sample& s) { run.samples.push_back(s); });
   EXPECT_TRUE(session.start());
@@ -76,12 +76,12 @@ Run recordSession(capture::MemorySink& sink, Duration length) {
 }
 
 // The driver against the capture; the session starts `hostDelay` after the replay.
-Run replaySession(const capture::Capture& capture, capture::ReplayMode mode, Duration length,
+GloveRun replaySession(const capture::Capture& capture, capture::ReplayMode mode, Duration length,
                   Duration hostDelay, capture::ReplayCounters* counters) {
   VirtualScheduler sched;
   link::SimWire wire(sched, wireConfig());
   capture::CaptureReplay replay(sched, wire.device(), capture, mode);
-  Run run;
+  GloveRun run;
   Session session(sched, wire.host(), sessionConfig());
   session.onSample([&](const Sample& s) { run.samples.push_back(s); });
   replay.start();
@@ -96,7 +96,7 @@ Run replaySession(const capture::Capture& capture, capture::ReplayMode mode, Dur
 
 TEST(GloveCaptureReplay, TheDriverGetsTheCapturedSessionBackSampleForSample) {
   capture::MemorySink sink;
-  const Run original = recordSession(sink, 2s);
+  const GloveRun original = recordSession(sink, 2s);
   ASSERT_EQ(original.state, SessionState::Streaming);
   ASSERT_GT(original.samples.size(), 100u);
   capture::Capture cap;
@@ -104,7 +104,7 @@ TEST(GloveCaptureReplay, TheDriverGetsTheCapturedSessionBackSampleForSample) {
   EXPECT_GT(capture::CaptureReplay::turnsOf(cap).size(), 3u);  // identification, setup, stream
 
   capture::ReplayCounters counters;
-  const Run replayed = replaySession(cap, capture::ReplayMode::Answer, 2s, 0s, &counters);
+  const GloveRun replayed = replaySession(cap, capture::ReplayMode::Answer, 2s, 0s, &counters);
   EXPECT_EQ(replayed.state, SessionState::Streaming);
   EXPECT_EQ(replayed.info.sensors, original.info.sensors);
   EXPECT_EQ(replayed.info.hand, Hand::Right);
@@ -123,12 +123,12 @@ TEST(GloveCaptureReplay, TheDriverGetsTheCapturedSessionBackSampleForSample) {
 
 TEST(GloveCaptureReplay, AnsweringFollowsALateHostTheTimedReplayDoesNot) {
   capture::MemorySink sink;
-  const Run original = recordSession(sink, 2s);
+  const GloveRun original = recordSession(sink, 2s);
   capture::Capture cap;
   cap.events = sink.events;
 
   capture::ReplayCounters answered;
-  const Run late = replaySession(cap, capture::ReplayMode::Answer, 2s, 500ms, &answered);
+  const GloveRun late = replaySession(cap, capture::ReplayMode::Answer, 2s, 500ms, &answered);
   EXPECT_EQ(late.state, SessionState::Streaming);
   ASSERT_EQ(late.samples.size(), original.samples.size());
   for (std::size_t i = 0; i < original.samples.size(); ++i) {
@@ -140,7 +140,7 @@ TEST(GloveCaptureReplay, AnsweringFollowsALateHostTheTimedReplayDoesNot) {
   }
 
   capture::ReplayCounters timed;
-  const Run deaf = replaySession(cap, capture::ReplayMode::Timed, 2s, 500ms, &timed);
+  const GloveRun deaf = replaySession(cap, capture::ReplayMode::Timed, 2s, 500ms, &timed);
   EXPECT_NE(deaf.state, SessionState::Streaming);  // its answers went by before it asked
   EXPECT_GT(timed.bytesSent, 0u);
 }
