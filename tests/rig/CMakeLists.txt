@@ -1,7 +1,7 @@
 director_add_test(rig
   SOURCES rig_file_test.cpp sim_rig_test.cpp calibration_test.cpp recorded_motion_test.cpp
           calibration_session_test.cpp features_test.cpp
-  DEPENDS director::rig)
+  DEPENDS director::rig director::controller)
 target_compile_definitions(test_rig PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Ring 4: `director serve --emulate` as a user runs it, read by `director client`.
