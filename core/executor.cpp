@@ -10,10 +10,13 @@ namespace director {
 void Timer::armAt(Instant deadline, Task task) {
   cancel();
   deadline_ = deadline;
-  // The id is cleared before the task runs so the task may re-arm us.
-  id_ = executor_->scheduleAt(deadline, [this, task = std::move(task)]() {
+  task_ = std::move(task);
+  // The id is cleared and the task moved out before it runs, so the task
+  // may re-arm (or destroy) this timer.
+  id_ = executor_->scheduleAt(deadline, [this] {
     id_ = {};
-    task();
+    Task run = std::move(task_);
+    run();
   });
 }
 
@@ -22,6 +25,7 @@ void Timer::cancel() {
     executor_->cancel(id_);
     id_ = {};
   }
+  task_.reset();
 }
 
 void PeriodicTimer::start(Instant first, std::int64_t periodNumeratorNs,

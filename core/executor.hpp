@@ -14,6 +14,7 @@
 #include <optional>
 #include <utility>
 
+#include "core/task.hpp"
 #include "core/time.hpp"
 
 namespace director {
@@ -46,8 +47,6 @@ struct TimerId {
   [[nodiscard]] bool valid() const { return value != 0; }
   friend bool operator==(TimerId, TimerId) = default;
 };
-
-using Task = std::function<void()>;
 
 /// Runs tasks at absolute instants, one at a time, on one thread.
 ///
@@ -83,6 +82,7 @@ class Timer {
   /// Arms the timer for `deadline`, replacing any earlier arming.
   void armAt(Instant deadline, Task task);
   void armAfter(Duration delay, Task task) { armAt(executor_->now() + delay, std::move(task)); }
+  /// Disarms the timer and destroys its task (and what it captured).
   void cancel();
   [[nodiscard]] bool armed() const { return id_.valid(); }
   [[nodiscard]] std::optional<Instant> deadline() const {
@@ -94,6 +94,9 @@ class Timer {
   Executor* executor_;
   TimerId id_{};
   Instant deadline_{};
+  /// The armed task, kept here so that the executor only holds a pointer
+  /// to this timer (no wrapper around the task, nothing allocated).
+  Task task_;
 };
 
 /// Calls a handler at start + k * period for k = 0, 1, 2, ... on absolute

@@ -3,13 +3,77 @@
 /// @brief Tests of core/scheduler.hpp: The discrete-event scheduler that runs virtual time.
 #include "core/scheduler.hpp"
 
+#include <map>
+#include <memory>
+#include <random>
+
 #include <gtest/gtest.h>
 
+#include "core/task_queue.hpp"
+
+#include <array>
 #include <string>
 #include <vector>
 
 namespace director {
 namespace {
+
+// The heap of slots against an ordered map, over random pushes, cancels
+// (of pending, run and never-issued ids) and pops: same order, same answers.
+TEST(TaskQueue, MatchesAnOrderedReferenceUnderRandomUse) {
+  TaskQueue q;
+  std::map<std::pair<Instant, std::uint64_t>, int> reference;  // (deadline, sequence) -> tag
+  std::map<int, std::pair<TimerId, std::pair<Instant, std::uint64_t>>> ids;  // tag -> id, key
+  std::vector<TimerId> gone;  // ids whose task ran or was cancelled
+  std::mt19937 rng(7);
+  int ran = -1;
+  for (int tag = 0; tag < 20000; ++tag) {
+    const unsigned op = rng() % 10;
+    if (op < 5 || reference.empty()) {
+      const Instant at = kTimeZero + std::chrono::microseconds(rng() % 500);
+      const std::uint64_t seq = q.nextSequence();
+      const TimerId id = q.push(at, [&ran, tag] { ran = tag; });
+      reference[{at, seq}] = tag;
+      ids[tag] = {id, {at, seq}};
+    } else if (op < 7) {
+      auto it = ids.begin();
+      std::advance(it, static_cast<long>(rng() % ids.size()));
+      ASSERT_TRUE(q.cancel(it->second.first));
+      reference.erase(it->second.second);
+      gone.push_back(it->second.first);
+      ids.erase(it);
+    } else if (op < 8 && !gone.empty()) {
+      EXPECT_FALSE(q.cancel(gone[rng() % gone.size()]));  // a reused slot must not match
+    } else {
+      TaskQueue::Entry e = q.popFront();
+      const auto want = reference.begin();
+      ASSERT_EQ(e.deadline, want->first.first);
+      ASSERT_EQ(e.sequence, want->first.second);
+      e.task();
+      ASSERT_EQ(ran, want->second);
+      gone.push_back(ids[want->second].first);
+      ids.erase(want->second);
+      reference.erase(want);
+    }
+    ASSERT_EQ(q.size(), reference.size());
+  }
+}
+
+TEST(TaskQueue, SmallTasksLiveInPlaceAndClearDestroysWhatTheyCaptured) {
+  auto token = std::make_shared<int>(1);
+  {
+    Task small([token, a = 1, b = 2] { (void)a, (void)b; });
+    EXPECT_TRUE(small.isInline());
+    Task big([token, pad = std::array<char, 200>{}] { (void)pad; });
+    EXPECT_FALSE(big.isInline());
+    TaskQueue q;
+    q.push(kTimeZero, std::move(small));
+    q.push(kTimeZero, std::move(big));
+    EXPECT_EQ(token.use_count(), 3);
+    q.clear();
+    EXPECT_EQ(token.use_count(), 1);
+  }
+}
 
 TEST(VirtualScheduler, RunsTasksInDeadlineOrder) {
   VirtualScheduler s;
