@@ -34,22 +34,12 @@
 
 namespace director::rig {
 
-/// What the body model's parts take their values from (docs/body-model.md
-/// § The update cycle): a bird site, a glove, the eye.
-enum class BodySource : std::uint8_t {
-  LeftCuff,
-  RightCuff,
-  NeckBase,
-  HeadBand,
-  LeftGlove,
-  RightGlove,
-  Eye,
-};
-inline constexpr std::size_t kBodySourceCount = 7;
+/// What the body model's parts take their values from (core/body/skeleton.hpp).
+using BodySource = body::Source;
+inline constexpr std::size_t kBodySourceCount = body::kSourceCount;
 [[nodiscard]] BodySource siteSource(body::Site site);
 [[nodiscard]] BodySource gloveSource(body::Side side);
-/// The sources a part's values depend on.
-[[nodiscard]] std::span<const BodySource> partSources(body::Part part);
+using body::partSources;
 
 /// Where a device's driver hands its samples: the body model's three input
 /// types, and every sample's timing. Implemented by the device layer.

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// @brief The device layer over the adapters: sessions, body-model feeds,
-///        staleness, the update cycle and the status lines (device_layer.hpp).
+///        staleness, the updates (on sample or the fixed cycle) and the
+///        status lines (device_layer.hpp).
 #include "rig/device_layer.hpp"
 
 #include <algorithm>
@@ -88,7 +89,13 @@ struct DeviceLayer::Impl {
       rate.add(now);
       if (layer->sampleHandler)
         layer->sampleHandler(SampleEvent{adapter->name(), index, unit, sequence, timing});
+      if (layer->onSampleMode()) layer->sampleDone(*this);
     }
+
+    // On sample: the sources fed since this device's last set ended, and
+    // whether one of them was fed again before the set was complete.
+    body::SourceMask pending = 0;
+    bool repeated = false;
   };
 
   Impl(Executor& executor, const RigFile& rigFile, body::SubjectCalibration calibration,
@@ -97,10 +104,11 @@ struct DeviceLayer::Impl {
         rig(rigFile),
         model(rigFile.body, calibration, rigFile.filters),
         adapters(adaptersOf(rigFile)),
-        updateTimer(executor) {
+        updateTimer(executor),
+        staleTimer(executor) {
     bms::SourceInfo info;
     info.ranges = rangesFor(rig.body, calibration);
-    info.nominalRateHz = rig.modelUpdateHz;
+    info.nominalRateHz = rig.frameRateHz();
     info.rig = rig.name;
     info.subject = calibration.subject;
     hub.setInfo(std::move(info));
@@ -124,7 +132,33 @@ struct DeviceLayer::Impl {
     }
   }
 
-  void fed(BodySource source) { lastFed[static_cast<std::size_t>(source)] = ex.now(); }
+  void fed(BodySource source) {
+    const auto k = static_cast<std::size_t>(source);
+    lastFed[k] = ex.now();
+    if (sourceOwner[k] == kNone) return;
+    Slot& owner = slots[sourceOwner[k]];
+    if (owner.pending & body::maskOf(source)) owner.repeated = true;
+    owner.pending |= body::maskOf(source);
+  }
+
+  [[nodiscard]] bool onSampleMode() const {
+    return rig.modelUpdate.mode == UpdateMode::OnSample;
+  }
+
+  // On sample, after each driver sample: a device's set is complete when
+  // every source it feeds has been fed since its last set (a flock's birds
+  // of one measurement cycle, a glove's or the eye's one record), or when
+  // one of them is fed again first (a bird is missing: the set is what
+  // came). Then the model updates the parts those sources feed, now, and
+  // the frame is published.
+  void sampleDone(Slot& s) {
+    body::SourceMask all = 0;
+    for (BodySource src : s.sources) all |= body::maskOf(src);
+    if (!s.repeated && (s.pending & all) != all) return;
+    s.pending = 0;
+    s.repeated = false;
+    if (running && model.fed() != 0) publish(model.updateFed(ex.now()));
+  }
 
   // Every session's events, as they come: only the device's name is added.
   void forward(std::size_t i, const device::Event& e) {
@@ -152,8 +186,8 @@ struct DeviceLayer::Impl {
     if (rig.staleAfter) return *rig.staleAfter;
     const double hz = adapters[i]->nominalRateHz();
     const Duration period = hz > 0 ? fromSeconds(1.0 / hz) : Duration::zero();
-    return std::max<Duration>(3 * period + fromSeconds(1.0 / rig.modelUpdateHz),
-                              std::chrono::milliseconds(100));
+    const Duration cycle = onSampleMode() ? Duration::zero() : fromSeconds(1.0 / rig.modelUpdate.hz);
+    return std::max<Duration>(3 * period + cycle, std::chrono::milliseconds(100));
   }
 
   [[nodiscard]] bool sourceFresh(BodySource s, Instant now) const {
@@ -171,9 +205,39 @@ struct DeviceLayer::Impl {
                        [&](BodySource src) { return !sourceFresh(src, now); });
   }
 
-  void update() {
+  // The fixed cycle's tick.
+  void update() { publish(model.update(ex.now())); }
+
+  // On sample, when a source goes stale with nothing else published: a
+  // frame that says so (the same values, the stale marks), now.
+  void staleCheck() { publish(model.updateFed(ex.now())); }
+
+  // On sample: the stale timer at the next instant a fresh source goes
+  // stale (an event, nothing polls); nothing armed while none is fresh.
+  void armStaleTimer(Instant now) {
+    std::optional<Instant> next;
+    for (std::size_t k = 0; k < kBodySourceCount; ++k) {
+      if (!lastFed[k] || sourceOwner[k] == kNone) continue;
+      const Instant at = *lastFed[k] + staleAfter(sourceOwner[k]) + Duration{1};
+      if (at > now && (!next || at < *next)) next = at;
+    }
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      if (!slots[i].sources.empty() || !slots[i].lastSample) continue;
+      const Instant at = *slots[i].lastSample + staleAfter(i) + Duration{1};
+      if (at > now && (!next || at < *next)) next = at;
+    }
+    if (!next) {
+      staleTimer.cancel();
+    } else if (!staleTimer.armed() || *staleTimer.deadline() != *next) {
+      staleTimer.armAt(*next, [this] { staleCheck(); });
+    }
+  }
+
+  // Marks the stale parts of a new frame, reports devices going stale or
+  // fresh, and publishes it.
+  void publish(const body::BodyFrame& updated) {
     const Instant now = ex.now();
-    body::BodyFrame frame = model.update(now);
+    body::BodyFrame frame = updated;
     body::PartMask stale = 0;
     for (std::size_t p = 0; p < body::kPartCount; ++p) {
       const auto part = static_cast<body::Part>(p);
@@ -197,6 +261,7 @@ struct DeviceLayer::Impl {
         emitStale(i, false, now, "data flowing: its parts are fresh");
       }
     }
+    if (onSampleMode()) armStaleTimer(now);
     hub.publish(frame);
     if (frameHandler) frameHandler(frame);
   }
@@ -228,7 +293,8 @@ struct DeviceLayer::Impl {
   bms::FrameHub hub;
   std::vector<std::unique_ptr<DeviceAdapter>> adapters;
   std::vector<Slot> slots;
-  PeriodicTimer updateTimer;
+  PeriodicTimer updateTimer;  ///< the fixed cycle
+  Timer staleTimer;           ///< on sample
   std::map<int, BodySource> unitSite;  ///< the bird bound at each FBB address
   std::array<std::optional<Instant>, kBodySourceCount> lastFed{};
   std::array<std::size_t, kBodySourceCount> sourceOwner{};  ///< the device feeding each source
@@ -259,8 +325,11 @@ Status DeviceLayer::start() {
       result = Status(s.code(), name + ": " + s.reason());
   }
   m.running = true;
-  m.updateTimer.startHz(m.ex.now() + fromSeconds(1.0 / m.rig.modelUpdateHz), m.rig.modelUpdateHz,
-                        [&m](std::int64_t, Instant) { m.update(); });
+  if (!m.onSampleMode()) {
+    const double hz = m.rig.modelUpdate.hz;
+    m.updateTimer.startHz(m.ex.now() + fromSeconds(1.0 / hz), hz,
+                          [&m](std::int64_t, Instant) { m.update(); });
+  }
   return result;
 }
 
@@ -269,6 +338,7 @@ void DeviceLayer::stop() {
   if (!m.running) return;
   m.running = false;
   m.updateTimer.stop();
+  m.staleTimer.cancel();
   for (auto& s : m.slots) {
     if (s.session) (void)s.session->stop();
   }

@@ -11,15 +11,20 @@
 /// (rig/live/live_rig.hpp). It knows devices only through their adapters
 /// (rig/device_adapter.hpp) and the shared vocabulary (core/device/).
 ///
-/// Update cycle (docs/rig.md § The device layer): at `modelUpdateHz` the
-/// body model takes the filtered samples that arrived since the previous
-/// update, solves the joint angles and transforms, and the frame is
-/// published. Staleness is the device layer's: a part is stale when one of
+/// Updates (docs/rig.md § The device layer). On sample (the default): when
+/// a device's sample set is complete (the flock's birds of one measurement
+/// cycle, one glove or eye record), the body model solves the parts those
+/// samples feed at once and the frame is published in the same task, so a
+/// frame waits for nothing but its own samples. In the fixed cycle
+/// (`model_update: {mode: fixed, hz}`, thesis 3.2.2 f), a periodic timer
+/// takes the filtered samples that arrived since the previous update.
+/// Staleness is the device layer's: a part is stale when one of
 /// the devices it depends on has delivered nothing for `staleAfter` (three
-/// of that device's record periods plus one update period, at least 100 ms,
-/// or the rig file's `stale_after_ms`), so a 60 Hz eye
+/// of that device's record periods, plus one cycle period in the fixed
+/// cycle, at least 100 ms, or the rig file's `stale_after_ms`), so a 60 Hz eye
 /// under a 100 Hz model is not stale between two of its fields, and a
-/// silent or resetting device is. Device faults never throw and never stop
+/// silent or resetting device is. On sample, a one-shot timer at the next
+/// instant a source goes stale publishes a frame that says so. Device faults never throw and never stop
 /// the layer: the driver's watchdog resets the device, the layer reports
 /// what happened as device::Events.
 #pragma once
@@ -106,7 +111,7 @@ class DeviceLayer {
   void stop();
   [[nodiscard]] bool running() const;
 
-  /// The body frames, one per update cycle (a bms::FrameSource; the hub
+  /// The body frames, one per update (a bms::FrameSource; the hub
   /// is exposed so a live server can set its SourceInfo's midnight).
   [[nodiscard]] bms::FrameHub& frames();
   [[nodiscard]] const body::BodyModel& model() const;

@@ -3,6 +3,7 @@
 /// @brief Implements rig_file.hpp: A device rig file.
 #include "rig/rig_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -197,19 +198,46 @@ void readEye(yaml::Reader& r, const YAML::Node& n, EyeSpec* e) {
   readBaud(r, n, "eye", &e->baud);
 }
 
-void readFilters(yaml::Reader& r, const YAML::Node& n, body::BodyModelConfig* out) {
+void readModelUpdate(yaml::Reader& r, const YAML::Node& n, ModelUpdate* out) {
+  if (!r.isMap(n, "model_update") || !r.onlyKeys(n, "model_update", {"mode", "hz"})) return;
+  std::string mode = "on_sample";
+  if (!r.optString(n, "mode", "model_update.mode", &mode)) return;
+  if (mode == "on_sample") {
+    out->mode = UpdateMode::OnSample;
+    if (const auto hz = yaml::Reader::get(n, "hz"))
+      r.fail(*hz, "model_update.hz",
+             "only with mode: fixed (on sample the model updates at each device's own rate)");
+  } else if (mode == "fixed") {
+    out->mode = UpdateMode::Fixed;
+    r.optNumberIn(n, "hz", "model_update.hz", 1.0, 1000.0, &out->hz);
+  } else {
+    r.fail(*yaml::Reader::get(n, "mode"), "model_update.mode", "expected on_sample or fixed");
+  }
+}
+
+// `mode`: the model's update mode, read before (the defaults and what is
+// allowed depend on it).
+void readFilters(yaml::Reader& r, const YAML::Node& n, UpdateMode mode,
+                 body::BodyModelConfig* out) {
   if (!r.onlyKeys(n, "filters", {"birds", "gloves", "eye"})) return;
-  auto one = [&](std::string_view key, body::FilterMode* mode) {
+  auto one = [&](std::string_view key, body::FilterMode* filter) {
     const auto v = yaml::Reader::get(n, key);
     if (!v) return;
     const std::string field = "filters." + std::string(key);
     std::string s;
     if (!r.string(*v, field, &s)) return;
     const auto m = body::parseFilterMode(s);
-    if (!m)
+    if (!m) {
       r.fail(*v, field, "expected latest, average, median3 or median3+average");
-    else
-      *mode = *m;
+    } else if (mode == UpdateMode::OnSample &&
+               (*m == body::FilterMode::Average || *m == body::FilterMode::Median3ThenAverage)) {
+      r.fail(*v, field,
+             s + " averages the samples between two update cycles (thesis 3.2.1); on sample "
+                 "every update takes one new sample, so there is nothing to average: use latest "
+                 "or median3, or set model_update: {mode: fixed, hz: 100}");
+    } else {
+      *filter = *m;
+    }
   };
   one("birds", &out->birdFilter);
   one("gloves", &out->gloveFilter);
@@ -217,6 +245,25 @@ void readFilters(yaml::Reader& r, const YAML::Node& n, body::BodyModelConfig* ou
 }
 
 }  // namespace
+
+std::string_view updateModeName(UpdateMode mode) {
+  return mode == UpdateMode::Fixed ? "fixed" : "on_sample";
+}
+
+body::BodyModelConfig defaultFilters(UpdateMode mode) {
+  const body::FilterMode f =
+      mode == UpdateMode::Fixed ? body::FilterMode::Average : body::FilterMode::Latest;
+  return body::BodyModelConfig{f, f, f};
+}
+
+double RigFile::frameRateHz() const {
+  if (modelUpdate.mode == UpdateMode::Fixed) return modelUpdate.hz;
+  double hz = 0;
+  if (flock) hz += flock->measurementRateHz / std::max(1, flock->reportRate);
+  for (const GloveSpec& g : gloves) hz += g.rateHz;
+  if (eye) hz += eye->rateHz;
+  return hz;
+}
 
 int EyeSpec::effectiveBaud() const {
   return baud != 0 ? baud : static_cast<int>(eye::defaultLineSettings(protocol).baud);
@@ -266,8 +313,14 @@ Status parseRigFile(std::string_view yamlText, std::string_view fileName, RigFil
   auto fail = [&]() -> Status {
     return {Errc::InvalidArgument, locate(fileName, r.error(), "")};
   };
+  if (const auto old = yaml::Reader::get(root, "model_update_hz")) {
+    r.fail(*old, "model_update_hz",
+           "replaced by model_update: {mode: fixed, hz: N} for the thesis's fixed update cycle; "
+           "without it the model updates on each sample (docs/rig.md)");
+    return fail();
+  }
   if (!r.onlyKeys(root, "",
-                  {"name", "body", "flock", "gloves", "eye", "calibration", "model_update_hz",
+                  {"name", "body", "flock", "gloves", "eye", "calibration", "model_update",
                    "filters", "stale_after_ms", "watchdog_ms"}))
     return fail();
   r.optString(root, "name", "", &rig.name);
@@ -314,8 +367,13 @@ Status parseRigFile(std::string_view yamlText, std::string_view fileName, RigFil
     }
     rig.calibrationFile = s;
   }
-  r.optNumberIn(root, "model_update_hz", "", 1.0, 1000.0, &rig.modelUpdateHz);
-  if (const auto fl = yaml::Reader::get(root, "filters")) readFilters(r, *fl, &rig.filters);
+  if (const auto mu = yaml::Reader::get(root, "model_update")) {
+    readModelUpdate(r, *mu, &rig.modelUpdate);
+    if (!r.ok()) return fail();
+  }
+  rig.filters = defaultFilters(rig.modelUpdate.mode);
+  if (const auto fl = yaml::Reader::get(root, "filters"))
+    readFilters(r, *fl, rig.modelUpdate.mode, &rig.filters);
   for (auto [key, target] : {std::pair{"stale_after_ms", &rig.staleAfter},
                           std::pair{"watchdog_ms", &rig.watchdog}}) {
     double ms = 0;

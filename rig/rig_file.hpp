@@ -15,12 +15,13 @@
 ///   - {side: left, link: emulator, sensors: 18, rate_hz: 85}
 /// eye: {link: emulator, protocol: iscan, rate_hz: 60}
 /// calibration: subject.yaml  # optional, relative to the rig file
-/// model_update_hz: 100
+/// model_update: {mode: fixed, hz: 100}   # optional; default: on sample
 /// ```
 ///
 /// Sans-I/O: the text is handed in; opening files is the caller's job.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -71,6 +72,28 @@ struct EyeSpec {
   [[nodiscard]] int effectiveBaud() const;
 };
 
+/// When the body model updates (docs/rig.md § The device layer).
+enum class UpdateMode : std::uint8_t {
+  /// Each device's sample set updates the parts it feeds as soon as it is
+  /// decoded, and the frame is published at once: the default, and what a
+  /// latency figure means.
+  OnSample,
+  /// The thesis's update cycle (3.2.2 f): a periodic timer at `hz` takes
+  /// what arrived since the previous cycle.
+  Fixed,
+};
+[[nodiscard]] std::string_view updateModeName(UpdateMode mode);  ///< "on_sample", "fixed"
+
+struct ModelUpdate {
+  UpdateMode mode = UpdateMode::OnSample;
+  double hz = 100.0;  ///< the cycle's rate (Fixed only)
+};
+
+/// The filters when the rig file names none: on sample the newest sample
+/// (`latest`), in the fixed cycle the thesis's average of the samples since
+/// the previous cycle.
+[[nodiscard]] body::BodyModelConfig defaultFilters(UpdateMode mode);
+
 struct RigFile {
   std::string name = "rig";
   /// The body rig. `gloves` and `eyeTracker` follow the device sections.
@@ -81,7 +104,7 @@ struct RigFile {
   /// A calibration file (core/body/calibration.hpp format) as written in
   /// the rig file: relative paths are relative to the rig file's folder.
   std::optional<std::string> calibrationFile;
-  double modelUpdateHz = 100.0;  ///< the body model's update cycle (thesis 3.2.2 f)
+  ModelUpdate modelUpdate;  ///< on sample, or the thesis's fixed cycle
   /// A device's parts go stale when it has delivered nothing for this
   /// long; nullopt: three of its record periods plus one update period,
   /// at least 100 ms (a loaded machine stalls a process for tens of ms).
@@ -90,7 +113,10 @@ struct RigFile {
   /// nullopt: each driver's default (Flock 250 ms, glove max(250 ms, 8
   /// periods), eye 500 ms).
   std::optional<Duration> watchdog;
-  body::BodyModelConfig filters;  ///< the device layer's filters (thesis 3.2.1)
+  /// The device layer's filters (thesis 3.2.1). On sample, `average` and
+  /// `median3+average` are refused: each update takes one new sample, so
+  /// there is nothing between two updates to average.
+  body::BodyModelConfig filters = defaultFilters(UpdateMode::OnSample);
 
   [[nodiscard]] const GloveSpec* glove(body::Side side) const;
   /// FBB address of the `i`th sensor bird (0-based), as the flock numbers them.
@@ -98,6 +124,10 @@ struct RigFile {
   /// Every link string with the device it belongs to, for printing:
   /// ("flock", ...), ("glove-left", ...), ("eye", ...).
   [[nodiscard]] std::vector<std::pair<std::string, std::string>> links() const;
+  /// Frames per second the model publishes, nominally: the cycle's rate,
+  /// or on sample the sum of the devices' sample-set rates (a flock's bird
+  /// set counts once). The stream scheduling rule's F (protocol § 7.1).
+  [[nodiscard]] double frameRateHz() const;
   /// Every device on a built-in emulator.
   void forceEmulators();
 };

@@ -9,6 +9,8 @@
 #include <ctime>
 #include <memory>
 #include <sys/resource.h>
+#include <unistd.h>
+#include <utility>
 
 #include "core/device/fault_schedule.hpp"
 #include "core/motion/scripted_subject.hpp"
@@ -23,11 +25,24 @@
 namespace director::scenario {
 namespace {
 
-double cpuSeconds() {
+// The bench's client asks for every frame: the cycle's rate in the fixed
+// cycle; on sample the protocol's highest rate (§ 9), as frames come at
+// each device's own instants, sometimes close together.
+double benchClientHz(const rig::RigFile& rig) {
+  return rig.modelUpdate.mode == rig::UpdateMode::Fixed ? rig.modelUpdate.hz : 1000.0;
+}
+
+}  // namespace
+namespace {
+
+// This process's user and system CPU seconds so far (all its threads).
+std::pair<double, double> cpuSeconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
+  auto s = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) / 1e6;
+  };
+  return {s(u.ru_utime), s(u.ru_stime)};
 }
 
 std::string utcNow() {
@@ -124,7 +139,7 @@ Status run(rig::RigFacade& rig, motion::ScriptedSubject& subject, bool scripted,
   handlers.sample = [&](const bms::BodySample& s) { obs.onClientSample(s, director.mc); };
   Status cs;
   auto client = rig.connect(
-      bms::SessionConfig{body::kMaskAll, bms::toMilliHz(l.rig.modelUpdateHz), bms::Mode::Stream},
+      bms::SessionConfig{body::kMaskAll, bms::toMilliHz(benchClientHz(l.rig)), bms::Mode::Stream},
       handlers, cs);
   if (!client) return {cs.code(), "BMS client: " + cs.reason()};
 
@@ -213,11 +228,20 @@ Status runScenario(const LoadedScenario& l, const RunOptions& o, RunResult* out)
   RunResult r;
   header(l, o, r);
   const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = cpuSeconds();
+  const auto [user0, system0] = cpuSeconds();
   const Status s = o.mode == RunMode::Virtual ? runVirtual(l, o, r) : runLive(l, o, r);
   if (!s) return s;
   r.wall.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  r.wall.cpuSeconds = cpuSeconds() - cpu0;
+  const auto [user1, system1] = cpuSeconds();
+  ProcessCpu self;
+  self.name = "director bench (emulators, drivers, model, server, client)";
+  self.pid = static_cast<int>(getpid());
+  self.userSeconds = user1 - user0;
+  self.systemSeconds = system1 - system0;
+  self.percentOfOneCore =
+      r.wall.seconds > 0 ? (self.userSeconds + self.systemSeconds) / r.wall.seconds * 100.0 : 0.0;
+  r.wall.cpuSeconds = self.userSeconds + self.systemSeconds;
+  r.wall.processes = {self};
   r.wall.scenarioSecondsPerCpuSecond =
       r.wall.cpuSeconds > 0 ? r.durationSeconds / r.wall.cpuSeconds : 0.0;
   JudgeOptions jo;

@@ -32,4 +32,3 @@ eye:
   protocol: iscan              # or asl (57600 baud by default)
   rate_hz: 60
 # calibration: subject-alice.yaml   # from `director body calibrate`; relative to this file
-model_update_hz: 100

@@ -27,7 +27,7 @@ eye:
   link: emulator
   protocol: iscan
   rate_hz: 60
-model_update_hz: 100           # the body model's update cycle (thesis 3.2.2 f)
+# model_update: {mode: fixed, hz: 100}  # the thesis's update cycle (3.2.2 f); default: on each sample
 # stale_after_ms: 100          # parts stale after this long without data (default: 3 periods + 1 update, >= 100 ms)
 # watchdog_ms: 500             # every driver's watchdog (default: each driver's own)
-filters: {birds: average, gloves: average, eye: average}
+filters: {birds: latest, gloves: latest, eye: latest}  # average needs the fixed cycle

@@ -119,8 +119,12 @@ int runServe(const ServeOptions& o) {
     std::cout << "link " << l.device << " " << l.spec << " " << l.path << "\n";
   }
   std::cout.flush();
-  spdlog::info("rig '{}': model at {} Hz; calibration: {}; emulated motion: {}", rigFile.name,
-               rigFile.modelUpdateHz, calibrationName, anyEmulated ? motionName : "none");
+  const std::string update =
+      rigFile.modelUpdate.mode == rig::UpdateMode::Fixed
+          ? fmt::format("a fixed {} Hz cycle", rigFile.modelUpdate.hz)
+          : fmt::format("on each sample (~{} frames/s)", rigFile.frameRateHz());
+  spdlog::info("rig '{}': model updates {}; calibration: {}; emulated motion: {}", rigFile.name,
+               update, calibrationName, anyEmulated ? motionName : "none");
   live.layer().onDeviceEvent([](const device::Event& e) {
     logEvent(e, fmt::format("{} {}", e.device, e.describe()));
   });

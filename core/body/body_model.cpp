@@ -20,6 +20,12 @@ std::size_t sideIndex(Side s) {
 BodyModel::BodyModel(Rig rig, SubjectCalibration calibration, BodyModelConfig config)
     : rig_(std::move(rig)), config_(config), eyeFilter_(config.eyeFilter) {
   T_W_X_ = rig_.transmitter.T_W_X();
+  for (Site site : {Site::LeftCuff, Site::RightCuff, Site::NeckBase, Site::HeadBand}) {
+    if (rig_.birdAt(site)) present_ |= maskOf(static_cast<Source>(siteIndex(site)));
+  }
+  if (rig_.glove(Side::Left)) present_ |= maskOf(Source::LeftGlove);
+  if (rig_.glove(Side::Right)) present_ |= maskOf(Source::RightGlove);
+  if (rig_.eyeTracker) present_ |= maskOf(Source::Eye);
   for (auto& f : birdFilters_) f = BirdFilter(config_.birdFilter);
   for (auto& f : gloveFilters_) f = GloveFilter(config_.gloveFilter);
   calibration_ = std::move(calibration);
@@ -55,6 +61,7 @@ void BodyModel::addBird(int unit, const BirdSample& sample) {
   }
   ++counters_.birdSamples;
   birdFilters_[siteIndex(b->site)].add(sample);
+  fed_ |= maskOf(static_cast<Source>(siteIndex(b->site)));
 }
 
 void BodyModel::addGlove(Side side, const GloveSample& sample) {
@@ -64,12 +71,14 @@ void BodyModel::addGlove(Side side, const GloveSample& sample) {
   }
   ++counters_.gloveSamples;
   gloveFilters_[sideIndex(side)].add(sample);
+  fed_ |= maskOf(side == Side::Left ? Source::LeftGlove : Source::RightGlove);
 }
 
 void BodyModel::addEye(const EyeSample& sample) {
   ++counters_.eyeSamples;
   if (!sample.tracking) ++counters_.eyeLost;
   eyeFilter_.add(sample);
+  if (sample.tracking) fed_ |= maskOf(Source::Eye);
 }
 
 std::optional<Pose3> BodyModel::segmentFromBird(Site site) const {
@@ -79,57 +88,81 @@ std::optional<Pose3> BodyModel::segmentFromBird(Site site) const {
   return T_W_S * mountPose(site, calibration_.mount(site), calibration_.body).inverse();
 }
 
-const BodyFrame& BodyModel::update(Instant now) {
+const BodyFrame& BodyModel::update(Instant now) { return solve(kAllSources, true, now); }
+
+const BodyFrame& BodyModel::updateFed(Instant now) { return solve(fed_, false, now); }
+
+const BodyFrame& BodyModel::solve(SourceMask changed, bool cycle, Instant now) {
   ++counters_.updates;
+  fed_ = 0;
   fresh_.fill(false);
-  // Latest filtered sample of each device.
-  constexpr std::array<Device, kSiteCount> kBirdDevice = {kLeftCuffBird, kRightCuffBird, kNeckBird,
-                                                          kHeadBird};
+  SourceMask took = 0;
+  auto take = [&](Source src, const SampleSpan& span) {
+    const std::size_t k = index(src);
+    fresh_[k] = true;
+    delivered_[k] = true;
+    span_[k] = span;
+    took |= maskOf(src);
+  };
+  // The filtered value of each source that has one (in a cycle: every
+  // source; on sample: those fed since the previous update).
   for (std::size_t s = 0; s < kSiteCount; ++s) {
+    const auto src = static_cast<Source>(s);
+    if (!(changed & maskOf(src))) continue;
     if (auto f = birdFilters_[s].take()) {
       birds_[s] = *f;
-      fresh_[kBirdDevice[s]] = true;
-      oldest_[kBirdDevice[s]] = f->oldest;
+      take(src, *f);
     }
   }
   for (Side side : {Side::Left, Side::Right}) {
+    const Source src = side == Side::Left ? Source::LeftGlove : Source::RightGlove;
+    if (!(changed & maskOf(src))) continue;
     if (auto f = gloveFilters_[sideIndex(side)].take()) {
       gloves_[sideIndex(side)] = *f;
-      const Device d = side == Side::Left ? kLeftGlove : kRightGlove;
-      fresh_[d] = true;
-      oldest_[d] = f->oldest;
+      take(src, *f);
     }
   }
-  if (auto f = eyeFilter_.take()) {
-    const EyeAngles a = eyeMap_.lookup(f->pupilMinusCrPx);
-    eyeRegion_ = a.region;
-    if (a.region == EyeRegion::OffScale) {
-      ++counters_.eyeOffScale;
-    } else {
-      if (a.region == EyeRegion::Extrapolated) ++counters_.eyeExtrapolated;
-      eye_ = a;
-      fresh_[kEye] = true;
-      oldest_[kEye] = f->oldest;
+  if (changed & maskOf(Source::Eye)) {
+    if (auto f = eyeFilter_.take()) {
+      const EyeAngles a = eyeMap_.lookup(f->pupilMinusCrPx);
+      eyeRegion_ = a.region;
+      if (a.region == EyeRegion::OffScale) {
+        ++counters_.eyeOffScale;
+      } else {
+        if (a.region == EyeRegion::Extrapolated) ++counters_.eyeExtrapolated;
+        eye_ = a;
+        take(Source::Eye, *f);
+      }
     }
   }
 
-  // Update joint angles and transforms.
-  const std::optional<Pose3> torso = segmentFromBird(Site::NeckBase);
-  if (torso) {
-    pose_.segment(Segment::Torso) = *torso;
-    pose_.point(Point::TorsoCenter) = torso->translation();
+  // Update joint angles and transforms: in a cycle all of them, on sample
+  // those whose sources changed (the same functions of the same inputs).
+  auto changedSource = [&](Source src) { return cycle || (took & maskOf(src)); };
+  const bool neck = changedSource(Source::NeckBase);
+  if (neck) {
+    torso_ = segmentFromBird(Site::NeckBase);
+    if (torso_) {
+      pose_.segment(Segment::Torso) = *torso_;
+      pose_.point(Point::TorsoCenter) = torso_->translation();
+    }
   }
   for (Side side : {Side::Left, Side::Right}) {
-    const std::optional<Pose3> forearm = segmentFromBird(cuffOf(side));
-    solveHand(side, forearm);
-    if (torso && forearm) solveArm(side, *torso, *forearm);
+    const bool cuff = changedSource(static_cast<Source>(siteIndex(cuffOf(side))));
+    const bool glove = changedSource(side == Side::Left ? Source::LeftGlove : Source::RightGlove);
+    std::optional<Pose3>& forearm = forearm_[sideIndex(side)];
+    if (cuff) forearm = segmentFromBird(cuffOf(side));
+    if (cuff || glove) solveHand(side, forearm);
+    if ((neck || cuff) && torso_ && forearm) solveArm(side, *torso_, *forearm);
   }
-  if (const auto head = segmentFromBird(Site::HeadBand); torso && head) solveHead(*torso, *head);
-  if (eye_) {
+  const bool headBird = changedSource(Source::HeadBand);
+  if (headBird) head_ = segmentFromBird(Site::HeadBand);
+  if ((neck || headBird) && torso_ && head_) solveHead(*torso_, *head_);
+  if (changedSource(Source::Eye) && eye_) {
     frame_.angle(Dof::EyeAzimuth) = eye_->azimuthDeg;
     frame_.angle(Dof::EyeElevation) = eye_->elevationDeg;
   }
-  if (torso) frame_.torsoEulerDeg = torsoEulerDeg(torso->linear());
+  if (neck && torso_) frame_.torsoEulerDeg = torsoEulerDeg(torso_->linear());
   frame_.positionCm = pose_.pointCm;
   for (std::size_t s = 0; s < kSegmentCount; ++s) {
     frame_.axes[s].normal = pose_.T_W_Seg[s].linear().col(0);
@@ -137,7 +170,7 @@ const BodyFrame& BodyModel::update(Instant now) {
   }
   frame_.sequence = counters_.updates;
   frame_.updatedAt = now;
-  markParts();
+  markParts(cycle);
   return frame_;
 }
 
@@ -239,35 +272,18 @@ void BodyModel::solveHead(const Pose3& T_W_Torso, const Pose3& T_W_Head) {
   pose_.point(Point::EyeCenter) = head * eyeInHead(d);
 }
 
-void BodyModel::markParts() {
-  auto present = [&](Device d) {
-    switch (d) {
-      case kNeckBird:
-        return rig_.birdAt(Site::NeckBase) != nullptr;
-      case kLeftCuffBird:
-        return rig_.birdAt(Site::LeftCuff) != nullptr;
-      case kRightCuffBird:
-        return rig_.birdAt(Site::RightCuff) != nullptr;
-      case kHeadBird:
-        return rig_.birdAt(Site::HeadBand) != nullptr;
-      case kLeftGlove:
-        return rig_.glove(Side::Left) != nullptr;
-      case kRightGlove:
-        return rig_.glove(Side::Right) != nullptr;
-      case kEye:
-        return rig_.eyeTracker;
-      default:
-        return false;
-    }
-  };
-  auto mark = [&](Part part, std::initializer_list<Device> deps) {
+void BodyModel::markParts(bool cycle) {
+  auto mark = [&](Part part) {
     bool fresh = true;
     bool reported = true;
     Instant oldest = Instant::max();
-    for (Device d : deps) {
-      fresh = fresh && present(d) && fresh_[d];
-      if (oldest_[d])
-        oldest = std::min(oldest, *oldest_[d]);
+    for (Source src : partSources(part)) {
+      const std::size_t d = index(src);
+      // A cycle marks what gave nothing since the previous one; on sample
+      // only what never delivered (the device layer judges by time).
+      fresh = fresh && (present_ & maskOf(src)) && (cycle ? fresh_[d] : delivered_[d]);
+      if (span_[d])
+        oldest = std::min(oldest, span_[d]->oldest);
       else
         reported = false;
     }
@@ -278,13 +294,12 @@ void BodyModel::markParts() {
     else
       frame_.stale |= maskOf(part);
   };
-  mark(Part::LeftArm, {kNeckBird, kLeftCuffBird, kLeftGlove});
-  mark(Part::LeftHand, {kLeftGlove, kLeftCuffBird});
-  mark(Part::RightArm, {kNeckBird, kRightCuffBird, kRightGlove});
-  mark(Part::RightHand, {kRightGlove, kRightCuffBird});
-  mark(Part::Head, {kNeckBird, kHeadBird});
-  mark(Part::Eye, {kEye, kNeckBird, kHeadBird});
-  mark(Part::Torso, {kNeckBird});
+  for (std::size_t p = 0; p < kPartCount; ++p) mark(static_cast<Part>(p));
+  for (std::size_t k = 0; k < kSourceCount; ++k) {
+    if (!span_[k]) continue;
+    frame_.newestSampleAt[k] = span_[k]->newest;
+    frame_.newestArrivedAt[k] = span_[k]->newestArrived;
+  }
 }
 
 }  // namespace director::body

@@ -1,15 +1,25 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief The body model: device samples in, one BodyFrame per update
-///        cycle out (thesis 3.2.2).
+/// @brief The body model: device samples in, a BodyFrame per update out
+///        (thesis 3.2.2).
 ///
 /// Samples arrive at each device's own rate through addBird / addGlove /
-/// addEye and accumulate in the device layer's filters (filters.hpp). An
-/// update cycle (3.2.2 f) takes the latest filtered sample of each device,
-/// then "updates joint angles" by Appendix C's closed forms and "updates
-/// transforms" (the segment frames N, O, A, P). Parts whose devices gave
-/// nothing since the previous update are marked stale and keep their last
-/// values.
+/// addEye and accumulate in the device layer's filters (filters.hpp). Two
+/// ways to update:
+///
+/// - update(): the thesis's update cycle (3.2.2 f), called at a fixed
+///   rate. It takes the filtered samples of every device since the previous
+///   cycle, then "updates joint angles" by Appendix C's closed forms and
+///   "updates transforms" (the segment frames N, O, A, P). Parts whose
+///   devices gave nothing since the previous cycle are marked stale and
+///   keep their last values.
+/// - updateFed(): on sample. Only the sources fed since the previous update
+///   take their filtered value, and only the parts that depend on them are
+///   solved again (a glove's sample: that hand; the neck bird: the torso,
+///   both arms and the head); the rest keep their values, which are exactly
+///   what solving them again would give. Staleness is then the caller's
+///   (by time, rig/device_layer.hpp): the model only marks parts whose
+///   sources never delivered.
 ///
 /// The computation per update (docs/body-model.md § The update cycle):
 ///  1. each bird's sensor pose in W: T_W_S = T_W_X · [R_X_S | p_X];
@@ -78,6 +88,12 @@ class BodyModel {
 
   /// One update cycle at `now`; returns the new frame.
   const BodyFrame& update(Instant now);
+  /// An update on sample at `now`: the sources fed since the previous
+  /// update, and the parts that depend on them (nothing fed: a new frame
+  /// with the same values).
+  const BodyFrame& updateFed(Instant now);
+  /// The sources fed since the previous update.
+  [[nodiscard]] SourceMask fed() const { return fed_; }
   [[nodiscard]] const BodyFrame& frame() const { return frame_; }
   /// The transforms after the last update (T_W_Seg per segment).
   [[nodiscard]] const BodyPose& pose() const { return pose_; }
@@ -86,22 +102,14 @@ class BodyModel {
   [[nodiscard]] EyeRegion eyeRegion() const { return eyeRegion_; }
 
  private:
-  enum Device : std::size_t {
-    kNeckBird,
-    kLeftCuffBird,
-    kRightCuffBird,
-    kHeadBird,
-    kLeftGlove,
-    kRightGlove,
-    kEye,
-    kDeviceCount
-  };
-
+  // `cycle`: every source takes its filter's value and every part is
+  // solved (update()); otherwise only the fed sources and their parts.
+  const BodyFrame& solve(SourceMask changed, bool cycle, Instant now);
   [[nodiscard]] std::optional<Pose3> segmentFromBird(Site site) const;
   void solveArm(Side side, const Pose3& T_W_Torso, const Pose3& T_W_FA);
   void solveHand(Side side, const std::optional<Pose3>& T_W_FA);
   void solveHead(const Pose3& T_W_Torso, const Pose3& T_W_Head);
-  void markParts();
+  void markParts(bool cycle);
 
   Rig rig_;
   SubjectCalibration calibration_;
@@ -116,9 +124,19 @@ class BodyModel {
   EyeFilter eyeFilter_;
   std::optional<EyeAngles> eye_;
   EyeRegion eyeRegion_ = EyeRegion::Inside;
+  /// Which sources the rig has (a part needing an absent one is stale).
+  SourceMask present_ = 0;
+  SourceMask fed_ = 0;  ///< fed since the previous update
 
-  std::array<bool, kDeviceCount> fresh_{};
-  std::array<std::optional<Instant>, kDeviceCount> oldest_{};
+  // Per source (Source order): took a value in this update; ever took one;
+  // the span of samples behind its current value.
+  std::array<bool, kSourceCount> fresh_{};
+  std::array<bool, kSourceCount> delivered_{};
+  std::array<std::optional<SampleSpan>, kSourceCount> span_{};
+  // The segments the birds give, as last solved (updateFed reuses them).
+  std::optional<Pose3> torso_;
+  std::array<std::optional<Pose3>, kSideCount> forearm_{};
+  std::optional<Pose3> head_;
 
   // Values held through the singularities (joint_angles.hpp).
   std::array<double, kSideCount> heldAbduction_{};

@@ -30,7 +30,8 @@ void BirdFilter::add(const BirdSample& sample) {
   if (reference_ && reference_->dot(q) < 0) q.coeffs() = -q.coeffs();
   reference_ = q;
   const Vec3 p = sample.positionCm();
-  filter_.add({p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()}, sample.measuredAt);
+  filter_.add({p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()}, sample.measuredAt,
+              sample.arrivedAt.value_or(sample.measuredAt));
 }
 
 std::optional<FilteredBird> BirdFilter::take() {
@@ -48,7 +49,7 @@ void GloveFilter::add(const GloveSample& sample) {
   std::array<double, kMaxGloveSensors> v{};
   count_ = sample.count;
   for (std::size_t i = 0; i < sample.count && i < kMaxGloveSensors; ++i) v[i] = sample.raw[i];
-  filter_.add(v, sample.measuredAt);
+  filter_.add(v, sample.measuredAt, sample.arrivedAt.value_or(sample.measuredAt));
 }
 
 std::optional<FilteredGlove> GloveFilter::take() {
@@ -67,7 +68,7 @@ void EyeFilter::add(const EyeSample& sample) {
     return;
   }
   const Vec2 r = sample.pupilMinusCr();
-  filter_.add({r.x(), r.y()}, sample.measuredAt);
+  filter_.add({r.x(), r.y()}, sample.measuredAt, sample.arrivedAt.value_or(sample.measuredAt));
 }
 
 std::optional<FilteredEye> EyeFilter::take() {

@@ -43,6 +43,7 @@ enum class FilterMode : std::uint8_t { Latest, Average, Median3, Median3ThenAver
 struct SampleSpan {
   Instant oldest{};  ///< the oldest sample that went into the value
   Instant newest{};
+  Instant newestArrived{};  ///< when the newest one's last byte reached the host
   std::size_t samples = 0;  ///< samples received since the previous update
 };
 
@@ -59,7 +60,8 @@ class SampleFilter {
 
   explicit SampleFilter(FilterMode mode = FilterMode::Average) : mode_(mode) {}
 
-  void add(const Values& v, Instant t) {
+  /// A sample measured at `t` whose last byte reached the host at `arrived`.
+  void add(const Values& v, Instant t, Instant arrived) {
     history_[next_] = {v, t};
     next_ = (next_ + 1) % 3;
     if (stored_ < 3) ++stored_;
@@ -76,7 +78,9 @@ class SampleFilter {
       for (std::size_t i = 0; i < N; ++i) sum_[i] += v[i];
     }
     newest_ = t;
+    newestArrived_ = arrived;
   }
+  void add(const Values& v, Instant t) { add(v, t, t); }
 
   /// The filtered value of the samples received since the last call;
   /// nullopt if none arrived.
@@ -85,6 +89,7 @@ class SampleFilter {
     Filtered<N> out;
     out.samples = pending_;
     out.newest = newest_;
+    out.newestArrived = newestArrived_;
     switch (mode_) {
       case FilterMode::Latest:
         out.value = history_[(next_ + 2) % 3].values;
@@ -144,6 +149,7 @@ class SampleFilter {
   Values sum_{};
   Instant oldest_{};
   Instant newest_{};
+  Instant newestArrived_{};
 };
 
 /// A bird's filtered pose.

@@ -22,11 +22,15 @@
 ///   tracking flag (false for a loss-of-track record, all words zero).
 ///
 /// Each carries the instant it was measured (SampleTiming::measured of the
-/// driver sample, or the emulator's sample instant).
+/// driver sample, its first byte where the device gives none, or the
+/// emulator's sample instant) and the instant its last byte reached the
+/// host (SampleTiming::lastByte; the measured instant where there is no
+/// line), for the latency of the records it goes into.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "core/body/geometry.hpp"
 #include "core/time.hpp"
@@ -44,6 +48,7 @@ struct BirdSample {
   LengthUnit unit = LengthUnit::Inch;
   Mat3 R_X_S = Mat3::Identity();  ///< sensor axes in transmitter coordinates
   Instant measuredAt{};
+  std::optional<Instant> arrivedAt;  ///< last byte at the host; nullopt: measuredAt
 
   [[nodiscard]] Vec3 positionCm() const {
     return unit == LengthUnit::Inch ? Vec3(position * kCmPerInch) : position;
@@ -71,6 +76,7 @@ struct GloveSample {
       raw{};                ///< glove record order; the first `count` are valid
   std::uint8_t count = 18;  ///< 18 or 22
   Instant measuredAt{};
+  std::optional<Instant> arrivedAt;  ///< last byte at the host; nullopt: measuredAt
 };
 
 struct EyeSample {
@@ -80,6 +86,7 @@ struct EyeSample {
   double crV = 0.0;
   bool tracking = true;  ///< false: loss of track (blink, lost pupil)
   Instant measuredAt{};
+  std::optional<Instant> arrivedAt;  ///< last byte at the host; nullopt: measuredAt
 
   /// The pupil-minus-CR vector the calibration works in (eyetracker §5.1).
   [[nodiscard]] Vec2 pupilMinusCr() const { return {pupilH - crH, pupilV - crV}; }

@@ -3,6 +3,7 @@
 /// @brief Implements skeleton.hpp: The vocabulary of the 49-DOF upper-body model.
 #include "core/body/skeleton.hpp"
 
+#include <array>
 #include <string>
 
 namespace director::body {
@@ -92,6 +93,21 @@ Part partOf(Dof dof) {
   if (i < 2 * kSideStride) return Part::RightHand;
   if (dof == Dof::EyeElevation || dof == Dof::EyeAzimuth) return Part::Eye;
   return Part::Head;
+}
+
+std::span<const Source> partSources(Part part) {
+  using S = Source;
+  static constexpr std::array<S, 3> kLeftArm{S::NeckBase, S::LeftCuff, S::LeftGlove};
+  static constexpr std::array<S, 2> kLeftHand{S::LeftGlove, S::LeftCuff};
+  static constexpr std::array<S, 3> kRightArm{S::NeckBase, S::RightCuff, S::RightGlove};
+  static constexpr std::array<S, 2> kRightHand{S::RightGlove, S::RightCuff};
+  static constexpr std::array<S, 3> kEye{S::Eye, S::HeadBand, S::NeckBase};
+  static constexpr std::array<S, 2> kHead{S::NeckBase, S::HeadBand};
+  static constexpr std::array<S, 1> kTorso{S::NeckBase};
+  // In Part order.
+  static constexpr std::array<std::span<const S>, kPartCount> kByPart{
+      kLeftArm, kLeftHand, kRightArm, kRightHand, kEye, kHead, kTorso};
+  return kByPart[index(part)];
 }
 
 }  // namespace director::body

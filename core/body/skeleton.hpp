@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -94,6 +95,30 @@ inline constexpr PartMask kMaskLA = 0x01, kMaskLH = 0x02, kMaskRA = 0x04, kMaskR
 /// lists wrist pitch and yaw with the arm).
 [[nodiscard]] Part partOf(Dof dof);
 
+/// What the parts take their values from (docs/body-model.md § The update
+/// cycle): a bird site, a glove, the eye tracker. The birds come in
+/// body::Site order (core/body/rig.hpp), so Source(site) is the site's.
+enum class Source : std::uint8_t {
+  LeftCuff,
+  RightCuff,
+  NeckBase,
+  HeadBand,
+  LeftGlove,
+  RightGlove,
+  Eye,
+};
+inline constexpr std::size_t kSourceCount = 7;
+using SourceMask = std::uint32_t;
+[[nodiscard]] constexpr SourceMask maskOf(Source s) {
+  return SourceMask{1} << static_cast<unsigned>(s);
+}
+inline constexpr SourceMask kAllSources = (SourceMask{1} << kSourceCount) - 1;
+/// The sources a part's values depend on: LA/RA on the torso bird, that
+/// side's cuff bird and glove (wrist pitch and yaw are glove sensors);
+/// LH/RH on the glove and cuff bird; HED on the torso and head birds; EYE
+/// on the eye tracker and both of those; TOR on the torso bird.
+[[nodiscard]] std::span<const Source> partSources(Part part);
+
 template <typename E>
 [[nodiscard]] constexpr std::size_t index(E e) {
   return static_cast<std::size_t>(e);
@@ -120,6 +145,12 @@ struct BodyFrame {
   /// The oldest device sample instant that went into this frame, per part
   /// (for end-to-end latency); unset if the part had no sample.
   std::array<std::optional<Instant>, kPartCount> oldestSampleAt{};
+  /// Per source, the newest sample behind its values: when it was measured
+  /// (its first byte at the host where the device gives no instant), and
+  /// when its last byte reached the host. Unset before its first sample.
+  /// The newest sample behind a part is the newest of its sources'.
+  std::array<std::optional<Instant>, kSourceCount> newestSampleAt{};
+  std::array<std::optional<Instant>, kSourceCount> newestArrivedAt{};
 
   [[nodiscard]] double angle(Dof d) const { return angleDeg[index(d)]; }
   double& angle(Dof d) { return angleDeg[index(d)]; }

@@ -16,6 +16,7 @@ namespace {
 void feedEye(const eye::EyeSample& s, BodyFeed& feed) {
   body::EyeSample e;
   e.measuredAt = s.timing.measured.value_or(s.timing.firstByte);
+  e.arrivedAt = s.timing.lastByte;
   if (s.lossOfTrack) {
     e.tracking = false;
   } else if (s.pupil && s.cornealReflection) {

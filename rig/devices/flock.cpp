@@ -37,6 +37,7 @@ void feedBird(const fob::Sample& s, BodyFeed& feed) {
       for (int c = 0; c < 3; ++c) b.R_X_S(r, c) = (*rotation)[static_cast<std::size_t>(r * 3 + c)];
     }
     b.measuredAt = s.timing.measured.value_or(s.timing.firstByte);
+    b.arrivedAt = s.timing.lastByte;
     feed.bird(s.address, b);
   }
   feed.seen(s.address, s.sequence, s.timing);

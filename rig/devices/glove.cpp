@@ -20,6 +20,7 @@ void feedGlove(body::Side side, const glove::Sample& s, BodyFeed& feed) {
     g.count = s.count;
     for (std::size_t k = 0; k < s.count && k < g.raw.size(); ++k) g.raw[k] = s.raw[k];
     g.measuredAt = s.timing.measured.value_or(s.timing.firstByte);
+    g.arrivedAt = s.timing.lastByte;
     feed.glove(side, g);
   }
   feed.seen(0, s.sequence, s.timing);

@@ -1,4 +1,3 @@
 # The ISCAN eye tracker alone, 60 Hz fields.
 name: eye-alone
 eye: {link: emulator, protocol: iscan, rate_hz: 60}
-model_update_hz: 100

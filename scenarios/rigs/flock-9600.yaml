@@ -2,4 +2,3 @@
 # 4 × 13 bytes × 100 Hz = 5200 bytes/s; 9600 baud carries 960.
 name: flock-9600
 flock: {links: [emulator], baud: 9600, birds: 4, rate_hz: 100}
-model_update_hz: 100

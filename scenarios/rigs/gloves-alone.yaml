@@ -3,4 +3,3 @@ name: gloves-alone
 gloves:
   - {side: left, link: emulator, sensors: 18, rate_hz: 85}
   - {side: right, link: emulator, sensors: 18, rate_hz: 85}
-model_update_hz: 100

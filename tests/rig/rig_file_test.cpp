@@ -37,7 +37,10 @@ TEST(RigFile, ThesisRigParses) {
   EXPECT_EQ(rig.eye->protocol, eye::EyeProtocol::Iscan);
   EXPECT_DOUBLE_EQ(rig.eye->rateHz, 60.0);
   EXPECT_EQ(rig.eye->effectiveBaud(), 115200);
-  EXPECT_DOUBLE_EQ(rig.modelUpdateHz, 100.0);
+  // On sample by default, with the newest sample as the filter.
+  EXPECT_EQ(rig.modelUpdate.mode, UpdateMode::OnSample);
+  EXPECT_EQ(rig.filters.birdFilter, body::FilterMode::Latest);
+  EXPECT_DOUBLE_EQ(rig.frameRateHz(), 100.0 + 85.0 + 85.0 + 60.0);
   // The body rig is the default one (Figure 3.3), with the devices worn.
   EXPECT_EQ(rig.body.birds.size(), 4u);
   ASSERT_NE(rig.body.birdUnit(3), nullptr);
@@ -63,6 +66,26 @@ TEST(RigFile, SerialExampleParses) {
   EXPECT_EQ(rig.eye->link, "tcp:192.168.1.20:4001");
   rig.forceEmulators();
   for (const auto& [device, link] : rig.links()) EXPECT_EQ(link, "emulator") << device;
+}
+
+TEST(RigFile, FixedCycleKeepsTheThesisAveraging) {
+  RigFile rig;
+  Status s = parseRigFile("model_update: {mode: fixed, hz: 50}\n", "r.yaml", &rig);
+  ASSERT_TRUE(s.isOk()) << s.toString();
+  EXPECT_EQ(rig.modelUpdate.mode, UpdateMode::Fixed);
+  EXPECT_DOUBLE_EQ(rig.modelUpdate.hz, 50.0);
+  EXPECT_DOUBLE_EQ(rig.frameRateHz(), 50.0);
+  EXPECT_EQ(rig.filters.gloveFilter, body::FilterMode::Average);
+  s = parseRigFile("model_update: {mode: fixed}\nfilters: {birds: median3+average}\n", "r.yaml",
+                   &rig);
+  ASSERT_TRUE(s.isOk()) << s.toString();
+  EXPECT_DOUBLE_EQ(rig.modelUpdate.hz, 100.0);
+  EXPECT_EQ(rig.filters.birdFilter, body::FilterMode::Median3ThenAverage);
+  s = parseRigFile("filters: {birds: median3}\n", "r.yaml", &rig);
+  ASSERT_TRUE(s.isOk()) << s.toString();
+  EXPECT_EQ(rig.modelUpdate.mode, UpdateMode::OnSample);
+  EXPECT_EQ(rig.filters.birdFilter, body::FilterMode::Median3);
+  EXPECT_EQ(rig.filters.eyeFilter, body::FilterMode::Latest);
 }
 
 TEST(RigFile, DefaultsAndPortPerBird) {
@@ -111,14 +134,20 @@ INSTANTIATE_TEST_SUITE_P(
                 "bad.yaml:2: gloves[0]: unknown field 'rate'"},
         BadCase{"eye:\n  protocol: tobii\n", "bad.yaml:2: eye.protocol: expected iscan or asl"},
         BadCase{"eye:\n  rate_hz: 50\n", "bad.yaml:2: eye.rate_hz: expected 59.94, 60, 120 or 240"},
-        BadCase{"model_update_hz: 0\n", "bad.yaml:1: model_update_hz"},
+        BadCase{"model_update_hz: 100\n", "bad.yaml:1: model_update_hz: replaced by model_update"},
+        BadCase{"model_update: {mode: fixed, hz: 0}\n", "bad.yaml:1: model_update.hz"},
+        BadCase{"model_update: {mode: sometimes}\n", "bad.yaml:1: model_update.mode: expected"},
+        BadCase{"model_update: {hz: 50}\n", "bad.yaml:1: model_update.hz: only with mode: fixed"},
+        BadCase{"filters: {birds: average}\n",
+                "bad.yaml:1: filters.birds: average averages the samples between two update"},
+        BadCase{"filters: {eye: median3+average}\n", "bad.yaml:1: filters.eye: median3+average"},
         BadCase{"filters: {birds: mean}\n", "bad.yaml:1: filters.birds: expected latest"},
         BadCase{"body:\n  birds:\n    - {unit: 1, site: knee}\n",
                 "bad.yaml:3: body.birds[0].site: expected left.cuff"},
         BadCase{"body:\n  gloves: []\n", "bad.yaml:2: body.gloves: not here"},
         BadCase{"flock: {erc: true}\n", "bad.yaml:1: flock.erc: an extended-range transmitter"},
         BadCase{"flock: {birds: 2}\n", "body.birds: unit 3 is not a bird of the flock"},
-        BadCase{"model_update_hz: 100\nwatchdog_ms: 5\n", "bad.yaml:2: watchdog_ms"},
+        BadCase{"name: x\nwatchdog_ms: 5\n", "bad.yaml:2: watchdog_ms"},
         BadCase{"flock: [1, 2\n", "bad.yaml:"}));
 
 }  // namespace

@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
+#include <set>
+#include <string>
 
 #include "core/body/layout.hpp"
 #include "core/motion/script.hpp"
@@ -136,10 +139,63 @@ TEST(SimRig, ThesisRigRatesAndNoLoss) {
     EXPECT_EQ(s.counters.reinitialisations, 0u) << s.name;
     EXPECT_FALSE(s.stale) << s.name;
   }
-  // One frame per update cycle, never stale.
-  EXPECT_NEAR(static_cast<double>(frames), 1000.0, 1.0);
+  // On sample: one frame per sample set (a flock cycle's four birds, each
+  // glove record, each eye field), never stale.
+  EXPECT_NEAR(static_cast<double>(frames), (100.0 + 85.0 + 85.0 + 60.0) * 10.0, 6.0);
   EXPECT_EQ(staleSeen, 0u);
   EXPECT_EQ(layer.status("flock").state, "running");
+}
+
+TEST(SimRig, OnSampleAFrameIsPublishedInTheTaskOfItsNewestSample) {
+  Harness h(kMoving);
+  ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
+  DeviceLayer& layer = h.sim.layer();
+  std::optional<SampleEvent> last;
+  std::map<int, Instant> flockDecoded;
+  layer.onSample([&](const SampleEvent& e) {
+    last = e;
+    if (e.device == "flock") flockDecoded[e.unit] = e.timing.decoded;
+  });
+  std::size_t frames = 0, flockSets = 0;
+  layer.onFrame([&](const body::BodyFrame& f) {
+    ++frames;
+    ASSERT_TRUE(last);
+    // No wait: the frame is made at the instant its newest sample was
+    // decoded, and carries it.
+    EXPECT_EQ(f.updatedAt, last->timing.decoded) << last->device;
+    if (last->device != "flock") return;
+    ++flockSets;
+    // A flock frame comes with its cycle's last bird, the other three of
+    // the set already in (four records of 14 bytes at 115200 baud: 3.7 ms).
+    EXPECT_EQ(flockDecoded.size(), 4u);
+    for (const auto& [unit, at] : flockDecoded) EXPECT_LT(f.updatedAt - at, 5ms) << unit;
+    const body::BirdBinding* bird = h.rigFile.body.birdUnit(last->unit);
+    ASSERT_NE(bird, nullptr);
+    const auto k = static_cast<std::size_t>(bird->site);  // Source lists the sites first
+    ASSERT_TRUE(f.newestArrivedAt[k]);
+    EXPECT_EQ(*f.newestArrivedAt[k], last->timing.lastByte);
+  });
+  h.sched.runFor(2s);
+  EXPECT_NEAR(static_cast<double>(flockSets), 200.0, 2.0);
+  EXPECT_GT(frames, 600u);
+}
+
+TEST(SimRig, FixedCycleOneFramePerTick) {
+  RigFile fixed = thesisRig();
+  fixed.modelUpdate = {UpdateMode::Fixed, 100.0};
+  fixed.filters = defaultFilters(UpdateMode::Fixed);
+  Harness h(kHeldPose, fixed);
+  ASSERT_TRUE(h.sim.runUntilStreaming(20s)) << h.log;
+  h.sched.runFor(500ms);
+  std::uint64_t frames = 0;
+  body::PartMask staleSeen = 0;
+  h.sim.layer().onFrame([&](const body::BodyFrame& f) {
+    ++frames;
+    staleSeen |= f.stale;
+  });
+  h.sched.runFor(2s);
+  EXPECT_NEAR(static_cast<double>(frames), 200.0, 1.0);
+  EXPECT_EQ(staleSeen, 0u);
 }
 
 // The frame the body model makes from exact (unquantised) device readings
@@ -150,6 +206,7 @@ struct Reference {
     h.sim.layer().onSample([this](const SampleEvent& e) {
       const Instant t = e.timing.measured.value_or(e.timing.firstByte);
       const motion::ScriptedSubject& s = harness.subject;
+      delivered.insert({std::string(e.device), e.unit});
       if (e.device == "flock") {
         if (auto b = s.bird(e.unit, t)) model.addBird(e.unit, *b);
       } else if (e.device == "glove-left") {
@@ -163,6 +220,7 @@ struct Reference {
   }
   Harness& harness;
   body::BodyModel model;
+  std::set<std::pair<std::string, int>> delivered;  ///< (device, unit) fed at least once
 };
 
 struct Worst {
@@ -174,8 +232,11 @@ Worst compareFrames(Harness& h, Duration span) {
   Worst w;
   int compared = 0;
   h.sim.layer().onFrame([&](const body::BodyFrame& got) {
+    // (The reference updates at every frame, so its own stale marks, by
+    // cycle, say little on sample: compare once it has had every bird,
+    // glove and the eye.)
     const body::BodyFrame& want = ref.model.update(got.updatedAt);
-    if (got.stale != 0 || want.stale != 0) return;
+    if (got.stale != 0 || ref.delivered.size() < 7) return;
     ++compared;
     for (std::size_t d = 0; d < body::kDofCount; ++d) {
       const double e = std::abs(wrapDeg(got.angleDeg[d] - want.angleDeg[d]));

@@ -28,7 +28,6 @@ name: emulated-as-real
 gloves:
   - {side: left, link: "serial:$work/glove-left", sensors: 18, rate_hz: 85}
 eye: {link: "serial:$work/eye", protocol: iscan, rate_hz: 60}
-model_update_hz: 100
 RIG
 "$director" bench -q --against-rig "$work/rig.yaml" --report "$work/report" "$scenario"
 rc=$?

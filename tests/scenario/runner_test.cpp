@@ -17,7 +17,6 @@ constexpr std::string_view kGloveRig = R"(rig:
   name: one-glove
   gloves:
     - {side: right, link: emulator, sensors: 18, rate_hz: 85}
-  model_update_hz: 100
 )";
 
 RunResult runText(const std::string& text, std::uint64_t seed = 1) {

@@ -277,6 +277,47 @@ TEST(Robustness, ArbitraryReadingsGiveFiniteValues) {
   }
   EXPECT_GT(model.counters().eyeOffScale, 0u);
 }
+TEST(OnSample, UpdatingOnlyWhatASampleFeedsGivesTheFullUpdatesValues) {
+  // One device at a time, as samples arrive: updateFed re-solves only the
+  // parts that sample feeds, and every value equals a full update's.
+  const Rig rig = defaultRig();
+  const SubjectCalibration subject = unusualSubject(rig, 172.0, 9);
+  const ForwardModel fm(rig, subject);
+  const BodyModelConfig latest{FilterMode::Latest, FilterMode::Latest, FilterMode::Latest};
+  BodyModel onSample(rig, subject, latest);
+  BodyModel full(rig, subject, latest);
+  Rng rng(9);
+  for (int i = 0; i < 200; ++i) {
+    const Posture p = randomPosture(rng, rig.standingCm);
+    const Instant t = kTimeZero + std::chrono::milliseconds(10 * i);
+    const DeviceReadings r = fm.evaluate(p, t);
+    const int which = i % 4;  // the birds, a glove, the other glove, the eye
+    if (which == 0) {
+      for (const auto& [unit, bird] : r.birds) {
+        onSample.addBird(unit, bird);
+        full.addBird(unit, bird);
+      }
+    } else if (which < 3) {
+      const Side side = which == 1 ? Side::Left : Side::Right;
+      onSample.addGlove(side, *r.gloves[index(side)]);
+      full.addGlove(side, *r.gloves[index(side)]);
+    } else {
+      onSample.addEye(*r.eye);
+      full.addEye(*r.eye);
+    }
+    EXPECT_NE(onSample.fed(), 0u);
+    const BodyFrame& got = onSample.updateFed(t);
+    EXPECT_EQ(onSample.fed(), 0u);
+    const BodyFrame& want = full.update(t);
+    if (i < 4) continue;  // until every device has delivered once
+    for (std::size_t d = 0; d < kDofCount; ++d)
+      ASSERT_EQ(got.angleDeg[d], want.angleDeg[d]) << dofName(static_cast<Dof>(d)) << " at " << i;
+    for (std::size_t k = 0; k < kPointCount; ++k)
+      ASSERT_EQ(got.positionCm[k], want.positionCm[k]) << k << " at " << i;
+    for (std::size_t k = 0; k < kSourceCount; ++k)
+      ASSERT_EQ(got.newestSampleAt[k], want.newestSampleAt[k]) << k;
+  }
+}
 
 // --- Update cycle: staleness, latency, filters -----------------------------
 
