@@ -134,7 +134,17 @@ void Observer::onFrame(const body::BodyFrame& f) {
   for (std::size_t p = 0; p < body::kPartCount; ++p)
     if (oldest[p] && !(stale & body::maskOf(static_cast<body::Part>(p))))
       model_.push_back(ms(f.updatedAt - *oldest[p]));
-  oldest_[f.sequence] = {oldest, stale};
+  // The newest sample: counted once per device, in the first frame that
+  // carries it.
+  auto newest = newestSamples(f);
+  for (std::size_t i = 0; i < setup_.size(); ++i) {
+    auto& pd = perDevice_[i];
+    if (!newest[i] || (pd.newestPublished && *newest[i] <= *pd.newestPublished)) continue;
+    pd.newestPublished = newest[i];
+    pd.modelNewest.push_back(ms(f.updatedAt - *newest[i]));
+    modelNewest_.push_back(pd.modelNewest.back());
+  }
+  oldest_[f.sequence] = {oldest, stale, std::move(newest)};
   while (oldest_.size() > 512) oldest_.erase(oldest_.begin());
   if (subject_) compareAngles(f, stale, oldest);
 }
@@ -164,6 +174,17 @@ std::array<std::optional<Instant>, body::kPartCount> Observer::oldestSamples(
     for (std::size_t i : devicesOfPart(static_cast<body::Part>(p))) {
       if (!perDevice_[i].lastSampleAt) continue;
       if (!out[p] || *perDevice_[i].lastSampleAt < *out[p]) out[p] = perDevice_[i].lastSampleAt;
+    }
+  }
+  return out;
+}
+
+std::vector<std::optional<Instant>> Observer::newestSamples(const body::BodyFrame& f) const {
+  std::vector<std::optional<Instant>> out(setup_.size());
+  for (std::size_t i = 0; i < setup_.size(); ++i) {
+    for (rig::BodySource src : setup_[i].sources) {
+      const auto& at = f.newestArrivedAt[static_cast<std::size_t>(src)];
+      if (at && (!out[i] || *at > *out[i])) out[i] = at;
     }
   }
   return out;
@@ -200,7 +221,17 @@ void Observer::onClientSample(const bms::BodySample& s, control::MasterControlle
   ++clientRecords_;
   clientLatency_.push_back(ms(s.receivedAt - rec.modelUpdatedAt));
   if (auto it = oldest_.find(rec.frameSequence); it != oldest_.end()) {
-    const auto& [oldest, stale] = it->second;
+    const auto& [oldest, stale, newest] = it->second;
+    // The age of the newest sample of each device, in the first record
+    // that brings it to this client (a record the client's rate skipped
+    // hands its samples to the next one, which then counts them).
+    for (std::size_t i = 0; i < setup_.size() && i < newest.size(); ++i) {
+      auto& pd = perDevice_[i];
+      if (!newest[i] || (pd.newestAtClient && *newest[i] <= *pd.newestAtClient)) continue;
+      pd.newestAtClient = newest[i];
+      pd.endToEndNewest.push_back(ms(s.receivedAt - *newest[i]));
+      endToEndNewest_.push_back(pd.endToEndNewest.back());
+    }
     for (std::size_t p = 0; p < body::kPartCount; ++p) {
       if (!oldest[p] || (stale & body::maskOf(static_cast<body::Part>(p)))) continue;
       const double e2e = ms(s.receivedAt - *oldest[p]);
@@ -263,6 +294,8 @@ void Observer::finish(Instant end, const std::vector<std::uint64_t>& emitted) {
     stage(d.name, "decode", pd.decode);
     if (!pd.deviceToDecoded.empty()) stage(d.name, "device-to-decoded", pd.deviceToDecoded);
     stage(d.name, "end-to-end", pd.endToEnd);
+    stage(d.name, "model-newest", pd.modelNewest);
+    stage(d.name, "end-to-end-newest", pd.endToEndNewest);
     stage(d.name, "interval", d.interArrivalMs);
     // Line budget per link.
     RunResult::LinkBudget b;
@@ -283,6 +316,8 @@ void Observer::finish(Instant end, const std::vector<std::uint64_t>& emitted) {
   stage("all", "model", model_);
   stage("all", "client", clientLatency_);
   stage("all", "end-to-end", endToEnd_);
+  stage("all", "model-newest", modelNewest_);
+  stage("all", "end-to-end-newest", endToEndNewest_);
   // Recovery: from the end of each fault to the first sample of its
   // device whose first byte came after it.
   for (std::size_t k = 0; k < r_.faults.size(); ++k) {

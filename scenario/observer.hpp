@@ -74,18 +74,24 @@ class Observer {
     std::vector<std::uint32_t> perSecond;
     std::map<int, Instant> lastDecoded;
     std::vector<double> wire, decode, deviceToDecoded, endToEnd;
+    /// From the newest sample's last byte: to the model's update, to the client.
+    std::vector<double> modelNewest, endToEndNewest;
+    std::optional<Instant> newestPublished, newestAtClient;  ///< the last counted of each
     std::vector<Instant> firstBytes, decodedAt;
     std::optional<Instant> lastSampleAt;  ///< measured (or first byte) of the newest sample
   };
   struct FrameTimes {
     std::array<std::optional<Instant>, body::kPartCount> oldest;
     body::PartMask stale = 0;
+    std::vector<std::optional<Instant>> newest;  ///< per device: its newest sample's last byte
   };
 
   [[nodiscard]] std::vector<std::size_t> devicesOfPart(body::Part part) const;
   [[nodiscard]] std::array<std::optional<Instant>, body::kPartCount> oldestSamples(
       const body::BodyFrame& f) const;
   [[nodiscard]] body::PartMask effectiveStale(const body::BodyFrame& f) const;
+  /// Per device, the last byte of the newest of its samples behind `f`.
+  [[nodiscard]] std::vector<std::optional<Instant>> newestSamples(const body::BodyFrame& f) const;
   void stage(const std::string& device, const std::string& name, const std::vector<double>& samples);
   void compareAngles(const body::BodyFrame& f, body::PartMask stale,
                      const std::array<std::optional<Instant>, body::kPartCount>& oldest);
@@ -105,7 +111,7 @@ class Observer {
   std::optional<std::uint64_t> firstClient_;
   std::uint64_t lastClient_ = 0;
   std::uint64_t clientRecords_ = 0;
-  std::vector<double> model_, clientLatency_, endToEnd_;
+  std::vector<double> model_, clientLatency_, endToEnd_, modelNewest_, endToEndNewest_;
   std::map<std::uint64_t, FrameTimes> oldest_;
   std::vector<Instant> faultEnds_;
   std::vector<double> sq_;

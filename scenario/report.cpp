@@ -153,8 +153,16 @@ std::string reportJson(const RunResult& r) {
   j["client_frames"] = r.clientFrames;
   j["notes"] = r.notes;
   // Machine-dependent: the only part that differs between two virtual runs.
+  ordered_json processes = ordered_json::array();
+  for (const ProcessCpu& p : r.wall.processes)
+    processes.push_back({{"name", p.name},
+                         {"pid", p.pid},
+                         {"user_seconds", num(p.userSeconds)},
+                         {"system_seconds", num(p.systemSeconds)},
+                         {"percent_of_one_core", num(p.percentOfOneCore)}});
   j["wall"] = {{"seconds", num(r.wall.seconds)},
                {"cpu_seconds", num(r.wall.cpuSeconds)},
+               {"processes", processes},
                {"scenario_seconds_per_cpu_second", num(r.wall.scenarioSecondsPerCpuSecond)},
                {"started_at", r.wall.startedAt}};
   return j.dump(2) + "\n";

@@ -283,7 +283,11 @@ std::string indexHtml(const RunResult& r) {
     o << "</ul>\n";
   }
   o << "<p class=\"skip\">wall " << g(r.wall.seconds) << " s, CPU " << g(r.wall.cpuSeconds)
-    << " s, started " << xmlEscape(r.wall.startedAt) << "</p>\n</body></html>\n";
+    << " s, started " << xmlEscape(r.wall.startedAt);
+  for (const ProcessCpu& p : r.wall.processes)
+    o << "; " << xmlEscape(p.name) << " (pid " << p.pid << "): user " << g(p.userSeconds)
+      << " s, system " << g(p.systemSeconds) << " s, " << g(p.percentOfOneCore) << " % of one core";
+  o << "</p>\n</body></html>\n";
   return o.str();
 }
 

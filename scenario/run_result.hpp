@@ -117,9 +117,22 @@ struct CheckResult {
 
 /// Figures that depend on the machine, not on the scenario (kept apart so
 /// the rest of a virtual report is reproducible).
+/// The CPU one process used during the run.
+struct ProcessCpu {
+  std::string name;  ///< what runs in it
+  int pid = 0;
+  double userSeconds = 0.0;
+  double systemSeconds = 0.0;
+  double percentOfOneCore = 0.0;  ///< (user + system) / wall time × 100
+};
+
 struct WallFigures {
   double seconds = 0.0;         ///< wall time of the run
-  double cpuSeconds = 0.0;      ///< process CPU time of the run
+  double cpuSeconds = 0.0;      ///< process CPU time of the run (all of `processes`)
+  /// Every process of the run, each with its CPU: today one, `director
+  /// bench` itself, which runs the emulators, the drivers, the model, the
+  /// server and the client on its threads.
+  std::vector<ProcessCpu> processes;
   double scenarioSecondsPerCpuSecond = 0.0;
   std::string startedAt;        ///< ISO 8601 UTC
 };

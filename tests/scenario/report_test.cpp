@@ -44,6 +44,7 @@ RunResult sample() {
   r.checks.push_back({"loss left-glove", "loss", "0 <lost> & \"x\"", "1", false, false, "1 record unexplained"});
   r.checks.push_back({"angles", "angles", "", "", false, true, "needs a scripted subject"});
   r.wall.seconds = 0.25;
+  r.wall.processes = {ProcessCpu{"director bench", 42, 0.02, 0.01125, 12.5}};
   return r;
 }
 
@@ -75,6 +76,8 @@ TEST(Report, JsonHoldsEveryFigureAndTheVerdict) {
   EXPECT_EQ(j["decisions"][0]["sent"][0], "fly 30 0.5 0.5 0.5 0.5");
   EXPECT_EQ(j["utterances"][0]["text"], "fly");
   EXPECT_EQ(j["wall"]["seconds"], 0.25);
+  ASSERT_EQ(j["wall"]["processes"].size(), 1u);
+  EXPECT_EQ(j["wall"]["processes"][0]["percent_of_one_core"], 12.5);
 }
 
 TEST(Report, OnlyTheWallSectionDependsOnTheMachine) {
