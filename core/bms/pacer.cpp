@@ -14,12 +14,14 @@ constexpr std::int64_t kPeriodNumerator = 1'000'000'000'000;
 void StreamPacer::start(std::uint32_t rateMilliHz, double modelRateHz) {
   rateMilliHz_ = std::max<std::uint32_t>(rateMilliHz, 1);
   period_ = Duration{kPeriodNumerator / rateMilliHz_};
-  // § 7.1: a client at least as fast as the model wants every update
-  // (tau = P); a slower one chooses among updates F apart (tau = F / 2);
-  // with no model rate, tau = P / 4.
+  // § 7.1: a client at least as fast as the model wants every update, and
+  // may run up to one model period ahead of its schedule, so updates that
+  // come close together (devices updating on sample) all go out
+  // (tau = max(P, F)); a slower one chooses among updates F apart
+  // (tau = F / 2); with no model rate, tau = P / 4.
   if (modelRateHz > 0) {
     const Duration model = fromSeconds(1.0 / modelRateHz);
-    tolerance_ = period_ <= model ? period_ : model / 2;
+    tolerance_ = period_ <= model ? std::max(period_, model) : model / 2;
   } else {
     tolerance_ = period_ / 4;
   }

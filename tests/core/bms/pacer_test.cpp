@@ -3,6 +3,7 @@
 /// @brief The stream scheduling rule (protocol § 7.1) on model instants.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "core/bms/pacer.hpp"
@@ -64,6 +65,36 @@ TEST(Pacer, TheModelRateGetsEveryUpdateEvenWithJitter) {
 TEST(Pacer, AFasterClientGetsEveryUpdate) {
   EXPECT_EQ(admitted(200, 100, 5).size(), 500U);
   EXPECT_EQ(admitted(1000, 85, 5, 3.0).size(), 425U);
+}
+
+// A model updating on sample: the thesis rig's four streams (100, 85, 85,
+// 60 Hz) merged, each at its own phase and with 0.5 ms of jitter, F = 330.
+std::vector<Instant> mergedStreams(std::uint64_t seed, double seconds) {
+  Rng rng(seed);
+  std::vector<Instant> out;
+  for (const double hz : {100.0, 85.0, 85.0, 60.0}) {
+    const double phase = rng.uniform01() * 1000.0 / hz;
+    for (int k = 0; k < static_cast<int>(seconds * hz); ++k)
+      out.push_back(ms(phase + k * 1000.0 / hz + (rng.uniform01() - 0.5)));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Pacer, AFastClientGetsEveryIrregularUpdateAndASlowOneItsRate) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const std::vector<Instant> updates = mergedStreams(seed, 10.0);
+    auto count = [&](double clientHz) {
+      StreamPacer pacer;
+      pacer.start(toMilliHz(clientHz), 330.0);
+      std::size_t n = 0;
+      for (Instant t : updates) n += pacer.admit(t) ? 1 : 0;
+      return n;
+    };
+    EXPECT_EQ(count(1000), updates.size()) << seed;  // closer than 1 ms at times: still all
+    EXPECT_NEAR(static_cast<double>(count(100)), 1000.0, 1.0) << seed;
+    EXPECT_NEAR(static_cast<double>(count(30)), 300.0, 1.0) << seed;
+  }
 }
 
 TEST(Pacer, OddRatesAreExactInTheLongRun) {
