@@ -69,6 +69,7 @@ struct Session::Impl {
 
   FlockInfo info;
   ProtocolCounters c;
+  device::LinkLoss linkLoss;
   std::vector<std::function<std::vector<FlockStep>()>> pending;
 
   // --- configuration (session.cpp) ---

@@ -65,6 +65,7 @@ void FlockDevice::Impl::onModem(Port& p, link::ModemControl mc) {
     holdReset(owner);
   } else if (!mc.rts && p.rtsHeld) {
     p.rtsHeld = false;
+    ++counters.rtsResets;
     startBoot(owner);  // §11.1: power-up sequence on release
   }
   p.dtr = mc.dtr;
