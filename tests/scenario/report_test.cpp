@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 namespace director::scenario {
@@ -58,6 +61,16 @@ TEST(Distribution, NearestRankPercentiles) {
   EXPECT_EQ(percentile({}, 50), 0.0);
   EXPECT_EQ(percentile({10, 20, 30, 40}, 25), 10.0);
   EXPECT_EQ(percentile({10, 20, 30, 40}, 26), 20.0);
+  // Selected, not sorted: the same ranks as a sort over shuffled values with ties.
+  std::vector<double> v;
+  for (int i = 0; i < 1000; ++i) v.push_back(static_cast<double>((i * 7919) % 997 / 10));
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const auto big = distributionOf(v);
+  EXPECT_EQ(big.p50, sorted[499]);
+  EXPECT_EQ(big.p90, sorted[899]);
+  EXPECT_EQ(big.p99, sorted[989]);
+  EXPECT_EQ(big.max, sorted.back());
 }
 
 TEST(Report, JsonHoldsEveryFigureAndTheVerdict) {
