@@ -1,0 +1,50 @@
+# The source tree's own rules (docs/conventions.md), checked as a test:
+#   cmake -DSOURCE_DIR=<repo> -P cmake/check_source_tree.cmake
+# - every C++ source file opens with the SPDX line and a `@file` block
+#   (§ Comments) within its first six lines;
+# - no file in drivers/, emulators/, rig/ or scenario/ is over 600 lines
+#   (§ Layout and layering: a file does one job).
+# Prints every file that breaks a rule, with the rule, and fails if any does.
+cmake_minimum_required(VERSION 3.25)
+if(NOT SOURCE_DIR)
+  message(FATAL_ERROR "check_source_tree: pass -DSOURCE_DIR=<repository root>")
+endif()
+set(kMaxLines 600)
+set(folders apps bench core drivers emulators io rig scenario server speech tests)
+set(sources)
+foreach(folder IN LISTS folders)
+  file(GLOB_RECURSE found RELATIVE ${SOURCE_DIR}
+       ${SOURCE_DIR}/${folder}/*.cpp ${SOURCE_DIR}/${folder}/*.hpp ${SOURCE_DIR}/${folder}/*.h)
+  list(APPEND sources ${found})
+endforeach()
+list(SORT sources)
+set(broken 0)
+foreach(f IN LISTS sources)
+  # file(READ), not file(STRINGS): the latter splits lines at UTF-8 bytes.
+  file(READ ${SOURCE_DIR}/${f} head LIMIT 800)
+  string(REGEX MATCH "^[^\n]*" first "${head}")
+  string(REGEX MATCH "^([^\n]*\n?)?([^\n]*\n?)?([^\n]*\n?)?([^\n]*\n?)?([^\n]*\n?)?([^\n]*\n?)?" head "${head}")
+  if(NOT first MATCHES "SPDX-License-Identifier")
+    message("${f}:1: the first line is not `// SPDX-License-Identifier: MIT`")
+    math(EXPR broken "${broken} + 1")
+  endif()
+  string(FIND "${head}" "@file" at)
+  if(at EQUAL -1)
+    message("${f}:2: no `/// @file` block saying what the file is for (docs/conventions.md § Comments)")
+    math(EXPR broken "${broken} + 1")
+  endif()
+  if(f MATCHES "^(drivers|emulators|rig|scenario)/")
+    file(READ ${SOURCE_DIR}/${f} all)
+    string(REGEX REPLACE "[^\n]" "" newlines "${all}")
+    string(LENGTH "${newlines}" lines)
+    if(lines GREATER kMaxLines)
+      message("${f}: ${lines} lines, over ${kMaxLines} (docs/conventions.md § Layout and layering)")
+      math(EXPR broken "${broken} + 1")
+    endif()
+  endif()
+endforeach()
+list(LENGTH sources checked)
+if(broken GREATER 0)
+  message(FATAL_ERROR "check_source_tree: ${broken} rule(s) broken in ${checked} files")
+endif()
+message("check_source_tree: ${checked} files follow the rules")
