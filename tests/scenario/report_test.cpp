@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 namespace director::scenario {
@@ -44,6 +47,7 @@ RunResult sample() {
   r.checks.push_back({"loss left-glove", "loss", "0 <lost> & \"x\"", "1", false, false, "1 record unexplained"});
   r.checks.push_back({"angles", "angles", "", "", false, true, "needs a scripted subject"});
   r.wall.seconds = 0.25;
+  r.wall.processes = {ProcessCpu{"director bench", 42, 0.02, 0.01125, 12.5}};
   return r;
 }
 
@@ -57,6 +61,16 @@ TEST(Distribution, NearestRankPercentiles) {
   EXPECT_EQ(percentile({}, 50), 0.0);
   EXPECT_EQ(percentile({10, 20, 30, 40}, 25), 10.0);
   EXPECT_EQ(percentile({10, 20, 30, 40}, 26), 20.0);
+  // Selected, not sorted: the same ranks as a sort over shuffled values with ties.
+  std::vector<double> v;
+  for (int i = 0; i < 1000; ++i) v.push_back(static_cast<double>((i * 7919) % 997 / 10));
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const auto big = distributionOf(v);
+  EXPECT_EQ(big.p50, sorted[499]);
+  EXPECT_EQ(big.p90, sorted[899]);
+  EXPECT_EQ(big.p99, sorted[989]);
+  EXPECT_EQ(big.max, sorted.back());
 }
 
 TEST(Report, JsonHoldsEveryFigureAndTheVerdict) {
@@ -75,6 +89,8 @@ TEST(Report, JsonHoldsEveryFigureAndTheVerdict) {
   EXPECT_EQ(j["decisions"][0]["sent"][0], "fly 30 0.5 0.5 0.5 0.5");
   EXPECT_EQ(j["utterances"][0]["text"], "fly");
   EXPECT_EQ(j["wall"]["seconds"], 0.25);
+  ASSERT_EQ(j["wall"]["processes"].size(), 1u);
+  EXPECT_EQ(j["wall"]["processes"][0]["percent_of_one_core"], 12.5);
 }
 
 TEST(Report, OnlyTheWallSectionDependsOnTheMachine) {
