@@ -247,7 +247,7 @@ void Bee::sample(const Program& p, double t, BeePose& o) const {
       break;
     }
     case BeeVerb::Turn: {
-      const double deg = v[0] * 360.0 * t / holdS;
+      const double deg = v[0] * t / holdS;  // degrees per repeat (second)
       o.attitudeDeg.setZero();
       const int axis = p.command.target == "roll" ? 0 : p.command.target == "pitch" ? 1 : 2;
       o.attitudeDeg[axis] = deg;
@@ -283,7 +283,7 @@ void Bee::cycle(std::int64_t k, double dt) {
     if (p.command.verb == BeeVerb::Turn) {
       const int axis = p.command.target == "roll" ? 0 : p.command.target == "pitch" ? 1 : 2;
       attitudeBase_[axis] =
-          std::fmod(attitudeBase_[axis] + p.command.values[0] * 360.0 * p.command.repeat, 360.0);
+          std::fmod(attitudeBase_[axis] + p.command.values[0] * p.command.repeat, 360.0);
     }
     return true;
   });

@@ -78,6 +78,7 @@ bool isBodySource(std::string_view s) {
 }
 
 constexpr std::uint32_t kMaxRepeat = 1'000'000;
+constexpr double kMaxTurnDeg = 360.0;
 
 }  // namespace
 
@@ -246,7 +247,7 @@ ParsedBeeCommand parseBeeCommand(std::string_view line) {
       return {Status::ok(), cmd};
     }
     case BeeVerb::Turn: {
-      // turn REPEAT AXIS DEGREES, degrees normalised: 1 = a full turn.
+      // turn REPEAT AXIS DEGREES
       if (rest.size() != 2) return {bad("turn: expected 'turn REPEAT AXIS DEGREES'"), {}};
       const std::string axis = lower(rest[0]);
       static const std::vector<std::pair<std::string_view, std::string_view>> axes = {
@@ -258,10 +259,12 @@ ParsedBeeCommand parseBeeCommand(std::string_view line) {
         return {bad("turn: unknown axis '" + std::string(rest[0]) + "' (roll pitch yaw, or x y z)"),
                 {}};
       cmd.target = std::string(it->second);
-      const auto v = unitValue(rest[1], "degrees");
-      if (!v) {
+      // Table 4.2: "turn | axis, degrees". Degrees, signed (positive turns
+      // counter-clockwise about the axis), per repeat (one second each).
+      const auto v = parseNumber(rest[1]);
+      if (!v || *v < -kMaxTurnDeg || *v > kMaxTurnDeg) {
         return {bad("turn: degrees '" + std::string(rest[1]) +
-                    "' must be normalised from 0 to 1 (a fraction of a full turn: 0.25 = 90°)"),
+                    "' must be a number of degrees from -360 to 360 (e.g. turn 1 z 90)"),
                 {}};
       }
       cmd.values.push_back(*v);

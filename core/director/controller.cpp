@@ -37,10 +37,6 @@ std::string jsonSeconds(Instant t) {
   return buf;
 }
 
-double overlapSeconds(Instant a0, Instant a1, Instant b0, Instant b1) {
-  return std::max(0.0, toSeconds(std::min(a1, b1) - std::max(a0, b0)));
-}
-
 /// Rounds a normalised value to three decimals for a readable command line.
 double tidy(double u) {
   return std::round(std::clamp(u, 0.0, 1.0) * 1000.0) / 1000.0;
@@ -77,6 +73,11 @@ std::string decisionToJson(const Decision& d) {
            ",\"start\":" + jsonSeconds(d.utterance->start) +
            ",\"end\":" + jsonSeconds(d.utterance->end) + "}";
   }
+  if (d.spoken) {
+    out += ",\"spoken\":{\"text\":" + jsonString(d.spoken->text()) +
+           ",\"start\":" + jsonSeconds(d.spoken->start) + ",\"end\":" + jsonSeconds(d.spoken->end) +
+           "}";
+  }
   if (d.segment) {
     char peak[32];
     std::snprintf(peak, sizeof peak, "%.3f", d.segment->peakEnergy);
@@ -100,10 +101,12 @@ MasterController::MasterController(Executor& executor, BeeLink& bee, ControllerC
     : executor_(executor),
       bee_(bee),
       config_(std::move(config)),
+      grammar_(commandGrammar()),
       segmenter_(config_.segmenter),
       bcs_(config_.body),
       playbackBcs_(config_.body),
       body_(std::make_unique<creatures::GBody>("gbody")),
+      vertical_(config_.vertical),
       pendingTimer_(executor) {
   mode_ = config_.startInBeeMode ? Mode::Bee : Mode::Body;
   body_->setVisible(mode_ == Mode::Body);
@@ -118,6 +121,18 @@ MasterController::MasterController(Executor& executor, BeeLink& bee, ControllerC
               if (pending_) tryFuse(executor_.now() >= pending_->windowEnd);
             });
           },
+  });
+  vertical_.setListener({
+      .kept =
+          [this](const segment::VerticalSegment& v) {
+            verticalMemory_.push_back({v, false});
+            while (verticalMemory_.size() > 1 &&
+                   v.end - verticalMemory_.front().segment.end > config_.segmentMemory) {
+              verticalMemory_.pop_front();
+            }
+            if (pending_) tryFuse(executor_.now() >= pending_->windowEnd);
+          },
+      .discarded = {},
   });
   installRules();
 }
@@ -134,6 +149,15 @@ void MasterController::addRule(std::string name, std::string_view pattern, std::
                                Handler handler) {
   grammar_.add(name, pattern);
   if (handler) rules_[name] = Rule{mode, std::move(handler)};
+}
+
+void MasterController::bind(std::string_view name, Handler handler) {
+  for (const auto& c : commandTable()) {
+    if (c.rule == name) {
+      rules_[std::string(name)] = Rule{c.mode, std::move(handler)};
+      return;
+    }
+  }
 }
 
 std::vector<std::string> MasterController::sendLines(const std::vector<std::string>& lines,
@@ -153,13 +177,15 @@ std::vector<std::string> MasterController::sendLines(const std::vector<std::stri
 
 const Decision& MasterController::decide(DecisionKind kind, std::string rule, const Utterance* u,
                                          std::string note, const std::vector<std::string>& lines,
-                                         std::optional<SegmentSummary> segment) {
+                                         std::optional<SegmentSummary> segment,
+                                         const Utterance* spoken) {
   Decision d;
   d.index = decisions_.size() + 1;
   d.at = executor_.now();
   d.kind = kind;
   d.rule = std::move(rule);
   if (u) d.utterance = *u;
+  if (spoken) d.spoken = *spoken;
   d.note = std::move(note);
   d.segment = segment;
   d.dataLines = static_cast<std::size_t>(std::count_if(
@@ -190,6 +216,7 @@ void MasterController::attach(creatures::Animator& animator) {
 
 void MasterController::onBodyFrame(const body::BodyFrame& frame) {
   const auto& energy = segmenter_.push(frame);
+  vertical_.push(frame);
   recent_.push_back(frame);
   while (recent_.size() > 1 &&
          frame.updatedAt - recent_.front().updatedAt > std::chrono::seconds(10)) {
@@ -249,24 +276,42 @@ void MasterController::cycle(std::int64_t, Instant at) {
                                         : std::vector<std::string>{});
 }
 
+Utterance MasterController::spokenWords(const Utterance& u, const GrammarMatch& m) {
+  Utterance out;
+  for (std::size_t i = m.first; i < m.first + m.count && i < u.words.size(); ++i)
+    out.words.push_back(u.words[i]);
+  if (out.words.empty()) return u;
+  out.start = out.words.front().start;
+  out.end = out.words.back().end;
+  return out;
+}
+
 void MasterController::onUtterance(const Utterance& u) {
   std::vector<std::string> raw;
   for (const auto& w : u.words) raw.push_back(w.text);
-  const auto words = normaliseWords(raw);
-  const auto match = grammar_.match(words);
-  if (!match) {
-    decide(DecisionKind::Unknown, "", &u, "no rule matches; ignored");
+  const auto norm = normalise(raw);
+  auto matches = grammar_.spot(norm.words);
+  if (matches.empty()) {
+    decide(DecisionKind::Unknown, "", &u, "no command spotted; ignored");
     return;
   }
-  const auto it = rules_.find(match->rule);
-  if (it == rules_.end()) return;
-  if (it->second.mode && *it->second.mode != mode_) {
-    decide(DecisionKind::Ignored, match->rule, &u,
-           mode_ == Mode::Body ? "a bee command in body mode: say 'direct a bee' first"
-                               : "a body command in bee mode: say 'map the body' first");
-    return;
+  for (auto& match : matches) {
+    // Back to the utterance's own word indices (fillers were dropped).
+    const std::size_t last = norm.source[match.first + match.count - 1];
+    match.first = norm.source[match.first];
+    match.count = last - match.first + 1;
+    const auto it = rules_.find(match.rule);
+    if (it == rules_.end()) continue;
+    if (it->second.mode && *it->second.mode != mode_) {
+      const Utterance spoken = spokenWords(u, match);
+      decide(DecisionKind::Ignored, match.rule, &u,
+             mode_ == Mode::Body ? "a bee command in body mode: say 'direct a bee' first"
+                                 : "a body command in bee mode: say 'map the body' first",
+             {}, std::nullopt, &spoken);
+      continue;
+    }
+    it->second.handler(u, match);
   }
-  it->second.handler(u, *match);
 }
 
 void MasterController::onSegmentKept(const segment::Segment& s) {
@@ -289,93 +334,6 @@ void MasterController::onSegmentKept(const segment::Segment& s) {
   });
   memory_.push_back(std::move(r));
   if (pending_) tryFuse(executor_.now() >= pending_->windowEnd);
-}
-
-void MasterController::tryFuse(bool windowClosed) {
-  if (!pending_) return;
-  const Pending& p = *pending_;
-  // A segment still open that began inside the window may be the gesture:
-  // wait for it to close.
-  if (const auto since = segmenter_.openSince(); since && *since <= p.windowEnd) return;
-  Remembered* best = nullptr;
-  double bestOverlap = 0.0;
-  for (auto& m : memory_) {
-    if (m.claimed) continue;
-    const double o = overlapSeconds(m.segment.start, m.segment.end, p.windowStart, p.windowEnd);
-    if (o > bestOverlap) {
-      best = &m;
-      bestOverlap = o;
-    }
-  }
-  if (best) {
-    fuse(*best);
-    return;
-  }
-  if (windowClosed) {
-    const Pending gone = std::move(*pending_);
-    pending_.reset();
-    pendingTimer_.cancel();
-    decide(DecisionKind::NoGesture, gone.rule, &gone.utterance,
-           "no gesture co-occurred with the utterance; nothing sent");
-  }
-}
-
-void MasterController::fuse(Remembered& r) {
-  const Pending p = std::move(*pending_);
-  pending_.reset();
-  pendingTimer_.cancel();
-  r.claimed = true;
-  const segment::Segment& s = r.segment;
-  std::vector<std::string> lines;
-  // The "seg file" (4.2.1): the pair's recorded data on both sides.
-  for (const Side side : {Side::Left, Side::Right}) {
-    const auto u = s.uniform(s.seriesDeg(s.pair, side));
-    if (u.samples.empty()) continue;
-    BeeCommand data;
-    data.verb = BeeVerb::Data;
-    data.target = std::string(segment::pairChannelName(s.pair, side));
-    data.rateHz = u.rateHz;
-    data.values = u.samples;
-    lines.push_back(creatures::formatBeeCommand(data));
-  }
-  // §4.2.3: "sends a bounce ... and a control n wings wrist".
-  const auto n =
-      std::max<long long>(1, std::llround(config_.controlRepeatsPerSecond * toSeconds(s.length())));
-  lines.push_back(config_.defaultBounce);
-  lines.push_back("control " + std::to_string(n) + " wings " +
-                  std::string(segment::jointPairName(s.pair)));
-  char note[160];
-  std::snprintf(note, sizeof note, "gesture: %s segment of %.2f s (overlap with the window %.2f s)",
-                std::string(segment::jointPairName(s.pair)).c_str(), toSeconds(s.length()),
-                overlapSeconds(s.start, s.end, p.windowStart, p.windowEnd));
-  decide(DecisionKind::Fused, p.rule, &p.utterance, note, lines,
-         SegmentSummary{s.id, s.pair, s.start, s.end, s.peakEnergy, s.size()});
-}
-
-void MasterController::modify(const Utterance& u, const std::string& rule, std::string_view param,
-                              double delta) {
-  // Chapter 5.3: a modifier re-sends the last motor command with one
-  // parameter changed.
-  for (auto h = history_.rbegin(); h != history_.rend(); ++h) {
-    for (auto c = h->commands.rbegin(); c != h->commands.rend(); ++c) {
-      if (c->verb != BeeVerb::Fly && c->verb != BeeVerb::Bounce) continue;
-      std::string_view name = param;
-      if (c->verb == BeeVerb::Bounce) name = param == "speed" ? "forward" : "height";
-      const auto i = creatures::parameterIndex(c->verb, name);
-      if (!i) continue;
-      BeeCommand next = *c;
-      const double before = next.values[*i];
-      next.values[*i] = std::clamp(before + delta, 0.0, 1.0);
-      const std::string line = creatures::formatBeeCommand(next);
-      decide(DecisionKind::Command, rule, &u,
-             std::string(creatures::verbName(c->verb)) + " " + std::string(name) + " " +
-                 formatNumber(before) + " -> " + formatNumber(next.values[*i]) +
-                 (before == next.values[*i] ? " (at its limit)" : ""),
-             {line});
-      return;
-    }
-  }
-  decide(DecisionKind::Ignored, rule, &u, "no motor command to modify yet");
 }
 
 void MasterController::holdPosture(const Utterance& u, const GrammarMatch& m) {
@@ -442,18 +400,20 @@ void MasterController::supersedePending() {
   const Pending old = std::move(*pending_);
   pending_.reset();
   pendingTimer_.cancel();
-  decide(DecisionKind::NoGesture, old.rule, &old.utterance, "superseded by a newer command");
+  decide(DecisionKind::NoGesture, old.rule, &old.utterance, "superseded by a newer command", {},
+         std::nullopt, &old.spoken);
 }
 
 void MasterController::installRules() {
   using creatures::MapMode;
   const auto act = [this](std::string rule, std::function<std::string()> what) {
-    return [this, rule, what](const Utterance& u, const GrammarMatch&) {
-      decide(DecisionKind::Command, rule, &u, what());
+    return [this, rule, what](const Utterance& u, const GrammarMatch& m) {
+      const Utterance spoken = spokenWords(u, m);
+      decide(DecisionKind::Command, rule, &u, what(), {}, std::nullopt, &spoken);
     };
   };
   // --- Table 4.1: the DMMS -------------------------------------------------
-  addRule("map the body", "map the body", std::nullopt, act("map the body", [this] {
+  bind("map the body", act("map the body", [this] {
             mode_ = Mode::Body;
             mapping_ = true;
             body_->setVisible(true);
@@ -461,7 +421,7 @@ void MasterController::installRules() {
             return "real-time mapping on (" + std::string(creatures::mapModeName(bcs_.mode())) +
                    ")";
           }));
-  addRule("stop mapping", "stop mapping", std::nullopt, act("stop mapping", [this] {
+  bind("stop mapping", act("stop mapping", [this] {
             mapping_ = false;
             return std::string("mapping stopped");
           }));
@@ -469,38 +429,38 @@ void MasterController::installRules() {
        {std::pair{"direct map", MapMode::Direct}, std::pair{"mirror map", MapMode::Mirror},
         std::pair{"puppet map", MapMode::Puppet}}) {
     const MapMode m = mode;
-    addRule(name, name, std::nullopt, act(name, [this, m] {
+    bind(name, act(name, [this, m] {
               bcs_.setMode(m);
               playbackBcs_.setMode(m);
               return "mapping is " + std::string(creatures::mapModeName(m));
             }));
   }
-  addRule("color motion map", "(color|colour) motion map", std::nullopt,
+  bind("color motion map",
           act("color motion map", [this] {
             colorMap_ = !colorMap_;
             if (!colorMap_) body_->clearColors();
             return std::string(colorMap_ ? "coloring segments by energy" : "color map off");
           }));
-  addRule("animate the view", "animate the view", std::nullopt, act("animate the view", [this] {
+  bind("animate the view", act("animate the view", [this] {
             if (!animator_) return std::string("no animation engine attached");
             animator_->camera().orbiting = true;
             return std::string("camera orbiting the stage");
           }));
-  addRule("reset view", "reset [the] view", std::nullopt, act("reset view", [this] {
+  bind("reset view", act("reset view", [this] {
             if (!animator_) return std::string("no animation engine attached");
             animator_->resetCamera();
             return std::string("camera reset");
           }));
-  addRule("recenter body", "(recenter|re-center|recentre) [the] body", std::nullopt,
+  bind("recenter body",
           act("recenter body", [this] {
             bcs_.recenter();
             return std::string("body recentred on the stage");
           }));
-  addRule("record motion", "record [the] motion", std::nullopt, act("record motion", [this] {
+  bind("record motion", act("record motion", [this] {
             recording_ = Recording{};
             return std::string("recording");
           }));
-  addRule("stop recording", "stop recording", std::nullopt,
+  bind("stop recording",
           [this](const Utterance& u, const GrammarMatch&) {
             if (!recording_) {
               decide(DecisionKind::Ignored, "stop recording", &u, "not recording");
@@ -520,9 +480,9 @@ void MasterController::installRules() {
         DecisionKind::Command, "playback motion", &u,
         "playing back " + std::to_string(saved_->frames.size()) + " frames on the graphical body");
   };
-  addRule("playback motion", "(playback|replay) [the] motion", std::nullopt, playback);
-  addRule("playback motion", "play back [the] motion", std::nullopt, playback);
-  addRule("create a partner", "create a partner", std::nullopt,
+  bind("playback motion", playback);
+  bind("playback motion", playback);
+  bind("create a partner",
           [this](const Utterance& u, const GrammarMatch&) {
             if (partner_) {
               decide(DecisionKind::Ignored, "create a partner", &u, "there is a partner already");
@@ -539,7 +499,7 @@ void MasterController::installRules() {
             decide(DecisionKind::Command, "create a partner", &u,
                    "a second graphical body stands beside the first");
           });
-  addRule("interact with partner", "interact with [the] partner", std::nullopt,
+  bind("interact with partner",
           [this](const Utterance& u, const GrammarMatch&) {
             if (recording_) finishRecording(&u);
             if (!partner_) {
@@ -557,7 +517,7 @@ void MasterController::installRules() {
             decide(DecisionKind::Command, "interact with partner", &u,
                    "partner plays the saved motion in a loop; the graphical body is live");
           });
-  addRule("direct a bee", "direct (a|the) bee", std::nullopt, act("direct a bee", [this] {
+  bind("direct a bee", act("direct a bee", [this] {
             mode_ = Mode::Bee;
             body_->setVisible(false);
             if (partner_) partner_->setVisible(false);
@@ -565,43 +525,64 @@ void MasterController::installRules() {
           }));
 
   // --- The BeeSystem (4.2.3) and chapter 5's next steps ------------------
-  addRule(
-      "fly like this", "fly like (this|me)", Mode::Bee,
-      [this](const Utterance& u, const GrammarMatch&) {
-        supersedePending();
-        pending_ =
-            Pending{u, "fly like this", u.start - config_.gestureLead, u.end + config_.gestureLag};
-        decide(DecisionKind::Waiting, "fly like this", &u, "waiting for the co-occurring gesture");
-        pendingTimer_.armAt(std::max(executor_.now(), pending_->windowEnd),
-                            [this] { tryFuse(true); });
-        tryFuse(executor_.now() >= pending_->windowEnd);
-      });
-  addRule("fly", "fly", Mode::Bee, [this](const Utterance& u, const GrammarMatch&) {
+  using creatures::BeeVerb;
+  bind("fly like this", [this](const Utterance& u, const GrammarMatch& m) {
+    waitForExample(u, m, Example::Joint);
+  });
+  bind("flap like this", [this](const Utterance& u, const GrammarMatch& m) {
+    waitForExample(u, m, Example::Joint);
+  });
+  bind("shake like this", [this](const Utterance& u, const GrammarMatch& m) {
+    waitForExample(u, m, Example::Joint);
+  });
+  // Chapter 5.1: "bounce like this" waits for vertical activity.
+  bind("bounce like this", [this](const Utterance& u, const GrammarMatch& m) {
+    waitForExample(u, m, Example::Vertical);
+  });
+  bind("fly", [this](const Utterance& u, const GrammarMatch& m) {
+    sendMotor(u, m, BeeVerb::Fly, config_.defaultFly, "default flight");
+  });
+  bind("bounce", [this](const Utterance& u, const GrammarMatch& m) {
+    sendMotor(u, m, BeeVerb::Bounce, config_.defaultBounce, "default bounce");
+  });
+  bind("flap", [this](const Utterance& u, const GrammarMatch& m) {
+    sendMotor(u, m, BeeVerb::Flap, config_.defaultFlap, "default flapping");
+  });
+  bind("shake", [this](const Utterance& u, const GrammarMatch& m) {
+    sendMotor(u, m, BeeVerb::Shake, config_.defaultShake, "shake side to side");
+  });
+  bind("shake up and down", [this](const Utterance& u, const GrammarMatch& m) {
+    auto c = creatures::parseBeeCommand(config_.defaultShake).command.value();
+    c.values[1] = 1.0;
+    sendMotor(u, m, BeeVerb::Shake, creatures::formatBeeCommand(c), "shake up and down");
+  });
+  bind("puff", [this](const Utterance& u, const GrammarMatch& m) {
+    sendMotor(u, m, BeeVerb::Puff, config_.defaultPuff, "puff up and back");
+  });
+  // Table 4.2: turn takes an axis and degrees; by voice, about the
+  // vertical (yaw): left +90°, right −90°, around 180° (two 90° seconds).
+  bind("turn", [this](const Utterance& u, const GrammarMatch& m) {
+    const auto d = m.slots.find("direction");
+    const std::string dir = d == m.slots.end() ? "left" : d->second;
+    const std::string line = dir == "right"    ? "turn 1 yaw -90"
+                             : dir == "around" ? "turn 2 yaw 90"
+                                               : "turn 1 yaw 90";
+    sendMotor(u, m, BeeVerb::Turn, line, "turn " + dir);
+  });
+  for (const auto& [name, modifier] :
+       {std::pair{"faster", Modifier::Faster}, std::pair{"slower", Modifier::Slower},
+        std::pair{"higher", Modifier::Higher}, std::pair{"lower", Modifier::Lower}}) {
+    const Modifier mod = modifier;
+    bind(name, [this, mod](const Utterance& u, const GrammarMatch& m) {
+      modify(u, m, mod, std::nullopt);
+    });
+  }
+  bind("hold like this", [this](const Utterance& u, const GrammarMatch& m) {
     supersedePending();
-    decide(DecisionKind::Command, "fly", &u, "default flight", {config_.defaultFly});
+    holdPosture(u, m);
   });
-  addRule("faster", "[fly] (faster|quicker|quickly)", Mode::Bee,
-          [this](const Utterance& u, const GrammarMatch&) {
-            modify(u, "faster", "speed", config_.modifierStep);
-          });
-  addRule("slower", "[fly] (slower|slowly)", Mode::Bee,
-          [this](const Utterance& u, const GrammarMatch&) {
-            modify(u, "slower", "speed", -config_.modifierStep);
-          });
-  addRule("higher", "[fly] higher", Mode::Bee, [this](const Utterance& u, const GrammarMatch&) {
-    modify(u, "higher", "bounce_ht", config_.modifierStep);
-  });
-  addRule("lower", "[fly] lower", Mode::Bee, [this](const Utterance& u, const GrammarMatch&) {
-    modify(u, "lower", "bounce_ht", -config_.modifierStep);
-  });
-  addRule("hold like this", "hold the {part} like this", Mode::Bee,
-          [this](const Utterance& u, const GrammarMatch& m) {
-            supersedePending();
-            holdPosture(u, m);
-          });
-  addRule("stop", "stop", Mode::Bee, [this](const Utterance& u, const GrammarMatch&) {
-    supersedePending();
-    decide(DecisionKind::Command, "stop", &u, "the bee stops", {"stop"});
+  bind("stop", [this](const Utterance& u, const GrammarMatch& m) {
+    sendMotor(u, m, BeeVerb::Stop, "stop", "the bee stops");
   });
 }
 

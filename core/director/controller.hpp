@@ -26,11 +26,14 @@
 #include "core/creatures/animation.hpp"
 #include "core/creatures/bee.hpp"
 #include "core/creatures/gbody.hpp"
+#include "core/director/commands.hpp"
 #include "core/director/grammar.hpp"
 #include "core/director/recording.hpp"
 #include "core/director/utterance.hpp"
 #include "core/executor.hpp"
+#include "core/segment/features.hpp"
 #include "core/segment/segmenter.hpp"
+#include "core/segment/vertical.hpp"
 
 namespace director::control {
 
@@ -77,6 +80,9 @@ struct Decision {
   DecisionKind kind = DecisionKind::Command;
   std::string rule;  ///< grammar rule name, empty for gesture-only decisions
   std::optional<Utterance> utterance;
+  /// The words the rule was spotted in (a part of the utterance), with
+  /// their instants: what fusion and postures are timed by.
+  std::optional<Utterance> spoken;
   std::optional<SegmentSummary> segment;
   std::vector<std::string> sent;  ///< bee command lines, in order (data lines counted, not listed)
   std::vector<std::string> replies;  ///< "ok" or the error, one per sent line
@@ -95,9 +101,11 @@ struct HistoryEntry {
 
 struct ControllerConfig {
   segment::SegmenterConfig segmenter;
+  segment::VerticalConfig vertical;  ///< chapter 5.1: "bounce like this"
   /// The co-occurrence window of a "like this" command: a kept segment
-  /// overlapping [utterance start − lead, utterance end + lag] is its
-  /// gesture (docs/director.md § Fusion).
+  /// overlapping [first spoken word's start − lead, last spoken word's end
+  /// + lag] is its gesture (docs/director.md § Fusion). The words are the
+  /// command's own, not the whole utterance's.
   Duration gestureLead = std::chrono::seconds(2);
   Duration gestureLag = std::chrono::seconds(3);
   /// A kept segment no utterance claims within this time after its end is
@@ -109,6 +117,16 @@ struct ControllerConfig {
   double controlRepeatsPerSecond = 1.0;
   std::string defaultFly = "fly 30 0.5 0.5 0.5 0.5";        ///< §4.2.3
   std::string defaultBounce = "bounce 30 0.5 0.5 0.5 0.5";  ///< §4.2.3
+  std::string defaultFlap = "flap 30 0.5 0.5 0.5 0.5";
+  std::string defaultShake = "shake 5 0.5 0";
+  std::string defaultPuff = "puff 2 0.5 0.5";
+  /// The bee's physical ranges (creatures::BeeConfig), by which features
+  /// of an example are normalised into motor-program parameters (5.4).
+  creatures::BeeConfig bee;
+  /// Repeat count of motor programs taken from an example (flap, shake,
+  /// bounce "like this"); "fly like this" sizes its bounce to the control.
+  std::uint32_t exampleRepeat = 30;
+  segment::FeatureLimits features;
   double modifierStep = 0.25;  ///< "faster" adds this to the normalised speed
   std::uint32_t holdRepeat = 5;
   Duration maxRecording = std::chrono::minutes(5);
@@ -116,8 +134,6 @@ struct ControllerConfig {
   Eigen::Vector3d partnerPlacementCm{0.0, 120.0, 110.0};
   bool startInBeeMode = false;  ///< the thesis's DMMS starts in body mode
 };
-
-enum class Mode : unsigned char { Body, Bee };
 
 class MasterController {
  public:
@@ -156,13 +172,18 @@ class MasterController {
   // --- extension --------------------------------------------------------
   using Handler = std::function<void(const Utterance&, const GrammarMatch&)>;
   /// Adds a command: a grammar rule, the mode it is valid in (nullopt:
-  /// any) and its handler. Handlers use send(), decide() and the accessors.
+  /// any) and its handler. Handlers use decide() and the accessors; the
+  /// commands of commandTable() are bound at construction.
   void addRule(std::string name, std::string_view pattern, std::optional<Mode> mode,
                Handler handler);
-  /// Sends bee lines and records the decision.
+  /// Sends bee lines and records the decision. `spoken` (the rule's own
+  /// words) defaults to the whole utterance.
   const Decision& decide(DecisionKind kind, std::string rule, const Utterance* u, std::string note,
                          const std::vector<std::string>& lines = {},
-                         std::optional<SegmentSummary> segment = std::nullopt);
+                         std::optional<SegmentSummary> segment = std::nullopt,
+                         const Utterance* spoken = nullptr);
+  /// The words of `u` a match covers (its `first`/`count` index u.words).
+  [[nodiscard]] static Utterance spokenWords(const Utterance& u, const GrammarMatch& m);
 
   // --- state ------------------------------------------------------------
   [[nodiscard]] Mode mode() const { return mode_; }
@@ -190,19 +211,34 @@ class MasterController {
     bool claimed = false;
     std::unique_ptr<Timer> expiry;
   };
+  struct RememberedVertical {
+    segment::VerticalSegment segment;
+    bool claimed = false;
+  };
+  /// What a "like this" command waits for, and what it sends once found.
+  enum class Example : unsigned char { Joint, Vertical };
   struct Pending {
     Utterance utterance;
+    Utterance spoken;
     std::string rule;
+    Example example = Example::Joint;
     Instant windowStart{};
     Instant windowEnd{};
   };
 
   void installRules();
+  /// Binds a handler to a rule of commandTable() (its mode from the table).
+  void bind(std::string_view name, Handler handler);
   void supersedePending();
   void onSegmentKept(const segment::Segment& s);
   void tryFuse(bool windowClosed);
   void fuse(Remembered& r);
-  void modify(const Utterance& u, const std::string& rule, std::string_view param, double delta);
+  void fuseVertical(RememberedVertical& r);
+  void waitForExample(const Utterance& u, const GrammarMatch& m, Example example);
+  void modify(const Utterance& u, const GrammarMatch& m, Modifier modifier,
+              std::optional<creatures::BeeVerb> verb);
+  void sendMotor(const Utterance& u, const GrammarMatch& m, creatures::BeeVerb verb,
+                 const std::string& defaultLine, std::string note);
   void holdPosture(const Utterance& u, const GrammarMatch& m);
   void finishRecording(const Utterance* u);
   void cycle(std::int64_t k, Instant at);
@@ -232,6 +268,8 @@ class MasterController {
   std::optional<Instant> partnerStart_;
   std::deque<body::BodyFrame> recent_;  ///< frames of the last few seconds, for postures
   std::deque<Remembered> memory_;
+  segment::VerticalSegmenter vertical_;
+  std::deque<RememberedVertical> verticalMemory_;
   std::optional<Pending> pending_;
   Timer pendingTimer_;
   std::vector<HistoryEntry> history_;

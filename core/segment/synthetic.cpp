@@ -97,6 +97,12 @@ std::vector<body::BodyFrame> synthesise(const SyntheticStream& stream) {
     f.angle(Dof::RightShoulderElevation) += breath;
     for (auto& a : f.angleDeg) a += stream.noiseDeg * rng.normal();
     placeArms(f);
+    for (const auto& b : stream.bounces) {
+      const double u = toSeconds(f.updatedAt - b.start);
+      if (u < 0.0 || u >= toSeconds(b.length)) continue;
+      const double dz = b.amplitudeCm * (1.0 - std::cos(2.0 * kPi * b.frequencyHz * u));
+      for (auto& p : f.positionCm) p.z() += dz;
+    }
     frames.push_back(f);
   }
   return frames;

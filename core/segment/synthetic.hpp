@@ -31,6 +31,16 @@ struct SyntheticGesture {
   bool right = true;
 };
 
+/// A whole-body vertical bob (knees bending, chapter 5.1's "vertical
+/// activity"): every point's height moves by A·(1 − cos 2πf(t − t0))
+/// over [t0, t0 + L); joint angles are unchanged.
+struct SyntheticBounce {
+  Instant start{};
+  Duration length = std::chrono::seconds(4);
+  double frequencyHz = 1.0;
+  double amplitudeCm = 5.0;  ///< half the peak-to-peak travel
+};
+
 struct SyntheticStream {
   double rateHz = 100.0;
   Instant start{};
@@ -39,6 +49,7 @@ struct SyntheticStream {
   double breathingDeg = 1.0;  ///< shoulder elevation swing at 0.25 Hz
   std::uint64_t seed = 1;
   std::vector<SyntheticGesture> gestures;
+  std::vector<SyntheticBounce> bounces;
 };
 
 /// The rest posture: arms hanging slightly away from the body, elbows a

@@ -52,10 +52,11 @@ TEST(BeeProtocol, TableFourTwoFormsParseWithDefaults) {
   EXPECT_EQ(hold.target, "head");
   EXPECT_EQ(hold.values, (std::vector<double>{0.5, 1.0}));
   EXPECT_EQ(parsed("hold 1 wings 0.75").values, (std::vector<double>{0.75}));
-  const auto turn = parsed("turn 2 z 0.25");
+  const auto turn = parsed("turn 2 z 90");  // Table 4.2: degrees
   EXPECT_EQ(turn.target, "yaw");
-  EXPECT_EQ(turn.values, (std::vector<double>{0.25}));
-  EXPECT_EQ(parsed("turn 1 roll 1").target, "roll");
+  EXPECT_EQ(turn.values, (std::vector<double>{90.0}));
+  EXPECT_EQ(parsed("turn 1 yaw -45").values, (std::vector<double>{-45.0}));
+  EXPECT_EQ(parsed("turn 1 roll 360").target, "roll");
   EXPECT_EQ(parsed("stop").verb, BeeVerb::Stop);
   EXPECT_EQ(parsed("stop 1").verb, BeeVerb::Stop);
   EXPECT_EQ(parsed("quit").verb, BeeVerb::Quit);
@@ -101,7 +102,7 @@ TEST(BeeProtocol, MalformedLinesAreRejectedWithAReason) {
             std::string::npos);
   EXPECT_NE(rejection("hold 1 head 0.5").find("head takes 2 normalised values"), std::string::npos);
   EXPECT_NE(rejection("hold 1 tail 0.5").find("unknown part 'tail'"), std::string::npos);
-  EXPECT_NE(rejection("turn 1 z 90").find("0.25 = 90°"), std::string::npos);
+  EXPECT_NE(rejection("turn 1 z 400").find("from -360 to 360"), std::string::npos);
   EXPECT_NE(rejection("turn 1 w 0.5").find("unknown axis 'w'"), std::string::npos);
   EXPECT_NE(rejection("frames maybe").find("frames on"), std::string::npos);
   EXPECT_NE(rejection("stop 1 2").find("at most a repeat count"), std::string::npos);
@@ -114,7 +115,7 @@ TEST(BeeProtocol, MalformedLinesAreRejectedWithAReason) {
 TEST(BeeProtocol, FormatIsCanonicalAndParsesBack) {
   for (const auto* line :
        {"fly 30 0.5 0.5 0.5 0.5", "bounce 30 0.5 0.5 0.5 0.5", "control 7 wings wrist",
-        "flap 4 0.1 0.2 0.3 0.4", "hold 3 head 0.5 1", "turn 2 yaw 0.25", "puff 2 1 0",
+        "flap 4 0.1 0.2 0.3 0.4", "hold 3 head 0.5 1", "turn 2 yaw 90", "puff 2 1 0",
         "shake 5 0.5 0", "stop 1", "quit 1", "data left.wrist.pitch 60 1 2.5 -3", "frames on"}) {
     const auto c = parsed(line);
     EXPECT_EQ(formatBeeCommand(c), line);

@@ -159,7 +159,7 @@ TEST(BeeHoldPuffTurnShake, DoWhatTheTableSays) {
   EXPECT_NEAR(t.poses[30].puff.y(), c.maxPuff / 2.0, 1e-9);
   EXPECT_EQ(bee.state().segment("body")->scale.z(), 1.0);  // back to size after one cycle
 
-  exec(bee, "turn 2 yaw 0.25");  // two quarter turns over 2 s
+  exec(bee, "turn 2 yaw 90");  // two quarter turns over 2 s
   t = run(bee, 121);
   EXPECT_NEAR(t.poses[60].attitudeDeg.z(), 90.0, 1e-9);
   EXPECT_NEAR(bee.state().angle("body", "yaw"), 180.0, 1e-9);  // committed at the end

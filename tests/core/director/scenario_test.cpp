@@ -58,8 +58,11 @@ TEST(Scenario, ThesisInteractionFlyThenFingerFlapsThenArmFlaps) {
   const double lf = toSeconds(fingers.segment->end - fingers.segment->start);
   EXPECT_GT(lf, 3.5);
   EXPECT_LT(lf, 5.5);
+  // Chapter 5.4: the bounce takes the example's period (2 Hz: the
+  // fastest bounce, speed 1) and lasts as long as the control, 9 whole
+  // cycles of the example per pass, so the two stay in step.
   EXPECT_EQ(fingers.sent, (std::vector<std::string>{
-                              "bounce 30 0.5 0.5 0.5 0.5",
+                              "bounce 45 1 0.5 0.5 0.5",
                               "control " + std::to_string(std::llround(lf)) + " wings finger"}));
   EXPECT_EQ(fingers.replies, (std::vector<std::string>{"ok", "ok"}));
   EXPECT_EQ(fingers.dataLines, 2u);  // left and right finger flex
@@ -69,9 +72,14 @@ TEST(Scenario, ThesisInteractionFlyThenFingerFlapsThenArmFlaps) {
   ASSERT_TRUE(arms.segment);
   EXPECT_EQ(arms.segment->pair, JointPair::Shoulder);
   const double la = toSeconds(arms.segment->end - arms.segment->start);
-  EXPECT_EQ(arms.sent, (std::vector<std::string>{
-                           "bounce 30 0.5 0.5 0.5 0.5",
-                           "control " + std::to_string(std::llround(la)) + " wings shoulder"}));
+  ASSERT_EQ(arms.sent.size(), 2u);
+  EXPECT_EQ(arms.sent[1], "control " + std::to_string(std::llround(la)) + " wings shoulder");
+  // 1 Hz arm flaps: bounce speed (1 − 0.25)/(2 − 0.25) = 0.429 within 5 %.
+  const auto bounce = creatures::parseBeeCommand(arms.sent[0]).command;
+  ASSERT_TRUE(bounce);
+  EXPECT_EQ(bounce->verb, creatures::BeeVerb::Bounce);
+  EXPECT_NEAR(0.25 + 1.75 * bounce->values[0], 1.0, 0.05);
+  EXPECT_EQ(bounce->repeat % 6, 0u);  // 6 passes of whole cycles
   // Every bee line of the session, in order.
   EXPECT_EQ(rig.sent(), (std::vector<std::string>{"fly 30 0.5 0.5 0.5 0.5", fingers.sent[0],
                                                   fingers.sent[1], arms.sent[0], arms.sent[1]}));
@@ -220,16 +228,17 @@ TEST(Scenario, ModifiersActOnTheLastCommand) {
                 "fly 30 0.5 0.5 0.5 0.5", "fly 30 0.5 0.5 0.5 0.75", "fly 30 0.5 0.5 0.5 1",
                 "fly 30 0.5 0.5 0.5 1",  // at its limit
                 "fly 30 0.5 0.5 0.5 0.75", "fly 30 0.75 0.5 0.5 0.75", "fly 30 0.5 0.5 0.5 0.75",
-                "bounce 30 0.5 0.5 0.5 0.5", "control 5 wings wrist",
-                "bounce 30 0.5 0.5 0.75 0.5",   // faster: the bounce's forward speed
-                "bounce 30 0.5 0.75 0.75 0.5",  // higher: its height
+                // 2.5 Hz wrist flaps: the bounce's fastest rate (2 Hz, speed 1)
+                "bounce 55 1 0.5 0.5 0.5", "control 5 wings wrist",
+                "bounce 55 1 0.5 0.75 0.5",   // faster: the bounce's forward speed
+                "bounce 55 1 0.75 0.75 0.5",  // higher: its height
             }));
   // The control sent with the bounce keeps the wings: modifiers re-send
   // the bounce only, and a bounce drives the wings only as a fallback.
   const auto programs = rig.bee.programs();
   ASSERT_EQ(programs.size(), 2u);
   EXPECT_EQ(programs[0].command.verb, creatures::BeeVerb::Control);
-  EXPECT_EQ(formatBeeCommand(programs[1].command), "bounce 30 0.5 0.75 0.75 0.5");
+  EXPECT_EQ(formatBeeCommand(programs[1].command), "bounce 55 1 0.75 0.75 0.5");
   EXPECT_EQ(rig.controller.history().size(), 10u);
 }
 

@@ -229,7 +229,8 @@ TEST(NextSteps, HoldTheHeadLikeThisHoldsTheStaticPosture) {
   EXPECT_EQ(rig.sent(), (std::vector<std::string>{"hold 5 head 0.833 0.667", "hold 5 wings 0.5"}));
   EXPECT_NEAR(rig.bee.pose().headPitchDeg, 0.0, 1e-9);  // 5 s later the head hold has ended
   EXPECT_NEAR(rig.bee.pose().wingDeg[0], 0.0, 1e-9);    // wings level (0.5 of ±60)
-  EXPECT_EQ(rig.controller.decisions().back().kind, DecisionKind::Ignored);
+  // "tail" is no part of the bee: no rule spots the words.
+  EXPECT_EQ(rig.controller.decisions().back().kind, DecisionKind::Unknown);
 }
 
 }  // namespace
