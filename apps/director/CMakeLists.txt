@@ -1,11 +1,11 @@
 add_executable(director main.cpp cmd_capture.cpp cmd_emulate.cpp cmd_ports.cpp cmd_motion.cpp cmd_body.cpp
   cmd_bee.cpp cmd_direct.cpp cmd_emulate_eye.cpp cmd_emulate_flock.cpp cmd_flock.cpp cmd_emulate_glove.cpp
   cmd_client.cpp cmd_play.cpp cmd_convert.cpp cmd_glove.cpp cmd_eye.cpp cmd_serve.cpp motion_file.cpp
-  cmd_bench.cpp)
+  cmd_bench.cpp cmd_listen.cpp speech_input.cpp)
 target_link_libraries(director PRIVATE director::io director::capture director::body director::motion
   director::bee_server director::controller director::eye_emulator director::fob_emulator
   director::glove_emulator director::glove_driver director::eye_driver director::server
-  director::rig_live director::scenario CLI11::CLI11 spdlog::spdlog)
+  director::rig_live director::scenario director::speech CLI11::CLI11 spdlog::spdlog)
 director_apply_warnings(director)
 director_apply_extra_flags(director DIRECTOR_PROGRAM_CXX_FLAGS)
 # Every command file parses CLI11, spdlog and most of the modules: compiled

@@ -14,6 +14,7 @@ void registerMotionCommand(CLI::App& root, Action& action);   // cmd_motion.cpp
 void registerBodyCommand(CLI::App& root, Action& action);     // cmd_body.cpp
 void registerBeeCommand(CLI::App& root, Action& action);      // cmd_bee.cpp
 void registerDirectCommand(CLI::App& root, Action& action);   // cmd_direct.cpp
+void registerListenCommand(CLI::App& root, Action& action);   // cmd_listen.cpp
 void registerFlockCommand(CLI::App& root, Action& action);    // cmd_flock.cpp
 void registerGloveCommand(CLI::App& root, Action& action);    // cmd_glove.cpp
 void registerEyeCommand(CLI::App& root, Action& action);      // cmd_eye.cpp

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   registerBodyCommand(app, action);
   registerBeeCommand(app, action);
   registerDirectCommand(app, action);
+  registerListenCommand(app, action);
   registerFlockCommand(app, action);
   registerGloveCommand(app, action);
   registerEyeCommand(app, action);

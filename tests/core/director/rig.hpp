@@ -58,6 +58,12 @@ struct Rig {
     controller.listen(*speech);
   }
 
+  /// Words as a recogniser delivered them (each at its own instant).
+  void heard(std::vector<TimedUtterance> utterances) {
+    speech = std::make_unique<TranscriptPlayer>(scheduler, std::move(utterances));
+    controller.listen(*speech);
+  }
+
   void run(double seconds) {
     for (const auto& f : frames) {
       scheduler.scheduleAt(f.updatedAt, [this, &f] { controller.onBodyFrame(f); });

@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: MIT
+// bench_speech: the recogniser on a generated corpus (espeak-ng voices and
+// speeds, clean and with sox's pink noise at 10 dB SNR, commands alone and
+// inside sentences, and unrelated speech). Prints the figures of
+// docs/performance.md § Speech and writes them as JSON (--json FILE).
+//
+//   bench_speech [--voices N] [--utterances-per-voice-speed N]
+//                [--unrelated-minutes M] [--garbage P] [--json FILE]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/director/commands.hpp"
+#include "speech/recogniser.hpp"
+#include "tests/support/speech_audio.hpp"
+
+using namespace director;
+using namespace director::speech;
+
+namespace {
+
+struct Placed {
+  std::string expected;  ///< rule, or empty for unrelated speech
+  double start = 0.0, end = 0.0;
+  std::vector<std::string> got;
+};
+
+struct Run {
+  double audioSeconds = 0.0;
+  double cpuSeconds = 0.0;
+  std::vector<double> latencies;
+};
+
+std::string canonical(const control::Grammar::Rule& rule) {
+  std::string out;
+  for (const auto& e : rule.elements) {
+    if (e.optional || e.choices.empty()) continue;
+    out += (out.empty() ? "" : " ") + e.choices.front();
+  }
+  return out;
+}
+
+double cpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+/// Decodes `samples` in 20 ms chunks as a microphone delivers them, gives
+/// each heard utterance's spotted rules to the placed utterance it
+/// overlaps, and measures CPU and latency (the stream time from the
+/// utterance's voiced end to the decision, plus the CPU time of the chunk
+/// that took it: what a real-time caller waits beyond the audio).
+void decode(Recogniser& r, const std::vector<std::int16_t>& samples, std::vector<Placed>& placed,
+            Run& run) {
+  const auto grammar = control::commandGrammar();
+  double chunkCpu = 0.0;
+  r.setHandler([&](const control::Utterance& u, Instant heard) {
+    std::vector<std::string> raw;
+    for (const auto& w : u.words) raw.push_back(w.text);
+    const auto rules = grammar.spot(control::normaliseWords(raw));
+    if (rules.empty()) return;
+    const double us = toSeconds(u.start), ue = toSeconds(u.end);
+    Placed* best = nullptr;
+    double bestOverlap = -1.0;
+    for (auto& p : placed) {
+      const double o = std::min(ue, p.end) - std::max(us, p.start);
+      if (o > bestOverlap) {
+        bestOverlap = o;
+        best = &p;
+      }
+    }
+    if (!best) return;
+    for (const auto& m : rules) best->got.push_back(m.rule);
+    if (!best->expected.empty()) run.latencies.push_back(toSeconds(heard) - best->end + chunkCpu);
+  });
+  const double c0 = cpuNow();
+  r.start(kTimeZero);
+  constexpr std::size_t kChunk = 320;
+  for (std::size_t i = 0; i < samples.size(); i += kChunk) {
+    const double a = cpuNow();
+    r.feed(std::span(samples).subspan(i, std::min(kChunk, samples.size() - i)));
+    chunkCpu = cpuNow() - a;
+  }
+  r.finish();
+  run.cpuSeconds += cpuNow() - c0;
+  run.audioSeconds += static_cast<double>(samples.size()) / kSampleRateHz;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
+                                                     p * static_cast<double>(v.size())))];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t voicesWanted = 4, perCombo = 20;
+  double unrelatedMinutes = 10.0;
+  std::string jsonPath;
+  RecogniserConfig config;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--voices") voicesWanted = std::stoul(argv[i + 1]);
+    if (a == "--utterances-per-voice-speed") perCombo = std::stoul(argv[i + 1]);
+    if (a == "--unrelated-minutes") unrelatedMinutes = std::stod(argv[i + 1]);
+    if (a == "--garbage") config.garbageProbability = std::stod(argv[i + 1]);
+    if (a == "--json") jsonPath = argv[i + 1];
+  }
+  const std::vector<std::string> voices = {"en-us", "en-gb-x-rp", "en-us+f3", "en-us+m3",
+                                           "en-gb-scotland"};
+  const std::vector<int> speeds = {130, 165, 200};
+  // Sentences a command is said inside ("{}" is the command).
+  const std::vector<std::string> carriers = {
+      "{}",
+      "now {} please",
+      "I want you to {}",
+      "okay, {}",
+      "and then {} for me",
+      "could you {} now",
+  };
+  const std::vector<std::string> unrelated = {
+      "the weather was nice and we went shopping in the morning",
+      "my sister likes to read books about history",
+      "we drove to the coast and watched the boats come in",
+      "the meeting has been moved to thursday afternoon",
+      "please remember to water the plants on the balcony",
+      "he cooked a large dinner for all of his friends",
+      "the train was late again because of the snow",
+      "she studied music for many years in the city",
+      "there is a small cafe near the old library",
+      "the children played football in the park until dark",
+      "this report describes the results of the experiment",
+      "our neighbours have a black cat and two dogs",
+  };
+  const auto grammar = control::commandGrammar();
+  std::vector<std::pair<std::string, std::string>> commands;  // rule, words
+  for (const auto& r : grammar.rules()) {
+    if (std::none_of(commands.begin(), commands.end(), [&](auto& c) { return c.first == r.name; }))
+      commands.push_back({r.name, canonical(r)});
+  }
+  Status status;
+  auto recogniser = Recogniser::create(config, grammar, status);
+  if (!recogniser) {
+    std::fprintf(stderr, "bench_speech: %s\n", std::string(status.reason()).c_str());
+    return 1;
+  }
+  const auto noise = testing::soxNoise(20.0);
+  Run clean, noisy, other;
+  std::size_t errorsClean = 0, errorsNoisy = 0, total = 0, falseCommands = 0;
+  std::size_t k = 0;
+  std::vector<std::string> failures;
+  for (std::size_t v = 0; v < std::min(voicesWanted, voices.size()); ++v) {
+    for (const int wpm : speeds) {
+      testing::Timeline t;
+      std::vector<Placed> placed;
+      double at = 0.5;
+      for (std::size_t i = 0; i < perCombo; ++i, ++k) {
+        const auto& [rule, words] = commands[k % commands.size()];
+        std::string text = carriers[(k / commands.size() + i) % carriers.size()];
+        text.replace(text.find("{}"), 2, words);
+        const auto clip = testing::speak(text, voices[v], wpm);
+        const auto [a, b] = testing::voicedSpan(clip);
+        t.place(clip, at);
+        placed.push_back({rule, at + a, at + b, {}});
+        at += static_cast<double>(clip.size()) / kSampleRateHz + 0.8;
+      }
+      t.pad(1.0);
+      auto cleanPlaced = placed;
+      decode(*recogniser, t.samples, cleanPlaced, clean);
+      auto noisyPlaced = placed;
+      decode(*recogniser, testing::mix(t.samples, noise, 10.0), noisyPlaced, noisy);
+      for (std::size_t i = 0; i < placed.size(); ++i) {
+        ++total;
+        const std::vector<std::string> want{placed[i].expected};
+        if (cleanPlaced[i].got != want) {
+          ++errorsClean;
+          failures.push_back(voices[v] + "@" + std::to_string(wpm) + " clean: " + want[0] + " -> " +
+                             (cleanPlaced[i].got.empty() ? "(nothing)" : cleanPlaced[i].got[0]));
+        }
+        if (noisyPlaced[i].got != want) ++errorsNoisy;
+      }
+    }
+  }
+  // Unrelated speech, round the voices and speeds, until the minutes are
+  // reached.
+  double unrelatedSeconds = 0.0;
+  for (std::size_t i = 0; unrelatedSeconds < unrelatedMinutes * 60.0; ++i) {
+    testing::Timeline t;
+    std::vector<Placed> placed;
+    double at = 0.3;
+    for (std::size_t j = 0; j < 10; ++j) {
+      const auto clip = testing::speak(unrelated[(i * 10 + j) % unrelated.size()],
+                                       voices[(i + j) % voices.size()], speeds[(i + j) % speeds.size()]);
+      const auto [a, b] = testing::voicedSpan(clip);
+      t.place(clip, at);
+      placed.push_back({"", at + a, at + b, {}});
+      unrelatedSeconds += b - a;
+      at += static_cast<double>(clip.size()) / kSampleRateHz + 0.5;
+    }
+    t.pad(0.5);
+    decode(*recogniser, t.samples, placed, other);
+    for (const auto& p : placed) falseCommands += p.got.size();
+  }
+  Run all = clean;
+  all.cpuSeconds += noisy.cpuSeconds + other.cpuSeconds;
+  all.audioSeconds += noisy.audioSeconds + other.audioSeconds;
+  auto lat = clean.latencies;
+  lat.insert(lat.end(), noisy.latencies.begin(), noisy.latencies.end());
+  const double cerClean = static_cast<double>(errorsClean) / static_cast<double>(total);
+  const double cerNoisy = static_cast<double>(errorsNoisy) / static_cast<double>(total);
+  const double fpm = static_cast<double>(falseCommands) / (unrelatedSeconds / 60.0);
+  const double rtf = all.cpuSeconds / all.audioSeconds;
+  std::printf("corpus: %zu utterances x 2 (clean, 10 dB SNR pink noise), %zu voices x %zu speeds; "
+              "%.1f min of unrelated speech\n",
+              total, std::min(voicesWanted, voices.size()), speeds.size(), unrelatedSeconds / 60.0);
+  std::printf("command error rate: clean %.1f %% (%zu), 10 dB SNR %.1f %% (%zu)\n", 100.0 * cerClean,
+              errorsClean, 100.0 * cerNoisy, errorsNoisy);
+  std::printf("false commands: %zu in %.1f min of unrelated speech = %.3f per minute\n",
+              falseCommands, unrelatedSeconds / 60.0, fpm);
+  std::printf("real-time factor (one core, CPU time / audio time): %.3f over %.0f s of audio\n", rtf,
+              all.audioSeconds);
+  std::printf("end of utterance -> command: median %.0f ms, p95 %.0f ms, max %.0f ms (%zu)\n",
+              1000.0 * percentile(lat, 0.5), 1000.0 * percentile(lat, 0.95),
+              1000.0 * percentile(lat, 1.0), lat.size());
+  for (const auto& f : failures) std::printf("  miss: %s\n", f.c_str());
+  if (!jsonPath.empty()) {
+    std::ofstream(jsonPath) << nlohmann::json{
+        {"utterances", total},          {"cer_clean", cerClean},
+        {"cer_10db", cerNoisy},         {"false_commands", falseCommands},
+        {"unrelated_minutes", unrelatedSeconds / 60.0},
+        {"false_per_minute", fpm},      {"rtf", rtf},
+        {"latency_p50_s", percentile(lat, 0.5)}, {"latency_p95_s", percentile(lat, 0.95)},
+        {"garbage", config.garbageProbability}}
+                                   .dump(2)
+                            << "\n";
+  }
+  return 0;
+}

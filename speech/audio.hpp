@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// @brief Audio as the recogniser takes it: 16 kHz mono 16-bit samples,
+///        from a WAV file's bytes (PCM 8/16/24/32-bit or float, any rate,
+///        any channels: mixed down and resampled) or from raw 16 kHz s16le.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "core/bytes.hpp"
+#include "core/status.hpp"
+
+namespace director::speech {
+
+struct AudioClip {
+  int rateHz = 16000;
+  std::vector<std::int16_t> samples;  ///< mono
+  [[nodiscard]] double seconds() const {
+    return static_cast<double>(samples.size()) / static_cast<double>(rateHz);
+  }
+};
+
+/// A WAV file's contents, or raw 16 kHz s16le mono when `raw` (files
+/// named .raw or .pcm). Errors say what the file holds instead.
+[[nodiscard]] AudioClip parseAudio(bytes::ByteSpan data, bool raw, Status& status);
+
+/// Resampled to `rateHz` by a windowed-sinc (Blackman, 32 zero crossings)
+/// low-pass at the lower Nyquist frequency; the identity at equal rates.
+[[nodiscard]] AudioClip resample(const AudioClip& clip, int rateHz);
+
+}  // namespace director::speech

@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: MIT
+#include "speech/recogniser.hpp"
+
+#include <pocketsphinx.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "speech/vocabulary.hpp"
+
+namespace director::speech {
+namespace {
+
+constexpr int kFramesPerSecond = 100;  // the model's -frate
+constexpr std::uint64_t kSamplesPerFrame = kSampleRateHz / kFramesPerSecond;
+/// An utterance with no speech in it is restarted after this much audio,
+/// so long silences are not carried into the next utterance's search.
+constexpr std::uint64_t kIdleRestartSamples = 5 * kSampleRateHz;
+
+std::string frames(Duration d) {
+  return std::to_string(std::max<std::int64_t>(
+      1, std::llround(toSeconds(d) * static_cast<double>(kFramesPerSecond))));
+}
+
+}  // namespace
+
+struct Recogniser::Decoder {
+  cmd_ln_t* config = nullptr;
+  ps_decoder_t* ps = nullptr;
+  ~Decoder() {
+    if (ps) ps_free(ps);
+    if (config) cmd_ln_free_r(config);
+  }
+};
+
+Recogniser::~Recogniser() = default;
+
+std::unique_ptr<Recogniser> Recogniser::create(const RecogniserConfig& c,
+                                               const control::Grammar& grammar, Status& status) {
+  std::unique_ptr<Recogniser> r(new Recogniser);
+  r->decoder_ = std::make_unique<Decoder>();
+  // Every option as text, parsed by sphinxbase itself (its types).
+  std::vector<std::string> args = {"director",
+                                   "-hmm", c.acousticModel,
+                                   "-dict", c.dictionary,
+                                   "-samprate", std::to_string(kSampleRateHz),
+                                   "-remove_silence", "no",
+                                   "-vad_postspeech", frames(c.endSilence),
+                                   "-vad_prespeech", frames(c.leadSilence),
+                                   "-vad_threshold", std::to_string(c.vadThreshold),
+                                   "-logfn", "/dev/null"};
+  for (const auto& [name, value] : c.options) {
+    args.push_back(name);
+    args.push_back(value);
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  r->decoder_->config =
+      cmd_ln_parse_r(nullptr, ps_args(), static_cast<int>(argv.size()), argv.data(), FALSE);
+  if (!r->decoder_->config) {
+    status = {Errc::InvalidArgument, "speech: bad decoder options"};
+    return nullptr;
+  }
+  r->decoder_->ps = ps_init(r->decoder_->config);
+  if (!r->decoder_->ps) {
+    status = {Errc::IoError, "speech: cannot load the acoustic model " + c.acousticModel +
+                                  " or the dictionary " + c.dictionary +
+                                  " (Debian: apt-get install pocketsphinx-en-us)"};
+    return nullptr;
+  }
+  ps_decoder_t* ps = r->decoder_->ps;
+  // The garbage path's words: one per phone.
+  const auto& phones = garbagePhones();
+  for (std::size_t i = 0; i < phones.size(); ++i) {
+    ps_add_word(ps, garbageWord(phones[i]).c_str(), phones[i].c_str(),
+                i + 1 == phones.size() ? TRUE : FALSE);
+  }
+  const auto text = commandFsg(
+      grammar,
+      [ps](const std::string& w) {
+        char* pron = ps_lookup_word(ps, w.c_str());
+        const bool found = pron != nullptr;
+        ckd_free(pron);
+        return found;
+      },
+      c.garbageProbability);
+  if (text.words.empty()) {
+    status = {Errc::InvalidArgument, "speech: the command grammar has no word in the dictionary"};
+    return nullptr;
+  }
+  FILE* mem = fmemopen(const_cast<char*>(text.fsg.data()), text.fsg.size(), "r");
+  const float lw = static_cast<float>(cmd_ln_float32_r(r->decoder_->config, "-lw"));
+  fsg_model_t* fsg = mem ? fsg_model_read(mem, ps_get_logmath(ps), lw) : nullptr;
+  if (mem) std::fclose(mem);
+  if (!fsg || ps_set_fsg(ps, "commands", fsg) < 0 || ps_set_search(ps, "commands") < 0) {
+    if (fsg) fsg_model_free(fsg);
+    status = {Errc::InvalidArgument, "speech: the decoder rejected the command grammar"};
+    return nullptr;
+  }
+  fsg_model_free(fsg);  // the search holds its own reference
+  r->words_ = text.words;
+  r->missing_ = text.missing;
+  status = Status::ok();
+  return r;
+}
+
+void Recogniser::start(Instant origin) {
+  if (inUtterance_) ps_end_utt(decoder_->ps);
+  origin_ = origin;
+  stats_ = {};
+  inSpeech_ = false;
+  ps_start_utt(decoder_->ps);
+  inUtterance_ = true;
+  uttStartSample_ = 0;
+}
+
+Instant Recogniser::position() const {
+  return origin_ + fromSeconds(static_cast<double>(stats_.samples) / kSampleRateHz);
+}
+
+void Recogniser::feed(std::span<const std::int16_t> samples) {
+  if (!inUtterance_) start(position());
+  // In pieces of 10 ms, so the speech/silence state is seen per frame and
+  // an utterance ends within a frame of the VAD's decision.
+  while (!samples.empty()) {
+    const std::size_t n = std::min<std::size_t>(samples.size(), kSamplesPerFrame);
+    ps_process_raw(decoder_->ps, samples.data(), n, FALSE, FALSE);
+    stats_.samples += n;
+    samples = samples.subspan(n);
+    const bool speech = ps_get_in_speech(decoder_->ps) != 0;
+    if (inSpeech_ && !speech) {
+      endUtterance();
+    } else if (!speech && stats_.samples - uttStartSample_ > kIdleRestartSamples) {
+      ps_end_utt(decoder_->ps);
+      ps_start_utt(decoder_->ps);
+      uttStartSample_ = stats_.samples;
+    }
+    inSpeech_ = speech;
+  }
+}
+
+void Recogniser::finish() {
+  if (inUtterance_) endUtterance();
+  ps_end_utt(decoder_->ps);
+  inUtterance_ = false;
+  inSpeech_ = false;
+}
+
+void Recogniser::endUtterance() {
+  ps_decoder_t* ps = decoder_->ps;
+  ps_end_utt(ps);
+  const Instant uttOrigin =
+      origin_ + fromSeconds(static_cast<double>(uttStartSample_) / kSampleRateHz);
+  control::Utterance u;
+  for (ps_seg_t* seg = ps_seg_iter(ps); seg; seg = ps_seg_next(seg)) {
+    const char* w = ps_seg_word(seg);
+    if (!w || w[0] == '<' || w[0] == '[' || w[0] == '(' || isGarbageWord(w)) continue;
+    int sf = 0, ef = 0;
+    ps_seg_frames(seg, &sf, &ef);
+    std::string word(w);
+    // Alternative pronunciations are "word(2)".
+    if (const auto paren = word.find('('); paren != std::string::npos) word.resize(paren);
+    u.words.push_back({word, uttOrigin + fromSeconds(static_cast<double>(sf) / kFramesPerSecond),
+                       uttOrigin + fromSeconds(static_cast<double>(ef + 1) / kFramesPerSecond)});
+  }
+  const Instant heard = position();
+  ps_start_utt(ps);
+  uttStartSample_ = stats_.samples;
+  if (u.words.empty()) {
+    ++stats_.silentUtterances;
+    return;
+  }
+  u.start = u.words.front().start;
+  u.end = u.words.back().end;
+  ++stats_.utterances;
+  stats_.words += u.words.size();
+  if (handler_) handler_(u, heard);
+}
+
+std::vector<Heard> decodeClip(Recogniser& recogniser, std::span<const std::int16_t> samples,
+                              Instant origin) {
+  std::vector<Heard> out;
+  recogniser.setHandler(
+      [&out](const control::Utterance& u, Instant at) { out.push_back({u, at}); });
+  recogniser.start(origin);
+  recogniser.feed(samples);
+  recogniser.finish();
+  recogniser.setHandler({});
+  return out;
+}
+
+}  // namespace director::speech

@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: MIT
+// The recogniser on real audio: espeak-ng's voices saying every command of
+// the table, commands inside sentences, in noise from sox, word instants
+// in the stream's time base, and the vocabulary made from the table.
+// The audio is generated once per program (SetUpTestSuite).
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "core/director/commands.hpp"
+#include "speech/recogniser.hpp"
+#include "speech/vocabulary.hpp"
+#include "tests/support/speech_audio.hpp"
+
+namespace director::speech {
+namespace {
+
+using namespace testing;
+
+/// The canonical words of a table pattern: each element's first choice,
+/// optional elements left out.
+std::string canonical(const control::Grammar::Rule& rule) {
+  std::string out;
+  for (const auto& e : rule.elements) {
+    if (e.optional || e.choices.empty()) continue;
+    out += (out.empty() ? "" : " ") + e.choices.front();
+  }
+  return out;
+}
+
+std::unique_ptr<Recogniser> commandRecogniser() {
+  Status status;
+  auto r = Recogniser::create({}, control::commandGrammar(), status);
+  EXPECT_TRUE(r) << status.toString();
+  return r;
+}
+
+std::vector<std::string> spotted(const std::vector<Heard>& heard) {
+  const auto grammar = control::commandGrammar();
+  std::vector<std::string> out;
+  for (const auto& h : heard) {
+    std::vector<std::string> raw;
+    for (const auto& w : h.utterance.words) raw.push_back(w.text);
+    for (const auto& m : grammar.spot(control::normaliseWords(raw))) out.push_back(m.rule);
+  }
+  return out;
+}
+
+TEST(Vocabulary, TheGrammarHoldsEveryWordOfTheCommandTable) {
+  const auto grammar = control::commandGrammar();
+  const auto text = commandFsg(grammar, [](const std::string& w) { return w != "recentre"; }, 1e-6);
+  for (const auto& w : grammar.vocabulary()) {
+    if (w == "recentre") continue;
+    EXPECT_NE(text.fsg.find(" " + w + "\n"), std::string::npos) << w;
+  }
+  EXPECT_EQ(text.missing, (std::vector<std::string>{"recentre"}));
+  for (const auto& p : garbagePhones()) EXPECT_NE(text.fsg.find(garbageWord(p)), std::string::npos);
+  auto r = commandRecogniser();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->words().size() + r->missingWords().size(), grammar.vocabulary().size());
+}
+
+class Recognition : public ::testing::Test {
+ protected:
+  struct Placed {
+    std::string rule;
+    std::string text;
+    double start = 0.0, end = 0.0;  ///< voiced span on the timeline, s
+  };
+  static inline Timeline commands;
+  static inline std::vector<Placed> placed;
+
+  static void SetUpTestSuite() {
+    // Every command of the table, once, 1 s apart, in the en-us voice.
+    const auto grammar = control::commandGrammar();
+    std::map<std::string, bool> seen;
+    double t = 0.5;
+    for (const auto& rule : grammar.rules()) {
+      if (seen[rule.name]) continue;
+      seen[rule.name] = true;
+      const std::string text = canonical(rule);
+      const auto clip = speak(text);
+      ASSERT_FALSE(clip.empty()) << "espeak-ng failed on '" << text << "'";
+      const auto [a, b] = voicedSpan(clip);
+      commands.place(clip, t);
+      placed.push_back({rule.name, text, t + a, t + b});
+      t += static_cast<double>(clip.size()) / kSampleRateHz + 1.0;
+    }
+    commands.pad(1.0);
+  }
+};
+
+TEST_F(Recognition, EveryCommandOfTheTableIsRecognisedFromACleanUtterance) {
+  auto r = commandRecogniser();
+  ASSERT_TRUE(r);
+  const auto heard = decodeClip(*r, commands.samples, kTimeZero);
+  const auto got = spotted(heard);
+  std::vector<std::string> want;
+  for (const auto& p : placed) want.push_back(p.rule);
+  EXPECT_EQ(got, want);
+  // Word instants are the stream's: each command's words lie within its
+  // voiced span on the timeline (within 0.15 s).
+  std::size_t i = 0;
+  for (const auto& h : heard) {
+    while (i < placed.size() && placed[i].end + 0.5 < toSeconds(h.utterance.start)) ++i;
+    if (i == placed.size()) break;
+    EXPECT_NEAR(toSeconds(h.utterance.start), placed[i].start, 0.15) << placed[i].text;
+    EXPECT_NEAR(toSeconds(h.utterance.end), placed[i].end, 0.15) << placed[i].text;
+    // Heard within the end silence (0.2 s) and a frame or two after it.
+    EXPECT_LT(toSeconds(h.heardAt) - placed[i].end, 0.45) << placed[i].text;
+    EXPECT_GE(h.heardAt, h.utterance.end);
+  }
+}
+
+TEST_F(Recognition, CommandsInsideSentencesInSeveralVoicesAndSpeeds) {
+  struct Line {
+    std::string voice;
+    int wpm;
+    std::string text;
+    std::vector<std::string> rules;
+  };
+  const Line lines[] = {
+      {"en-us", 140, "no, I want you to fly faster", {"fly"}},
+      {"en-gb-x-rp", 175, "now flap your wings slower", {"flap"}},
+      {"en-us+f3", 160, "and then please fly like this", {"fly like this"}},
+      {"en-gb-scotland", 150, "well, hold the head like this", {"hold like this"}},
+      {"en-us+m3", 200, "okay, direct a bee", {"direct a bee"}},
+  };
+  Timeline t;
+  double at = 0.5;
+  std::vector<std::string> want;
+  for (const auto& l : lines) {
+    const auto clip = speak(l.text, l.voice, l.wpm);
+    ASSERT_FALSE(clip.empty());
+    t.place(clip, at);
+    at += static_cast<double>(clip.size()) / kSampleRateHz + 1.0;
+    want.insert(want.end(), l.rules.begin(), l.rules.end());
+  }
+  t.pad(1.0);
+  auto r = commandRecogniser();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(spotted(decodeClip(*r, t.samples, kTimeZero)), want);
+  // The same at 10 dB SNR in pink noise from sox.
+  const auto noisy = mix(t.samples, soxNoise(5.0), 10.0);
+  EXPECT_EQ(spotted(decodeClip(*r, noisy, kTimeZero)), want);
+}
+
+TEST_F(Recognition, SpeechWithoutCommandsGivesNone) {
+  Timeline t;
+  t.place(speak("the weather was nice and we went shopping in the morning"), 0.5);
+  t.place(speak("my sister likes to read books about history", "en-gb-x-rp"), 5.0);
+  t.pad(1.0);
+  auto r = commandRecogniser();
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(spotted(decodeClip(*r, t.samples, kTimeZero)).empty());
+}
+
+TEST(Audio, WavFilesOfEveryLayoutAreReadAndResampled) {
+  // A 440 Hz tone as 22.05 kHz stereo 16-bit WAV: mixed down, resampled.
+  const int rate = 22050;
+  std::vector<std::uint8_t> wav;
+  const auto put32 = [&](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) wav.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  const auto put16 = [&](std::uint16_t v) {
+    wav.push_back(static_cast<std::uint8_t>(v));
+    wav.push_back(static_cast<std::uint8_t>(v >> 8));
+  };
+  const std::uint32_t frames = rate;  // 1 s
+  for (char c : std::string("RIFF")) wav.push_back(static_cast<std::uint8_t>(c));
+  put32(36 + frames * 4);
+  for (char c : std::string("WAVEfmt ")) wav.push_back(static_cast<std::uint8_t>(c));
+  put32(16);
+  put16(1);
+  put16(2);
+  put32(rate);
+  put32(rate * 4);
+  put16(4);
+  put16(16);
+  for (char c : std::string("data")) wav.push_back(static_cast<std::uint8_t>(c));
+  put32(frames * 4);
+  for (std::uint32_t i = 0; i < frames; ++i) {
+    const auto v = static_cast<std::int16_t>(std::lround(10000.0 * std::sin(2.0 * M_PI * 440.0 * i / rate)));
+    put16(static_cast<std::uint16_t>(v));
+    put16(static_cast<std::uint16_t>(v));
+  }
+  Status status;
+  const auto clip = parseAudio(wav, false, status);
+  ASSERT_TRUE(status) << status.toString();
+  EXPECT_EQ(clip.rateHz, rate);
+  ASSERT_EQ(clip.samples.size(), frames);
+  const auto r = resample(clip, 16000);
+  ASSERT_EQ(r.samples.size(), 16000u);
+  // The tone survives: amplitude and zero crossings (880 per second).
+  int crossings = 0;
+  double peak = 0.0;
+  for (std::size_t i = 1000; i < 15000; ++i) {
+    if ((r.samples[i - 1] < 0) != (r.samples[i] < 0)) ++crossings;
+    peak = std::max(peak, std::abs(static_cast<double>(r.samples[i])));
+  }
+  EXPECT_NEAR(crossings, 880 * 14000 / 16000, 3);
+  EXPECT_NEAR(peak, 10000.0, 150.0);
+  EXPECT_FALSE((parseAudio(std::vector<std::uint8_t>{1, 2, 3}, false, status), status));
+  EXPECT_NE(status.reason().find("not a WAV file"), std::string_view::npos);
+}
+
+}  // namespace
+}  // namespace director::speech
