@@ -5,6 +5,6 @@
 director_add_library(scenario
   SOURCES scenario_file.cpp run_result.cpp report.cpp report_html.cpp assertions.cpp
           scenario_load.cpp runner.cpp
-  DEPENDS director::rig director::rig_live director::server director::io director::controller
+  DEPENDS director::rig director::rig_live director::server director::io director::speech director::controller
           director::body director::motion director::link director::core
           nlohmann_json::nlohmann_json yaml-cpp)

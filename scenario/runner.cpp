@@ -502,8 +502,16 @@ struct Director {
       }
       r.utterances.push_back({seconds(u.start, origin), seconds(u.end, origin), u.text()});
     }
-    speech = std::make_unique<control::TranscriptPlayer>(
-        executor, std::move(words), fromSeconds(l.scenario.recognitionLatencySeconds));
+    if (l.scenario.heard.empty()) {
+      speech = std::make_unique<control::TranscriptPlayer>(
+          executor, std::move(words), fromSeconds(l.scenario.recognitionLatencySeconds));
+    } else {
+      // Recognised audio: the same words, each at the instant it was heard.
+      std::vector<control::TimedUtterance> heard;
+      for (std::size_t i = 0; i < words.size(); ++i)
+        heard.push_back({words[i], origin + (l.scenario.heard[i].deliverAt - kTimeZero)});
+      speech = std::make_unique<control::TranscriptPlayer>(executor, std::move(heard));
+    }
     mc.listen(*speech);
     speech->start();
     animator.start(executor, executor.now());

@@ -304,7 +304,7 @@ Status parseScenario(std::string_view text, std::string_view fileName, Scenario*
     return Status::ok();
   };
   if (!r.onlyKeys(root, "",
-                  {"name", "description", "rig", "subject", "motion", "utterances", "transcript",
+                  {"name", "description", "rig", "subject", "motion", "utterances", "transcript", "speech",
                    "recognition_latency_ms", "bee_mode", "faults", "duration_s", "seed", "noise",
                    "assertions"}))
     return done();
@@ -334,6 +334,12 @@ Status parseScenario(std::string_view text, std::string_view fileName, Scenario*
     }
   }
   if (const auto t = Reader::get(root, "transcript")) r.string(*t, "transcript", &sc.transcript.path);
+  if (const auto sp = Reader::get(root, "speech")) {
+    if (r.onlyKeys(*sp, "speech", {"audio"})) {
+      if (const auto a = Reader::get(*sp, "audio")) r.string(*a, "speech.audio", &sc.speechAudio);
+      if (r.ok() && sc.speechAudio.empty()) r.fail(*sp, "speech", "needs 'audio: FILE'");
+    }
+  }
   if (const auto u = Reader::get(root, "utterances"); u && r.isSequence(*u, "utterances")) {
     std::string transcript;
     for (std::size_t i = 0; i < u->size() && r.ok(); ++i) {
@@ -380,6 +386,8 @@ Status parseScenario(std::string_view text, std::string_view fileName, Scenario*
   }
   if (r.ok() && !sc.transcript.path.empty() && !sc.utterances.empty())
     r.fail(root, "utterances", "give either 'utterances' or 'transcript', not both");
+  if (r.ok() && !sc.speechAudio.empty() && (!sc.transcript.path.empty() || !sc.utterances.empty()))
+    r.fail(root, "speech", "give one of 'utterances', 'transcript' and 'speech'");
   return done();
 }
 

@@ -106,6 +106,11 @@ struct Scenario {
   MotionSpec motion;
   std::vector<control::Utterance> utterances;
   TextRef transcript;       ///< `transcript:` a transcript file, parsed at load
+  /// `speech: {audio: FILE}`: a WAV (or .raw 16 kHz) file the recogniser
+  /// hears at load, its first sample at the run's start; each utterance is
+  /// delivered at the instant the recogniser decided (`heard`).
+  std::string speechAudio;
+  std::vector<control::TimedUtterance> heard;
   double recognitionLatencySeconds = 0.3;
   bool beeMode = false;     ///< start in bee mode
   std::vector<FaultSpec> faults;

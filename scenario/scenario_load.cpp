@@ -3,6 +3,9 @@
 
 #include "core/motion/gestures.hpp"
 #include "io/file.hpp"
+#include "core/director/commands.hpp"
+#include "speech/audio.hpp"
+#include "speech/recogniser.hpp"
 
 namespace director::scenario {
 namespace {
@@ -68,6 +71,26 @@ Status loadScenarioText(std::string_view text, const fs::path& fileName, LoadedS
     Status status;
     sc.utterances = control::parseTranscript(sc.transcript.text, status);
     if (!status) return prefixed(name, status);
+  }
+
+  // Speech from audio: the recogniser hears the file now (deterministic),
+  // and the run delivers each utterance at the instant it was heard.
+  if (!sc.speechAudio.empty()) {
+    const fs::path p = fs::path(sc.speechAudio).is_absolute() ? fs::path(sc.speechAudio)
+                                                              : dir / sc.speechAudio;
+    Status status;
+    const auto bytes = io::readFile(p, status);
+    if (!status) return {status.code(), shown + ": speech.audio: " + status.reason()};
+    const auto name = p.string();
+    auto clip = speech::parseAudio(bytes, name.ends_with(".raw") || name.ends_with(".pcm"), status);
+    if (!status) return prefixed(name, status);
+    clip = speech::resample(clip, speech::kSampleRateHz);
+    auto recogniser = speech::Recogniser::create({}, control::commandGrammar(), status);
+    if (!recogniser) return prefixed(name, status);
+    for (auto& h : speech::decodeClip(*recogniser, clip.samples, kTimeZero)) {
+      sc.utterances.push_back(h.utterance);
+      sc.heard.push_back({std::move(h.utterance), h.heardAt});
+    }
   }
 
   // The subject: the average subject of the stature, refined by a calibration file.

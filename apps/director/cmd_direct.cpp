@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/speech_input.hpp"
 #include "core/director/controller.hpp"
 #include "core/scheduler.hpp"
 #include "core/segment/synthetic.hpp"
@@ -20,6 +21,8 @@ namespace {
 
 struct DirectOptions {
   std::string transcript;
+  std::string speech;
+  speech::RecogniserConfig recogniser;
   std::string motion;
   std::vector<std::string> gestures;
   std::string partnerMotion;
@@ -74,15 +77,40 @@ bool parseGesture(const std::string& text, segment::SyntheticGesture& g, std::st
 
 int runDirect(const DirectOptions& o) {
   Status status;
-  const std::string words = io::readTextFile(o.transcript, status);
-  if (!status) {
-    std::cerr << "director direct: " << status.reason() << "\n";
+  if (o.transcript.empty() == o.speech.empty()) {
+    std::cerr << "director direct: give --transcript FILE or --speech FILE.wav\n";
     return kExitUsage;
   }
-  auto utterances = control::parseTranscript(words, status);
-  if (!status) {
-    std::cerr << "director direct: " << o.transcript << ": " << status.reason() << "\n";
-    return kExitUsage;
+  std::vector<control::Utterance> utterances;
+  std::vector<control::TimedUtterance> heard;
+  if (!o.transcript.empty()) {
+    const std::string words = io::readTextFile(o.transcript, status);
+    if (!status) {
+      std::cerr << "director direct: " << status.reason() << "\n";
+      return kExitUsage;
+    }
+    utterances = control::parseTranscript(words, status);
+    if (!status) {
+      std::cerr << "director direct: " << o.transcript << ": " << status.reason() << "\n";
+      return kExitUsage;
+    }
+  } else {
+    // The recogniser on the file; its audio starts at time 0 of the run,
+    // and each utterance is delivered when the recogniser decided.
+    const auto clip = loadSpeechAudio(o.speech, status);
+    if (!status) {
+      std::cerr << "director direct: " << status.reason() << "\n";
+      return kExitUsage;
+    }
+    auto recogniser = makeCommandRecogniser(o.recogniser, status);
+    if (!recogniser) {
+      std::cerr << "director direct: " << status.reason() << "\n";
+      return kExitCheckFailed;
+    }
+    for (auto& h : speech::decodeClip(*recogniser, clip.samples, kTimeZero)) {
+      utterances.push_back(h.utterance);
+      heard.push_back({std::move(h.utterance), h.heardAt});
+    }
   }
   std::vector<body::BodyFrame> frames;
   if (!o.motion.empty()) {
@@ -146,8 +174,11 @@ int runDirect(const DirectOptions& o) {
         [&](const creatures::AnimationFrame& f) { frameOut << creatures::frameToJson(f) << '\n'; });
   }
   for (const auto& f : frames) scheduler.scheduleAt(f.updatedAt, [&mc, &f] { mc.onBodyFrame(f); });
-  control::TranscriptPlayer speech(scheduler, std::move(utterances),
-                                   fromSeconds(o.latencyMs / 1000.0));
+  control::TranscriptPlayer speech =
+      o.speech.empty()
+          ? control::TranscriptPlayer(scheduler, std::move(utterances),
+                                      fromSeconds(o.latencyMs / 1000.0))
+          : control::TranscriptPlayer(scheduler, std::move(heard));
   mc.listen(speech);
   speech.start();
   animator.start(scheduler, kTimeZero);
@@ -176,8 +207,11 @@ void registerDirectCommand(CLI::App& root, Action& action) {
       "direct",
       "Run the master controller in virtual time over a body-frame recording (or synthetic "
       "gestures) and a transcript; print every decision as a JSON line (docs/director.md)");
-  direct->add_option("--transcript", o->transcript, "Timed words: 'START END word...' per line")
-      ->required();
+  direct->add_option("--transcript", o->transcript, "Timed words: 'START END word...' per line");
+  direct->add_option("--speech", o->speech,
+                     "Instead of a transcript: a WAV (or .raw 16 kHz) file the recogniser hears, "
+                     "starting at time 0");
+  addRecogniserOptions(direct, o->recogniser);
   direct->add_option("--motion", o->motion,
                      "Body frames to replay (docs/director.md § Recordings)");
   direct->add_option("--gesture", o->gestures,

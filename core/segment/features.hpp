@@ -11,7 +11,7 @@
 /// program. Alternatively, the motor program's period could be scaled to
 /// match that of the director's example by extracting its period (using
 /// autocorrelation)." The normalisation onto each motor program is the
-/// controller's (docs/director.md § Chapter 5.4).
+/// controller's (docs/director.md § How each parameter is derived).
 #pragma once
 
 #include <cstddef>
