@@ -14,13 +14,16 @@ namespace {
 
 constexpr int kFramesPerSecond = 100;  // the model's -frate
 constexpr std::uint64_t kSamplesPerFrame = kSampleRateHz / kFramesPerSecond;
-/// An utterance with no speech in it is restarted after this much audio,
-/// so long silences are not carried into the next utterance's search.
-constexpr std::uint64_t kIdleRestartSamples = 5 * kSampleRateHz;
 
-std::string frames(Duration d) {
-  return std::to_string(std::max<std::int64_t>(
+std::size_t frames(Duration d) {
+  return static_cast<std::size_t>(std::max<std::int64_t>(
       1, std::llround(toSeconds(d) * static_cast<double>(kFramesPerSecond))));
+}
+
+double energyDb(std::span<const std::int16_t> s) {
+  double sum = 0.0;
+  for (const auto v : s) sum += static_cast<double>(v) * v;
+  return 10.0 * std::log10(sum / static_cast<double>(std::max<std::size_t>(1, s.size())) + 1.0);
 }
 
 }  // namespace
@@ -46,9 +49,6 @@ std::unique_ptr<Recogniser> Recogniser::create(const RecogniserConfig& c,
                                    "-dict", c.dictionary,
                                    "-samprate", std::to_string(kSampleRateHz),
                                    "-remove_silence", "no",
-                                   "-vad_postspeech", frames(c.endSilence),
-                                   "-vad_prespeech", frames(c.leadSilence),
-                                   "-vad_threshold", std::to_string(c.vadThreshold),
                                    "-logfn", "/dev/null"};
   for (const auto& [name, value] : c.options) {
     args.push_back(name);
@@ -70,6 +70,12 @@ std::unique_ptr<Recogniser> Recogniser::create(const RecogniserConfig& c,
     return nullptr;
   }
   ps_decoder_t* ps = r->decoder_->ps;
+  // Table words CMUdict lacks, in its phones.
+  for (const auto& [word, phones] : extraPronunciations()) {
+    char* known = ps_lookup_word(ps, word.c_str());
+    if (!known) ps_add_word(ps, word.c_str(), phones.c_str(), FALSE);
+    ckd_free(known);
+  }
   // The garbage path's words: one per phone.
   const auto& phones = garbagePhones();
   for (std::size_t i = 0; i < phones.size(); ++i) {
@@ -99,6 +105,10 @@ std::unique_ptr<Recogniser> Recogniser::create(const RecogniserConfig& c,
     return nullptr;
   }
   fsg_model_free(fsg);  // the search holds its own reference
+  r->config_ = c;
+  r->leadFrames_ = frames(c.leadSilence);
+  r->startFrames_ = frames(c.startSpeech);
+  r->endFrames_ = frames(c.endSilence);
   r->words_ = text.words;
   r->missing_ = text.missing;
   status = Status::ok();
@@ -107,12 +117,13 @@ std::unique_ptr<Recogniser> Recogniser::create(const RecogniserConfig& c,
 
 void Recogniser::start(Instant origin) {
   if (inUtterance_) ps_end_utt(decoder_->ps);
+  inUtterance_ = false;
   origin_ = origin;
   stats_ = {};
-  inSpeech_ = false;
-  ps_start_utt(decoder_->ps);
-  inUtterance_ = true;
-  uttStartSample_ = 0;
+  pending_.clear();
+  lead_.clear();
+  speechRun_ = silenceRun_ = 0;
+  haveFloor_ = false;
 }
 
 Instant Recogniser::position() const {
@@ -120,36 +131,65 @@ Instant Recogniser::position() const {
 }
 
 void Recogniser::feed(std::span<const std::int16_t> samples) {
-  if (!inUtterance_) start(position());
-  // In pieces of 10 ms, so the speech/silence state is seen per frame and
-  // an utterance ends within a frame of the VAD's decision.
+  // Whole 10 ms frames; a partial one waits for the next feed.
   while (!samples.empty()) {
-    const std::size_t n = std::min<std::size_t>(samples.size(), kSamplesPerFrame);
-    ps_process_raw(decoder_->ps, samples.data(), n, FALSE, FALSE);
-    stats_.samples += n;
+    const std::size_t n = std::min(samples.size(), kSamplesPerFrame - pending_.size());
+    pending_.insert(pending_.end(), samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(n));
     samples = samples.subspan(n);
-    const bool speech = ps_get_in_speech(decoder_->ps) != 0;
-    if (inSpeech_ && !speech) {
-      endUtterance();
-    } else if (!speech && stats_.samples - uttStartSample_ > kIdleRestartSamples) {
-      ps_end_utt(decoder_->ps);
-      ps_start_utt(decoder_->ps);
-      uttStartSample_ = stats_.samples;
-    }
-    inSpeech_ = speech;
+    if (pending_.size() < kSamplesPerFrame) break;
+    stats_.samples += kSamplesPerFrame;
+    frame(pending_);
+    pending_.clear();
+  }
+}
+
+void Recogniser::frame(std::span<const std::int16_t> f) {
+  ps_decoder_t* ps = decoder_->ps;
+  // The noise floor follows quiet frames at once and loud ones slowly
+  // (a time constant of about 10 s), so speech does not lift it.
+  const double e = energyDb(f);
+  if (!haveFloor_) {
+    noiseFloorDb_ = e;
+    haveFloor_ = true;
+  }
+  noiseFloorDb_ += (e < noiseFloorDb_ ? 0.2 : 0.001) * (e - noiseFloorDb_);
+  const bool speech = e > noiseFloorDb_ + config_.vadThresholdDb;
+  speechRun_ = speech ? speechRun_ + 1 : 0;
+  silenceRun_ = speech ? 0 : silenceRun_ + 1;
+  if (inUtterance_) {
+    ps_process_raw(ps, f.data(), f.size(), FALSE, FALSE);
+    if (silenceRun_ >= endFrames_) endUtterance();
+    return;
+  }
+  lead_.insert(lead_.end(), f.begin(), f.end());
+  const std::size_t keep = (leadFrames_ + startFrames_) * kSamplesPerFrame;
+  if (lead_.size() > keep) lead_.erase(lead_.begin(), lead_.end() - static_cast<std::ptrdiff_t>(keep));
+  if (speechRun_ >= startFrames_) {
+    // Speech: the decoder gets the lead and the start frames, then every
+    // frame until the end silence.
+    ps_start_utt(ps);
+    inUtterance_ = true;
+    uttStartSample_ = stats_.samples - lead_.size();
+    ps_process_raw(ps, lead_.data(), lead_.size(), FALSE, FALSE);
+    lead_.clear();
   }
 }
 
 void Recogniser::finish() {
+  if (!pending_.empty()) {
+    pending_.resize(kSamplesPerFrame, 0);
+    stats_.samples += kSamplesPerFrame;
+    frame(pending_);
+    pending_.clear();
+  }
   if (inUtterance_) endUtterance();
-  ps_end_utt(decoder_->ps);
-  inUtterance_ = false;
-  inSpeech_ = false;
 }
 
 void Recogniser::endUtterance() {
   ps_decoder_t* ps = decoder_->ps;
   ps_end_utt(ps);
+  inUtterance_ = false;
+  lead_.clear();
   const Instant uttOrigin =
       origin_ + fromSeconds(static_cast<double>(uttStartSample_) / kSampleRateHz);
   control::Utterance u;
@@ -165,8 +205,6 @@ void Recogniser::endUtterance() {
                        uttOrigin + fromSeconds(static_cast<double>(ef + 1) / kFramesPerSecond)});
   }
   const Instant heard = position();
-  ps_start_utt(ps);
-  uttStartSample_ = stats_.samples;
   if (u.words.empty()) {
     ++stats_.silentUtterances;
     return;

@@ -10,10 +10,15 @@
 /// 10 ms frame; every instant is therefore in the caller's time base (the
 /// rig's, when the caller stamps the stream's first sample with it).
 ///
-/// Utterances: the decoder's voice-activity detector splits the stream;
-/// an utterance ends `endSilence` after the last speech, and is handed to
-/// the handler at once (during the feed() that completed it) with the
-/// instant of that decision in stream time. Only command words are
+/// Utterances: an energy voice-activity detector of our own splits the
+/// stream (a 10 ms frame is speech when its energy is `vadThresholdDb`
+/// over a tracked noise floor; speech starts after `startSpeech` of it
+/// and ends after `endSilence` without it). Only an utterance's frames,
+/// with `leadSilence` of audio before it, go to the decoder, so frame 0 of
+/// every utterance is a known sample and the words' instants are exact to
+/// a frame; silence costs no decoding. An utterance is handed to the
+/// handler at once (during the feed() that completed it) with the instant
+/// of that decision in stream time. Only command words are
 /// reported: the garbage path and silences are dropped, so an utterance
 /// with no command word in it is not reported at all.
 ///
@@ -46,12 +51,14 @@ struct RecogniserConfig {
   /// The spotting threshold: probability of one garbage phone against a
   /// command word (vocabulary.hpp). Tuned on the benchmark corpus.
   double garbageProbability = 1e-6;
-  /// Silence that ends an utterance (the VAD's post-speech frames).
+  /// Silence that ends an utterance.
   Duration endSilence = std::chrono::milliseconds(200);
-  /// Silence kept before speech (the VAD's pre-speech frames).
+  /// Audio kept before the speech's start and given to the decoder.
   Duration leadSilence = std::chrono::milliseconds(200);
-  /// VAD threshold (sphinxbase's -vad_threshold, dB over the noise floor).
-  double vadThreshold = 2.0;
+  /// Speech that must last this long to start an utterance (clicks do not).
+  Duration startSpeech = std::chrono::milliseconds(50);
+  /// A frame is speech at this many dB over the noise floor.
+  double vadThresholdDb = 9.0;
   /// Further decoder options, name then value ("-beam", "1e-48").
   std::vector<std::pair<std::string, std::string>> options;
 };
@@ -95,12 +102,21 @@ class Recogniser {
   Recogniser() = default;
   void endUtterance();
 
+  void frame(std::span<const std::int16_t> samples);
+
   std::unique_ptr<Decoder> decoder_;
+  RecogniserConfig config_;
   Handler handler_;
   Instant origin_{};
   bool inUtterance_ = false;
-  bool inSpeech_ = false;
-  std::uint64_t uttStartSample_ = 0;
+  std::uint64_t uttStartSample_ = 0;  ///< the sample the utterance's frame 0 came from
+  // The voice-activity detector.
+  std::vector<std::int16_t> pending_;  ///< samples of an incomplete frame
+  std::vector<std::int16_t> lead_;     ///< the last leadSilence of audio (ring, frames)
+  std::size_t leadFrames_ = 20, startFrames_ = 5, endFrames_ = 20;
+  std::size_t speechRun_ = 0, silenceRun_ = 0;
+  double noiseFloorDb_ = 0.0;
+  bool haveFloor_ = false;
   RecogniserStats stats_;
   std::vector<std::string> words_;
   std::vector<std::string> missing_;

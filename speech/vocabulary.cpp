@@ -18,6 +18,14 @@ const std::vector<std::string>& garbagePhones() {
   return phones;
 }
 
+const std::vector<std::pair<std::string, std::string>>& extraPronunciations() {
+  static const std::vector<std::pair<std::string, std::string>> words = {
+      {"recenter", "R IY S EH N T ER"},
+      {"recentre", "R IY S EH N T ER"},
+  };
+  return words;
+}
+
 std::string garbageWord(std::string_view phone) {
   std::string w = "+g_";
   for (const char c : phone) w += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

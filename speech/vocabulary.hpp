@@ -29,6 +29,10 @@ namespace director::speech {
 [[nodiscard]] std::string garbageWord(std::string_view phone);
 [[nodiscard]] bool isGarbageWord(std::string_view word);
 
+/// Pronunciations (CMUdict phones) of command-table words the CMU
+/// dictionary lacks: "recenter", "recentre".
+[[nodiscard]] const std::vector<std::pair<std::string, std::string>>& extraPronunciations();
+
 struct GrammarText {
   std::string fsg;                    ///< FSG text for fsg_model_read
   std::vector<std::string> words;     ///< the command words it uses

@@ -26,6 +26,18 @@ void addRecogniserOptions(CLI::App* app, speech::RecogniserConfig& c) {
   app->add_option_function<int>(
          "--end-silence-ms", [&c](int ms) { c.endSilence = std::chrono::milliseconds(ms); },
          "Silence that ends an utterance (default 200)");
+  app->add_option_function<std::vector<std::string>>(
+      "--decoder-option",
+      [&c](const std::vector<std::string>& v) {
+        for (const auto& o : v) {
+          const auto eq = o.find('=');
+          c.options.push_back({o.substr(0, eq), eq == std::string::npos ? "" : o.substr(eq + 1)});
+        }
+      },
+      "A PocketSphinx option NAME=VALUE (e.g. -beam=1e-60); repeatable");
+  app->add_option("--vad-threshold-db", c.vadThresholdDb,
+                  "A frame is speech this many dB over the noise floor")
+      ->capture_default_str();
   app->add_option("--model", c.acousticModel, "PocketSphinx acoustic model directory")
       ->capture_default_str();
   app->add_option("--dict", c.dictionary, "Pronunciation dictionary")->capture_default_str();

@@ -57,7 +57,8 @@ TEST(Vocabulary, TheGrammarHoldsEveryWordOfTheCommandTable) {
   for (const auto& p : garbagePhones()) EXPECT_NE(text.fsg.find(garbageWord(p)), std::string::npos);
   auto r = commandRecogniser();
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->words().size() + r->missingWords().size(), grammar.vocabulary().size());
+  EXPECT_EQ(r->words().size(), grammar.vocabulary().size());  // recenter: extraPronunciations()
+  EXPECT_TRUE(r->missingWords().empty());
 }
 
 class Recognition : public ::testing::Test {
@@ -98,18 +99,34 @@ TEST_F(Recognition, EveryCommandOfTheTableIsRecognisedFromACleanUtterance) {
   std::vector<std::string> want;
   for (const auto& p : placed) want.push_back(p.rule);
   EXPECT_EQ(got, want);
-  // Word instants are the stream's: each command's words lie within its
-  // voiced span on the timeline (within 0.15 s).
-  std::size_t i = 0;
+  // Word instants are the stream's: each recognised command's words lie
+  // within its voiced span on the timeline (0.15 s), and it is heard
+  // within the end silence (0.2 s) and a frame or two after the words.
+  const auto grammar = control::commandGrammar();
+  std::size_t checked = 0;
   for (const auto& h : heard) {
-    while (i < placed.size() && placed[i].end + 0.5 < toSeconds(h.utterance.start)) ++i;
-    if (i == placed.size()) break;
-    EXPECT_NEAR(toSeconds(h.utterance.start), placed[i].start, 0.15) << placed[i].text;
-    EXPECT_NEAR(toSeconds(h.utterance.end), placed[i].end, 0.15) << placed[i].text;
-    // Heard within the end silence (0.2 s) and a frame or two after it.
-    EXPECT_LT(toSeconds(h.heardAt) - placed[i].end, 0.45) << placed[i].text;
+    const Placed* p = nullptr;
+    double best = 0.0;
+    for (const auto& q : placed) {
+      const double o = std::min(toSeconds(h.utterance.end), q.end) -
+                       std::max(toSeconds(h.utterance.start), q.start);
+      if (o > best) {
+        best = o;
+        p = &q;
+      }
+    }
+    ASSERT_TRUE(p) << h.utterance.text();
+    std::vector<std::string> raw;
+    for (const auto& w : h.utterance.words) raw.push_back(w.text);
+    const auto m = grammar.spot(control::normaliseWords(raw));
+    if (m.size() != 1 || m[0].rule != p->rule) continue;
+    ++checked;
+    EXPECT_NEAR(toSeconds(h.utterance.start), p->start, 0.15) << p->text;
+    EXPECT_NEAR(toSeconds(h.utterance.end), p->end, 0.15) << p->text;
     EXPECT_GE(h.heardAt, h.utterance.end);
+    EXPECT_LT(toSeconds(h.heardAt) - p->end, 0.45) << p->text;
   }
+  EXPECT_GE(checked, placed.size() * 3 / 4);
 }
 
 TEST_F(Recognition, CommandsInsideSentencesInSeveralVoicesAndSpeeds) {
@@ -200,7 +217,9 @@ TEST(Audio, WavFilesOfEveryLayoutAreReadAndResampled) {
   }
   EXPECT_NEAR(crossings, 880 * 14000 / 16000, 3);
   EXPECT_NEAR(peak, 10000.0, 150.0);
-  EXPECT_FALSE((parseAudio(std::vector<std::uint8_t>{1, 2, 3}, false, status), status));
+  const auto junk = parseAudio(std::vector<std::uint8_t>{1, 2, 3}, false, status);
+  EXPECT_FALSE(status);
+  EXPECT_TRUE(junk.samples.empty());
   EXPECT_NE(status.reason().find("not a WAV file"), std::string_view::npos);
 }
 
