@@ -49,6 +49,10 @@ std::unique_ptr<Recogniser> Recogniser::create(const RecogniserConfig& c,
                                    "-dict", c.dictionary,
                                    "-samprate", std::to_string(kSampleRateHz),
                                    "-remove_silence", "no",
+                                   // Digital silence (exact zeros: generated or gated audio)
+                                   // upsets the live cepstral mean; a half-bit of dither
+                                   // keeps it sane.
+                                   "-dither", "yes",
                                    "-logfn", "/dev/null"};
   for (const auto& [name, value] : c.options) {
     args.push_back(name);
@@ -90,7 +94,7 @@ std::unique_ptr<Recogniser> Recogniser::create(const RecogniserConfig& c,
         ckd_free(pron);
         return found;
       },
-      c.garbageProbability);
+      c.garbageProbability, c.shortCommandBoost);
   if (text.words.empty()) {
     status = {Errc::InvalidArgument, "speech: the command grammar has no word in the dictionary"};
     return nullptr;
@@ -120,6 +124,8 @@ void Recogniser::start(Instant origin) {
   inUtterance_ = false;
   origin_ = origin;
   stats_ = {};
+  ps_start_stream(decoder_->ps);
+  streamFrames_ = 0;
   pending_.clear();
   lead_.clear();
   speechRun_ = silenceRun_ = 0;
@@ -190,6 +196,11 @@ void Recogniser::endUtterance() {
   ps_end_utt(ps);
   inUtterance_ = false;
   lead_.clear();
+  // Segment frames count from the start of the decoder's stream, which
+  // holds only the utterances' frames: this utterance's frame 0 is the
+  // stream frame after the previous utterances'.
+  const auto base = static_cast<int>(streamFrames_);
+  streamFrames_ += static_cast<std::uint64_t>(std::max(0, ps_get_n_frames(ps)));
   const Instant uttOrigin =
       origin_ + fromSeconds(static_cast<double>(uttStartSample_) / kSampleRateHz);
   control::Utterance u;
@@ -198,6 +209,8 @@ void Recogniser::endUtterance() {
     if (!w || w[0] == '<' || w[0] == '[' || w[0] == '(' || isGarbageWord(w)) continue;
     int sf = 0, ef = 0;
     ps_seg_frames(seg, &sf, &ef);
+    sf = std::max(0, sf - base);
+    ef = std::max(sf, ef - base);
     std::string word(w);
     // Alternative pronunciations are "word(2)".
     if (const auto paren = word.find('('); paren != std::string::npos) word.resize(paren);

@@ -50,7 +50,10 @@ struct RecogniserConfig {
   std::string dictionary = "/usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict";
   /// The spotting threshold: probability of one garbage phone against a
   /// command word (vocabulary.hpp). Tuned on the benchmark corpus.
-  double garbageProbability = 1e-6;
+  double garbageProbability = 0.1;
+  /// One-word commands ("puff", "bounce") enter the grammar this many
+  /// times more readily than longer ones (vocabulary.hpp).
+  double shortCommandBoost = 3.0;
   /// Silence that ends an utterance.
   Duration endSilence = std::chrono::milliseconds(200);
   /// Audio kept before the speech's start and given to the decoder.
@@ -117,6 +120,7 @@ class Recogniser {
   std::size_t speechRun_ = 0, silenceRun_ = 0;
   double noiseFloorDb_ = 0.0;
   bool haveFloor_ = false;
+  std::uint64_t streamFrames_ = 0;  ///< frames the decoder searched in this stream
   RecogniserStats stats_;
   std::vector<std::string> words_;
   std::vector<std::string> missing_;

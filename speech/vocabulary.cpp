@@ -38,7 +38,7 @@ bool isGarbageWord(std::string_view word) {
 
 GrammarText commandFsg(const control::Grammar& grammar,
                        const std::function<bool(const std::string&)>& inDictionary,
-                       double garbageProbability) {
+                       double garbageProbability, double shortBoost) {
   GrammarText out;
   std::set<std::string> used, missing;
   struct Arc {
@@ -69,8 +69,13 @@ GrammarText commandFsg(const control::Grammar& grammar,
           missing.insert(w);
         }
       }
-      // Entering a rule from the hub shares the command mass among rules.
-      const double entry = from == kHub ? 1.0 / static_cast<double>(rules.size()) : 1.0;
+      // Entering a rule from the hub shares the command mass among rules;
+      // a one-word command has few phones to outscore the garbage loop
+      // with, and gets `shortBoost` times the share.
+      const double share = 1.0 / static_cast<double>(rules.size());
+      const bool oneWord = std::count_if(el.begin(), el.end(),
+                                         [](const auto& x) { return !x.optional; }) == 1;
+      const double entry = from == kHub ? share * (oneWord ? shortBoost : 1.0) : 1.0;
       for (const auto& w : choices)
         arcs.push_back({from, to, entry / static_cast<double>(choices.size()), w});
       if (el[e].optional && !(from == kHub && to == kHub)) arcs.push_back({from, to, entry, ""});

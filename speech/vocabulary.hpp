@@ -43,6 +43,6 @@ struct GrammarText {
 /// slots are left out), keeping only words `inDictionary` accepts.
 [[nodiscard]] GrammarText commandFsg(const control::Grammar& grammar,
                                      const std::function<bool(const std::string&)>& inDictionary,
-                                     double garbageProbability);
+                                     double garbageProbability, double shortBoost = 1.0);
 
 }  // namespace director::speech

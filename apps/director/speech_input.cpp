@@ -23,6 +23,9 @@ void addRecogniserOptions(CLI::App* app, speech::RecogniserConfig& c) {
                   "Spotting threshold: probability of one garbage phone against a command word "
                   "(higher: fewer false commands, more misses)")
       ->capture_default_str();
+  app->add_option("--short-boost", c.shortCommandBoost,
+                  "How much more readily one-word commands enter the grammar")
+      ->capture_default_str();
   app->add_option_function<int>(
          "--end-silence-ms", [&c](int ms) { c.endSilence = std::chrono::milliseconds(ms); },
          "Silence that ends an utterance (default 200)");

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -66,6 +67,7 @@ void decode(Recogniser& r, const std::vector<std::int16_t>& samples, std::vector
     std::vector<std::string> raw;
     for (const auto& w : u.words) raw.push_back(w.text);
     const auto rules = grammar.spot(control::normaliseWords(raw));
+    if (std::getenv("BENCH_SPEECH_DEBUG")) std::fprintf(stderr, "heard %.2f-%.2f: %s\n", toSeconds(u.start), toSeconds(u.end), u.text().c_str());
     if (rules.empty()) return;
     const double us = toSeconds(u.start), ue = toSeconds(u.end);
     Placed* best = nullptr;
@@ -106,7 +108,7 @@ double percentile(std::vector<double> v, double p) {
 int main(int argc, char** argv) {
   std::size_t voicesWanted = 4, perCombo = 20;
   double unrelatedMinutes = 10.0;
-  std::string jsonPath;
+  std::string jsonPath, voiceList;
   RecogniserConfig config;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -114,10 +116,27 @@ int main(int argc, char** argv) {
     if (a == "--utterances-per-voice-speed") perCombo = std::stoul(argv[i + 1]);
     if (a == "--unrelated-minutes") unrelatedMinutes = std::stod(argv[i + 1]);
     if (a == "--garbage") config.garbageProbability = std::stod(argv[i + 1]);
+    if (a == "--short-boost") config.shortCommandBoost = std::stod(argv[i + 1]);
+    if (a == "--vad-threshold-db") config.vadThresholdDb = std::stod(argv[i + 1]);
     if (a == "--json") jsonPath = argv[i + 1];
+    if (a == "--voice-list") {
+      // comma-separated espeak-ng voices instead of the default list
+      voiceList = argv[i + 1];
+    }
   }
-  const std::vector<std::string> voices = {"en-us", "en-gb-x-rp", "en-us+f3", "en-us+m3",
-                                           "en-gb-scotland"};
+  // espeak-ng's Klatt voices (its closest to natural speech; the en-us
+  // acoustic model hears its default formant voices much worse:
+  // docs/performance.md § Speech), then an RP accent.
+  std::vector<std::string> voices = {"en-us+klatt", "en-us+klatt2", "en-us+klatt3", "en-us+klatt4",
+                                     "en-us+klatt5", "en-us+klatt6", "en-gb-x-rp+klatt2"};
+  if (!voiceList.empty()) {
+    voices.clear();
+    for (std::size_t a = 0; a <= voiceList.size();) {
+      const auto comma = std::min(voiceList.find(',', a), voiceList.size());
+      voices.push_back(voiceList.substr(a, comma - a));
+      a = comma + 1;
+    }
+  }
   const std::vector<int> speeds = {130, 165, 200};
   // Sentences a command is said inside ("{}" is the command).
   const std::vector<std::string> carriers = {
@@ -175,6 +194,12 @@ int main(int argc, char** argv) {
         at += static_cast<double>(clip.size()) / kSampleRateHz + 0.8;
       }
       t.pad(1.0);
+      if (const char* dump = std::getenv("BENCH_SPEECH_DUMP")) {
+        std::ofstream(std::string(dump) + "-" + voices[v] + "-" + std::to_string(wpm) + ".raw",
+                      std::ios::binary)
+            .write(reinterpret_cast<const char*>(t.samples.data()),
+                   static_cast<std::streamsize>(t.samples.size() * 2));
+      }
       auto cleanPlaced = placed;
       decode(*recogniser, t.samples, cleanPlaced, clean);
       auto noisyPlaced = placed;

@@ -24,7 +24,7 @@ namespace {
 std::vector<std::int16_t> alsaFilePcm(const std::string& pcmName) {
   testing::Timeline t;
   t.place(testing::speak("fly like this"), 0.3);
-  t.place(testing::speak("hold the head like this", "en-gb-x-rp"), 2.5);
+  t.place(testing::speak("hold the head like this", "en-us+klatt2"), 2.5);
   t.pad(1.0);
   const std::string raw = testing::scratch("capture.raw");
   {

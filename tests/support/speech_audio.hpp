@@ -23,7 +23,7 @@ inline std::string scratch(const std::string& name) {
 
 /// `text` spoken by espeak-ng with `voice` at `wpm` words per minute,
 /// read back through speech::parseAudio and resampled to 16 kHz.
-inline std::vector<std::int16_t> speak(const std::string& text, const std::string& voice = "en-us",
+inline std::vector<std::int16_t> speak(const std::string& text, const std::string& voice = "en-us+klatt",
                                        int wpm = 160) {
   const std::string wav = scratch("say.wav");
   const std::string cmd = "espeak-ng -v " + voice + " -s " + std::to_string(wpm) + " -w " + wav +
