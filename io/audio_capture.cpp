@@ -1,4 +1,8 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements audio_capture.hpp: Audio capture from an ALSA PCM (a microphone, "default", a
+///        PulseAudio or PipeWire device through ALSA's pulse plugin, or a PCM defined in an ALSA
+///        configuration) as 16 kHz mono 16-bit samples, on a capture thread of its own.
 #include "io/audio_capture.hpp"
 
 #include <alsa/asoundlib.h>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements report.hpp: The bench's reports, as plain functions of a RunResult.
 #include "scenario/report.hpp"
 
 #include <algorithm>
@@ -94,6 +96,7 @@ std::string reportJson(const RunResult& r) {
                        {"explained_loss", d.explainedLoss},
                        {"resyncs", d.resyncs},
                        {"resets", d.resets},
+                       {"reconnections", d.reconnections},
                        {"stale_frames", d.staleFrames},
                        {"inter_arrival_ms", distributionJson(distributionOf(d.interArrivalMs))},
                        {"rate_series", seriesJson(d.rateSeries)}});

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements audio.hpp: Audio as the recogniser takes it.
 #include "speech/audio.hpp"
 
 #include <algorithm>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements live_speech.hpp: The recogniser as a control::SpeechSource for a real-time
+///        event loop.
 #include "speech/live_speech.hpp"
 
 namespace director::speech {

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements recogniser.hpp: The speech recogniser.
 #include "speech/recogniser.hpp"
 
 #include <pocketsphinx.h>

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements vocabulary.hpp: The recogniser's language, generated from the controller's one
+///        command table.
 #include "speech/vocabulary.hpp"
 
 #include <algorithm>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director flock read`: run the Flock of Birds driver session against a
-// real flock (serial port, USB-serial adapter) or an emulator (pty, TCP)
-// and print its samples, events and a summary.
+/// @file
+/// @brief `director flock read`: the Flock of Birds driver session against a
+///        real flock (serial port, USB-serial adapter) or an emulator (pty,
+///        TCP), printing its samples, events and a summary.
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -15,7 +16,6 @@
 #include "apps/director/host_link.hpp"
 #include "drivers/flock_of_birds/session.hpp"
 #include "io/link_spec.hpp"
-#include "io/signals.hpp"
 
 namespace director::app {
 namespace {
@@ -100,46 +100,23 @@ int runRead(const ReadOptions& o) {
   }
 
   Session session(runner, ports, config);
-  std::uint64_t samples = 0;
-  bool ranOnce = false;
   session.onSample([&](const Sample& s) {
-    ++samples;
     if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const SessionEvent& e) {
-    ranOnce |= e.kind == SessionEvent::Kind::State && session.state() == SessionState::Running;
-    const bool bad =
-        e.kind == SessionEvent::Kind::DeviceError || e.kind == SessionEvent::Kind::StepFailed ||
-        e.kind == SessionEvent::Kind::Watchdog || e.kind == SessionEvent::Kind::Warning;
-    if (bad) {
-      spdlog::warn("{}: {}", eventKindName(e.kind), e.text);
-    } else {
-      spdlog::info("{}: {}", eventKindName(e.kind), e.text);
-    }
-  });
-  if (Status st = session.start(); !st) {
-    spdlog::error("{}", st.reason());
+  // Let STREAM STOP and SLEEP go out before closing.
+  const ReadRun run = runForRead(runner, session, o.output, "", 50ms);
+  if (!run.started) {
+    spdlog::error("{}", run.started.reason());
     return kExitCheckFailed;
   }
-  Timer end(runner);
-  if (o.output.durationSeconds > 0)
-    end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
-  io::runUntilSignal(runner);
-  session.stop();
-  runner.runUntil([] { return false; }, 50ms);  // let STREAM STOP and SLEEP go out
-  std::cout.flush();
-
-  const SessionCounters c = session.counters();
   for (const BirdCounters& b : session.birdCounters()) {
-    spdlog::info("bird {}: {} records, {} missed", b.address, b.records, b.missed);
+    spdlog::info("bird {}: {} records, {} lost", b.address, b.records, b.recordsLost);
   }
-  spdlog::info(
-      "{} samples; bytes {} (discarded {}), resyncs {}, watchdog resets {}, initialisations {}, "
-      "device errors {}",
-      samples, c.bytesReceived, c.bytesDiscarded, c.resyncs, c.watchdogResets, c.initialisations,
-      c.deviceErrors);
-  return ranOnce ? kExitOk : kExitCheckFailed;
+  const ProtocolCounters c = session.protocolCounters();
+  spdlog::info("{}; {} initialisations, {} device errors", countersText(c), c.initialisations,
+               c.deviceErrors);
+  return run.reachedRunning ? kExitOk : kExitCheckFailed;
 }
 
 }  // namespace

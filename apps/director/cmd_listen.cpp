@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// `director listen --audio FILE | --mic [DEVICE]`: the speech recogniser on
-// a file or a microphone; prints every recognised word and every command
-// spotted in it with their instants (text or JSON lines) and a summary.
+/// @file
+/// @brief `director listen --audio FILE | --mic [DEVICE]`: the speech recogniser on a file or a
+///        microphone; prints every recognised word and every command spotted in it with their
+///        instants (text or JSON lines) and a summary.
 #include <ctime>
 #include <iostream>
 #include <memory>

@@ -1,22 +1,22 @@
 // SPDX-License-Identifier: MIT
-// `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT]
-//  [--motion NAME|FILE] [--calibration FILE]`: the Body Model Server on a
-// rig (docs/rig.md). Prints `listening HOST:PORT` and `link <device> <spec>
-// <path>` per link, then a status line per device every second; logs device
-// events; stops cleanly on SIGINT/SIGTERM.
-#include <csignal>
+/// @file
+/// @brief `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT] [--motion NAME|FILE]
+///        [--calibration FILE]`: the Body Model Server on a rig (docs/rig.md). Prints `listening
+///        HOST:PORT` and `link <device> <spec> <path>` per link, then a status line per device
+///        every second; logs device events; stops cleanly on SIGINT/SIGTERM.
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
-#include <boost/asio/signal_set.hpp>
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/event_log.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/body/calibration.hpp"
 #include "io/file.hpp"
+#include "io/signals.hpp"
 #include "rig/live/live_rig.hpp"
 #include "server/bms_client.hpp"
 
@@ -35,10 +35,12 @@ struct ServeOptions {
 };
 
 std::string statusLine(const rig::DeviceStatus& s) {
+  const device::Counters& c = s.counters;
   return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
-                     "lost {}",
+                     "lost {}, watchdog {}, reconnections {}",
                      s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
-                     s.records, s.resyncs, s.discardedBytes, s.resets, s.lost);
+                     c.records, c.resyncs, c.bytesDiscarded, c.reinitialisations, c.recordsLost,
+                     c.watchdogExpiries, c.reconnections);
 }
 
 int runServe(const ServeOptions& o) {
@@ -69,7 +71,7 @@ int runServe(const ServeOptions& o) {
   motion::MotionScript script;
   std::string motionName;
   if (!loadMotionScript(o.motion, &script, &motionName)) return kExitUsage;
-  const motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
+  motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
 
   // The calibration the body model uses: --calibration, else the rig
   // file's, else (emulated devices) the emulated subject's own, else the
@@ -102,11 +104,17 @@ int runServe(const ServeOptions& o) {
   }
 
   io::RealtimeRunner runner;
+  // The script's time 0 is now, so `start: 5` in a motion script is 5 s
+  // after the server starts (not 5 s after the machine booted).
+  subject.setStart(runner.now());
   rig::LiveRigOptions options;
   options.server.address = endpoint->first;
   options.server.port = endpoint->second;
   options.server.maxClients = o.maxClients;
   options.seed = o.seed;
+  options.onLinkWarning = [](const std::string& device, const std::string& warning) {
+    spdlog::warn("{}: {}", device, warning);
+  };
   rig::LiveRig live(runner, rigFile, subject, calibration, options);
   if (Status s = live.start(); !s) {
     spdlog::error("{}", s.reason());
@@ -119,24 +127,8 @@ int runServe(const ServeOptions& o) {
   std::cout.flush();
   spdlog::info("rig '{}': model at {} Hz; calibration: {}; emulated motion: {}", rigFile.name,
                rigFile.modelUpdateHz, calibrationName, anyEmulated ? motionName : "none");
-  live.layer().onDeviceEvent([](const rig::DeviceEvent& e) {
-    const std::string line = fmt::format("{} {}: {}", rig::deviceName(e.device),
-                                         rig::deviceEventKindName(e.kind), e.text);
-    switch (e.kind) {
-      case rig::DeviceEvent::Kind::Error:
-      case rig::DeviceEvent::Kind::Watchdog:
-      case rig::DeviceEvent::Kind::Stale:
-        spdlog::warn("{}", line);
-        break;
-      case rig::DeviceEvent::Kind::Warning:
-      case rig::DeviceEvent::Kind::Reset:
-      case rig::DeviceEvent::Kind::Fresh:
-        spdlog::info("{}", line);
-        break;
-      default:
-        spdlog::debug("{}", line);
-        break;
-    }
+  live.layer().onDeviceEvent([](const device::Event& e) {
+    logEvent(e, fmt::format("{} {}", e.device, e.describe()));
   });
   if (live.server()) {
     live.server()->setEventHandler([](const server::ServerEvent& e) {
@@ -156,15 +148,10 @@ int runServe(const ServeOptions& o) {
                           std::cout.flush();
                         });
   }
-  bool stopping = false;
-  boost::asio::signal_set signals(runner.context(), SIGINT, SIGTERM);
-  signals.async_wait([&](const boost::system::error_code& e, int number) {
-    if (e || stopping) return;
-    stopping = true;
-    const char* name = number == SIGINT ? "SIGINT" : "SIGTERM";
+  io::StopSignals signals(runner, [&](std::string_view name) {
     spdlog::info("{}: stopping", name);
     statusTimer.stop();
-    live.stop(std::string("server stopping (") + name + ")", [&] { runner.stop(); });
+    live.stop("server stopping (" + std::string(name) + ")", [&] { runner.stop(); });
   });
   runner.run();
   for (const rig::DeviceStatus& s : live.layer().status()) spdlog::info("{}", statusLine(s));

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements speech_input.hpp: Audio files and recogniser options for the commands that
+///        take speech (`director listen`, `director direct --speech`, scenarios' speech:).
 #include "apps/director/speech_input.hpp"
 
 #include "core/director/commands.hpp"

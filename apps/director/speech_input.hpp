@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Audio files and recogniser options for the commands that take speech
-// (`director listen`, `director direct --speech`, scenarios' speech:).
+/// @file
+/// @brief Audio files and recogniser options for the commands that take speech (`director listen`,
+///        `director direct --speech`, scenarios' speech:).
 #pragma once
 
 #include <memory>

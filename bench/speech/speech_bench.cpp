@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
-// bench_speech: the recogniser on a generated corpus (espeak-ng voices and
-// speeds, clean and with sox's pink noise at 10 dB SNR, commands alone and
-// inside sentences, and unrelated speech). Prints the figures of
-// docs/performance.md § Speech and writes them as JSON (--json FILE).
-//
-//   bench_speech [--voices N] [--utterances-per-voice-speed N]
-//                [--unrelated-minutes M] [--garbage P] [--json FILE]
+/// @file
+/// @brief bench_speech: the recogniser on a generated corpus (espeak-ng voices and speeds, clean
+///        and with sox's pink noise at 10 dB SNR, commands alone and inside sentences, and
+///        unrelated speech). Prints the figures of docs/performance.md § Speech and writes them as
+///        JSON (--json FILE).
+///
+///   bench_speech [--voices N] [--utterances-per-voice-speed N]
+///                [--unrelated-minutes M] [--garbage P] [--json FILE]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

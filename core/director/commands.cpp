@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements commands.hpp: The controller's one command table.
 #include "core/director/commands.hpp"
 
 #include <vector>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements features.hpp: Chapter 5.4's featural analysis of a segmented example.
 #include "core/segment/features.hpp"
 
 #include <algorithm>

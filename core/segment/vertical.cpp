@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+/// @file
+/// @brief Implements vertical.hpp: Chapter 5.1's new feature for the segmenter.
 #include "core/segment/vertical.hpp"
 
 #include <algorithm>

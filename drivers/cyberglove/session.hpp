@@ -9,11 +9,12 @@
 /// SimWire and in real time over a serial port or pty. Two gloves means two
 /// sessions, each on its own port (the thesis rig).
 ///
-/// Procedure (spec §10): Ctrl-C and drain; optionally Ctrl-R and wait for
-/// `12 0D 0A 00`; `?G` must be 3; read `?S`, `?K`, `?R` (and `?V`, `?i`);
-/// set M, N, U, D, F, T explicitly, checking each `X 00`; then `S` (stream)
-/// or `G` on a host timer (poll). A watchdog re-initialises when records
-/// stop; failed attempts are retried.
+/// Procedure (spec §10; the plan is init_plan.cpp, a device::StepProgram):
+/// Ctrl-C and drain; optionally Ctrl-R and wait for `12 0D 0A 00`; `?G`
+/// must be 3; read `?S`, `?K`, `?R` (and `?V`, `?i`); set M, N, U, D, F, T
+/// explicitly, checking each `X 00`; then `S` (stream) or `G` on a host
+/// timer (poll). A watchdog re-initialises when records stop; failed
+/// attempts are retried.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "core/device/step_program.hpp"
+#include "core/device/stream_loss.hpp"
+#include "core/device/vocabulary.hpp"
 #include "core/executor.hpp"
 #include "core/link/link.hpp"
 #include "core/timing.hpp"
@@ -127,44 +131,41 @@ struct Sample {
   }
 };
 
-struct SessionEvent {
-  enum class Kind : std::uint8_t {
-    StateChanged,
-    Identified,  ///< ?G/?S/?K/?R answered; detail has the summary
-    Configured,
-    RateAboveAchievable,  ///< §6.2 model: the glove will flag records with es
-    GloveUnplugged,       ///< ?G ≠ 3, `e g` in records, or status bit 0 (edge)
-    GlovePlugged,         ///< back (edge)
-    SamplingTooFast,      ///< `e s` in records (edge)
-    SamplingOk,           ///< `e s` gone (edge)
-    SyncTooFast,          ///< `e y` in records (edge)
-    ReplyTimeout,         ///< a command went unanswered
-    CommandRejected,      ///< a set command came back with `e c`
-    StopUnacknowledged,   ///< no `03 00` after Ctrl-C (§10 step 8 expects it)
-    ResetDone,            ///< `12 0D 0A 00` arrived
-    ResetUnanswered,      ///< no reply to Ctrl-R (not fatal, §10 step 3)
-    DeviceReset,          ///< an unsolicited `12 0D 0A 00`: the CGIU restarted by itself
-    WatchdogExpired,
-    Reinitialising,
-    HandMismatch,
-    AttemptFailed,  ///< an initialisation attempt failed; detail says why
-    LinkHungUp,     ///< the port went away; the session is Idle
-  };
-  Kind kind = Kind::StateChanged;
-  Instant at{};
-  SessionState state = SessionState::Idle;
-  std::string detail;
+/// What the session reports (device::Event::code); kinds and severities
+/// are decided once, in eventSpec()'s table.
+enum class EventCode : std::uint16_t {
+  StateChanged,
+  Identified,  ///< ?G/?S/?K/?R answered; the text has the summary
+  Configured,
+  RateAboveAchievable,  ///< §6.2 model: the glove will flag records with es
+  GloveUnplugged,       ///< ?G ≠ 3, `e g` in records, or status bit 0 (edge)
+  GlovePlugged,         ///< back (edge)
+  SamplingTooFast,      ///< `e s` in records (edge)
+  SamplingOk,           ///< `e s` gone (edge)
+  SyncTooFast,          ///< `e y` in records (edge)
+  ReplyTimeout,         ///< a command went unanswered
+  CommandRejected,      ///< a set command came back with `e c`
+  StopUnacknowledged,   ///< no `03 00` after Ctrl-C (§10 step 8 expects it)
+  ResetDone,            ///< `12 0D 0A 00` arrived
+  ResetUnanswered,      ///< no reply to Ctrl-R (not fatal, §10 step 3)
+  DeviceReset,          ///< an unsolicited `12 0D 0A 00`: the CGIU restarted by itself
+  WatchdogExpired,
+  Reinitialising,
+  HandMismatch,
+  AttemptFailed,  ///< an initialisation attempt failed; the text says why
+  LinkHungUp,     ///< the port went away; the session is Idle until started again
+  Reconnected,    ///< started again on a port that had gone away and come back
 };
+[[nodiscard]] const device::EventSpec& eventSpec(EventCode code);
+[[nodiscard]] inline bool is(const device::Event& e, EventCode code) {
+  return e.code == static_cast<std::uint16_t>(code);
+}
 
-[[nodiscard]] std::string_view sessionEventName(SessionEvent::Kind k);
-
-struct SessionCounters {
-  std::uint64_t samples = 0;
+/// The shared counters and what only the glove session counts.
+struct ProtocolCounters : device::Counters {
   std::uint64_t samplesWithErrors = 0;  ///< carried eg / es / ey
   std::uint64_t attempts = 0;           ///< initialisation attempts begun
   std::uint64_t attemptsFailed = 0;
-  std::uint64_t reinitialisations = 0;  ///< watchdog, poll timeouts or device reset
-  std::uint64_t watchdogExpiries = 0;
   std::uint64_t replyTimeouts = 0;
   std::uint64_t pollsSent = 0;
   std::uint64_t pollTimeouts = 0;
@@ -173,33 +174,39 @@ struct SessionCounters {
   std::uint64_t deviceResets = 0;  ///< unsolicited reset banners
 };
 
-class GloveSession {
+/// A step of the glove's plan: its replies are the codec's.
+using GloveStep = device::Step<Reply>;
+
+class Session final : public device::Session {
  public:
   using SampleHandler = std::function<void(const Sample&)>;
-  using EventHandler = std::function<void(const SessionEvent&)>;
 
-  GloveSession(Executor& executor, link::HostEnd& host, SessionConfig config);
-  ~GloveSession();
-  GloveSession(const GloveSession&) = delete;
-  GloveSession& operator=(const GloveSession&) = delete;
+  Session(Executor& executor, link::HostEnd& host, SessionConfig config);
+  ~Session() override;
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
   void onSample(SampleHandler h) { sampleHandler_ = std::move(h); }
-  void onEvent(EventHandler h) { eventHandler_ = std::move(h); }
+  void onEvent(EventHandler h) override { eventHandler_ = std::move(h); }
 
   /// Sets the host line, then initialises and enters the configured mode.
-  /// From Ready it only restarts sampling.
-  void start();
+  /// From Ready it only restarts sampling. A line the link refuses is an
+  /// event (AttemptFailed), not an error: the attempt goes on.
+  Status start() override;
   /// Stops streaming or polling (Ctrl-C, waits for `03 00`), then Ready.
-  void stop();
+  Status stop() override;
   /// Ctrl-C, Ctrl-R, waits for the restart (§2.1), re-identifies,
   /// reconfigures and resumes the mode that was running (or Ready).
   void reset();
 
-  [[nodiscard]] SessionState state() const { return state_; }
+  [[nodiscard]] device::State state() const override;
+  [[nodiscard]] std::string_view stateText() const override { return sessionStateName(state_); }
+  [[nodiscard]] device::Counters counters() const override { return protocolCounters(); }
+  [[nodiscard]] SessionState protocolState() const { return state_; }
+  [[nodiscard]] ProtocolCounters protocolCounters() const;
   [[nodiscard]] const GloveInfo& info() const { return info_; }
   [[nodiscard]] const GloveSetup& setup() const { return setup_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }
-  [[nodiscard]] const SessionCounters& counters() const { return counters_; }
   [[nodiscard]] const DecoderCounters& decoderCounters() const { return decoder_.counters(); }
   /// The watchdog in force (config or derived from the rate).
   [[nodiscard]] Duration watchdogTimeout() const;
@@ -207,37 +214,27 @@ class GloveSession {
   [[nodiscard]] bool gloveUnplugged() const { return unplugged_; }
 
  private:
-  struct Step {
-    Bytes bytes;
-    Expectation expect;
-    Duration timeout{};
-    bool optional = false;
-    std::string what;
-    /// Runs on the reply (or at once for an action step, which has no
-    /// bytes). False: stop here (the handler failed the attempt or paused it).
-    std::function<bool(const Reply&)> onReply;
-    std::function<void()> onTimeout;    ///< optional steps: what to note on a timeout
-    std::optional<SessionState> state;  ///< the state while this step runs
-  };
   enum class Target : std::uint8_t { Ready, Stream, Poll };
 
   void setState(SessionState s);
-  void emit(SessionEvent::Kind k, std::string detail = {});
+  void emit(EventCode code, std::string text = {});
   void receive(std::span<const std::uint8_t> data, Instant at);
   void handleRecord(const RecordEvent& ev);
   void handleReply(const Reply& reply);
 
+  // The plan (init_plan.cpp).
   void beginAttempt(bool withReset);
-  Step queryStep(std::uint8_t letter, std::size_t payload, std::string what,
-                 std::function<bool(const Reply&)> onPayload);
-  Step gloveOkStep();
-  Step setStep(Bytes bytes, std::string what);
-  void queueIdentify();
-  bool queueConfigure();
-  void runNextStep();
+  GloveStep exchangeStep(Bytes bytes, Expectation expect, Duration timeout, std::string what,
+                         SessionState state);
+  GloveStep queryStep(std::uint8_t letter, std::size_t payload, std::string what,
+                      std::function<bool(const Reply&)> onPayload);
+  GloveStep gloveOkStep();
+  GloveStep setStep(Bytes bytes, std::string what);
+  std::vector<GloveStep> identifyPlan();
+  bool configurePlan(std::vector<GloveStep>& plan);
+
   void dispatch();
   [[nodiscard]] Duration pollReplyTimeout() const;
-  void stepTimedOut(std::uint64_t id);
   void attemptFailed(const std::string& why);
   void enterTarget();
   void reinitialise(const std::string& why);
@@ -261,14 +258,13 @@ class GloveSession {
   GloveInfo info_;
   GloveSetup setup_;
   bool configured_ = false;
+  bool recovering_ = false;  ///< initialising again after a fault (state(): Recovering)
   bool unplugged_ = false;
   bool tooFast_ = false;
   bool syncTooFast_ = false;
 
-  std::deque<Step> steps_;
-  std::optional<Step> active_;
-  std::uint64_t stepId_ = 0;  ///< identifies the step a timeout belongs to
-  Timer stepTimer_;
+  device::StepProgram<Reply> program_;
+  Timer stepTimer_;  ///< the wait for `03 00` after stop()
   Timer watchdog_;
   Timer retryTimer_;
   PeriodicTimer pollTicker_;
@@ -282,7 +278,9 @@ class GloveSession {
   std::int64_t unwrappedTicks_ = 0;
   std::deque<std::pair<std::uint64_t, Duration>> offsetWindow_;
 
-  SessionCounters counters_;
+  ProtocolCounters counters_;
+  device::LinkLoss linkLoss_;
+  device::StreamLossMeter loss_;  ///< streaming: records lost by time
   std::uint64_t sequence_ = 0;
 };
 

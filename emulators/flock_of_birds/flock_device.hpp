@@ -26,7 +26,7 @@
 #include "core/link/link.hpp"
 #include "core/random.hpp"
 #include "drivers/flock_of_birds/codec.hpp"
-#include "emulators/flock_of_birds/device_faults.hpp"
+#include "core/device/faults.hpp"
 #include "emulators/flock_of_birds/sensor_source.hpp"
 
 namespace director::fob::emu {
@@ -107,6 +107,8 @@ struct DeviceCounters {
   std::uint64_t cyclesSkippedLineBusy = 0;
   std::uint64_t cyclesSuppressed = 0;  ///< stream cycles not sent: XOFF, DTR low or silence
   std::uint64_t resets = 0;            ///< power-ups after RTS, FBB RESET or a reset fault
+  std::uint64_t rtsResets =
+      0;  ///< §1.1: power-ups because the host dropped RTS after holding it high
   std::uint64_t autoConfigs = 0;
   std::uint64_t faultsFired = 0;
 };
@@ -151,9 +153,11 @@ class FlockDevice {
   /// PortLayout::PortPerBird: the cable of the unit at `fbbAddress`.
   Status attach(int fbbAddress, link::DeviceEnd& end);
 
-  /// Device faults on demand (device_faults.hpp): now, or after a delay.
-  void injectFault(const DeviceFault& fault);
-  void scheduleFault(const DeviceFault& fault, Duration after);
+  /// A device fault, now (emulators/flock_of_birds/faults.hpp lists the
+  /// kinds and their defaults; `fault.at` is the caller's business, e.g.
+  /// device::FaultSchedule). InvalidArgument for a kind the flock does not
+  /// make, or a bad bird or error code.
+  Status inject(const device::Fault& fault);
 
   [[nodiscard]] DeviceStatus status() const;
   [[nodiscard]] const DeviceCounters& counters() const;

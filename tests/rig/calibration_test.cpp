@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// The three calibration procedures of thesis 3.2.2 e end to end from
-// emulated poses: the scripted subject performs each plan (the built-in
-// calibrate-* motions), the emulators send it over SimWires at the thesis
-// rates, the real drivers decode it, the device layer adapts it to the body
-// model's inputs, and the calibrators measure those; the result is compared
-// with the subject's truth. (tests/core/motion/calibration_test.cpp does the
-// same without emulators, wires and drivers.)
+/// @file
+/// @brief The three calibration procedures of thesis 3.2.2 e end to end from emulated poses: the
+///        scripted subject performs each plan (the built-in calibrate-* motions), the emulators
+///        send it over SimWires at the thesis rates, the real drivers decode it, the device layer
+///        adapts it to the body model's inputs, and the calibrators measure those; the result is
+///        compared with the subject's truth. (tests/core/motion/calibration_test.cpp does the same
+///        without emulators, wires and drivers.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -68,8 +68,8 @@ struct ProcedureRun {
     ASSERT_LT(sched.now(), kProcedureStart) << "the drivers took too long to start";
     sched.runUntil(kProcedureStart + fromSeconds(*script.duration()));
     for (const DeviceStatus& d : sim.layer().status()) {
-      EXPECT_EQ(d.resets, 0u) << d.name;
-      EXPECT_EQ(d.lost, 0u) << d.name;
+      EXPECT_EQ(d.counters.reinitialisations, 0u) << d.name;
+      EXPECT_EQ(d.counters.recordsLost, 0u) << d.name;
     }
   }
 
@@ -88,7 +88,7 @@ TEST(CalibrationThroughTheRig, GlovesRecoverEachSensorsOffsetAndGain) {
   body::GloveCalibrator right(Side::Right, sensors, kProcedureStart);
   p.run([&](const BodyInput& in) {
     if (const auto* g = std::get_if<body::GloveSample>(&in.sample)) {
-      (in.device == DeviceId::LeftGlove ? left : right).add(*g);
+      (in.device == "glove-left" ? left : right).add(*g);
     }
   });
   for (Side side : {Side::Left, Side::Right}) {

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The microphone path without a sound card: an ALSA PCM defined by a test
-// configuration (the `file` plugin reading a file of 16 kHz s16le audio
-// in front of a `null` PCM) is captured by io::AudioCapture exactly as a
-// microphone would be, and the recogniser hears commands through
-// speech::LiveSpeech on its worker thread.
+/// @file
+/// @brief The microphone path without a sound card: an ALSA PCM defined by a test configuration
+///        (the `file` plugin reading a file of 16 kHz s16le audio in front of a `null` PCM) is
+///        captured by io::AudioCapture exactly as a microphone would be, and the recogniser hears
+///        commands through speech::LiveSpeech on its worker thread.
 #include <gtest/gtest.h>
 
 #include <condition_variable>

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The recogniser on real audio: espeak-ng's voices saying every command of
-// the table, commands inside sentences, in noise from sox, word instants
-// in the stream's time base, and the vocabulary made from the table.
-// The audio is generated once per program (SetUpTestSuite).
+/// @file
+/// @brief The recogniser on real audio: espeak-ng's voices saying every command of the table,
+///        commands inside sentences, in noise from sox, word instants in the stream's time base,
+///        and the vocabulary made from the table. The audio is generated once per program
+///        (SetUpTestSuite).
 #include <gtest/gtest.h>
 
 #include <map>

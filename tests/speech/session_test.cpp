@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The thesis's session (1.3) as audio: espeak-ng says the director's
-// lines at the transcript's instants, the recogniser hears them, and with
-// the same scripted motion the controller sends the same bee commands as
-// it does from the transcript.
+/// @file
+/// @brief The thesis's session (1.3) as audio: espeak-ng says the director's lines at the
+///        transcript's instants, the recogniser hears them, and with the same scripted motion the
+///        controller sends the same bee commands as it does from the transcript.
 #include <gtest/gtest.h>
 
 #include "core/director/commands.hpp"

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Test audio made in the test: espeak-ng speaks, sox makes noise, and
-// clips are laid out on a timeline at known instants (16 kHz mono).
+/// @file
+/// @brief Test audio made in the test: espeak-ng speaks, sox makes noise, and clips are laid out on
+///        a timeline at known instants (16 kHz mono).
 #pragma once
 
 #include <cmath>

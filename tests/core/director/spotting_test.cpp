@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Word spotting in whole sentences, every Table 4.2 motor program by
-// voice (chapter 5.1), the modifiers (5.3), the example's features turned
-// into motor parameters (5.4), and fusion timed by the command's own words.
+/// @file
+/// @brief Word spotting in whole sentences, every Table 4.2 motor program by voice (chapter 5.1),
+///        the modifiers (5.3), the example's features turned into motor parameters (5.4), and
+///        fusion timed by the command's own words.
 #include <gtest/gtest.h>
 
 #include "core/creatures/bee_protocol.hpp"

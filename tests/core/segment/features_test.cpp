@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Chapter 5.4's featural analysis on scripted gestures of known period and
-// amplitude: the recovered values within 5 %; and 5.1's vertical activity.
+/// @file
+/// @brief Chapter 5.4's featural analysis on scripted gestures of known period and amplitude: the
+///        recovered values within 5 %; and 5.1's vertical activity.
 #include <gtest/gtest.h>
 
 #include <cmath>

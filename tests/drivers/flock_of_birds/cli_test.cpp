@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 3: `director emulate flock` as a user runs it: start the program,
-// read its `link <unit> <path>` line, drive the flock with the session over
-// the pty it printed, then stop it with SIGINT.
+/// @file
+/// @brief Ring 3: `director emulate flock` as a user runs it: start the program, read its `link
+///        <unit> <path>` line, drive the flock with the session over the pty it printed, then stop
+///        it with SIGINT.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -45,7 +46,7 @@ TEST(FobCli, EmulateFlockServesAPtyUntilSigint) {
   ASSERT_TRUE(session.start().isOk());
   ASSERT_TRUE(runner.runUntil([&] { return samples >= 100; }, 10s));
   EXPECT_EQ(session.info().model, "6DFOB");
-  session.stop();
+  EXPECT_TRUE(session.stop());
   runner.runUntil([] { return false; }, 50ms);
   EXPECT_EQ(emulator.stop(SIGINT), 0);
   EXPECT_NE(access(link.c_str(), F_OK), 0) << "the symlink is removed on exit";

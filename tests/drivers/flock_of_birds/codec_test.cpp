@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Ring 1 for the Flock of Birds codec: the spec's worked examples (§10) as
-// golden vectors replayed at every chunk size, round trips over every
-// format's full range, every command through encoder and parser.
+/// @file
+/// @brief Ring 1 for the Flock of Birds codec: the spec's worked examples (§10) as golden vectors
+///        replayed at every chunk size, round trips over every format's full range, every command
+///        through encoder and parser.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -272,9 +273,11 @@ Trace decodeInChunks(const std::vector<ExpectedRecord>& expected, const Bytes& d
           t.lines.push_back("reply " + std::to_string(e.replyTag) + ": " + bytes::toHex(e.reply));
           break;
         case DecodeEvent::Kind::Discard:
-          // Discards of one run may be split across chunks; record per byte.
+          // Discards of one run may be split across chunks; record per
+          // byte, with its stream offset (the same at every chunk size).
           for (std::size_t i = 0; i < e.discarded; ++i) {
-            t.lines.push_back(std::string("discard ") + std::string(discardReasonName(e.reason)));
+            t.lines.push_back(std::string("discard ") + std::string(discardReasonName(e.reason)) +
+                              " @" + std::to_string(e.offset + i));
           }
           break;
       }
@@ -411,6 +414,8 @@ TEST(FobDecoder, ButtonByteMustBeAButtonValue) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].kind, DecodeEvent::Kind::Discard);
   EXPECT_EQ(events[0].reason, DiscardReason::BadTrailer);
+  EXPECT_EQ(events[0].offset, r.size());  // the second record, after the first's bytes
+  EXPECT_EQ(events[0].discarded, r.size());
 }
 
 TEST(FobDecoder, TimestampsComeFromTheFirstAndLastByte) {

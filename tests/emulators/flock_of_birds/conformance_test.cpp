@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// "Third-party driver" conformance: the exact init sequences of VRPN and VR
-// Juggler (§1.6) replayed against the device model, with their waits and
-// their own record arithmetic (written here independently of Director's
-// codec). If these pass, drivers that follow the manual work unmodified.
+/// @file
+/// @brief "Third-party driver" conformance: the exact init sequences of VRPN and VR Juggler (§1.6)
+///        replayed against the device model, with their waits and their own record arithmetic
+///        (written here independently of Director's codec). If these pass, drivers that follow the
+///        manual work unmodified.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -287,6 +288,7 @@ void runVrJuggler(int birds) {
   h.wait(50ms);
   EXPECT_TRUE(f.device.status().sleeping);
   EXPECT_EQ(f.device.counters().invalidCommands, 0u);
+  EXPECT_EQ(f.device.counters().rtsResets, 2u);  // RTS dropped twice after being high
 }
 
 TEST(FobConformanceVrJuggler, Standalone) {

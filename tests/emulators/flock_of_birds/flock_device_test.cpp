@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The Flock of Birds device model on its own, over SimWire in virtual
-// time: the power-up state (§1.5), every command's reply bytes (§3, §6),
-// the error codes a host can provoke (§7), modem lines (§1.1, §1.4), line
-// pacing (§4.5) and each device fault.
+/// @file
+/// @brief The Flock of Birds device model on its own, over SimWire in virtual time: the power-up
+///        state (§1.5), every command's reply bytes (§3, §6), the error codes a host can provoke
+///        (§7), modem lines (§1.1, §1.4), line pacing (§4.5) and each device fault.
 #include "emulators/flock_of_birds/flock_device.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 
 #include "core/link/sim_wire.hpp"
 #include "core/scheduler.hpp"
+#include "emulators/flock_of_birds/faults.hpp"
 
 namespace director::fob::emu {
 namespace {
@@ -131,8 +132,6 @@ TEST(FobDevice, StandalonePowerUpStateAnswersEveryParameter) {
       {23, "00 00 00 00 00 00"},
       {24, "00 00 00 00 00 00"},
       {25, "E9 03"},
-      {26, "D1 07"},
-      {27, "B9 0B"},
       {28, "00 00 20 00 00 00 00 00 0C 00"},
       {29, "01"},
       {32, "00 00"},
@@ -140,7 +139,8 @@ TEST(FobDevice, StandalonePowerUpStateAnswersEveryParameter) {
       {36, "E1 00 00 00 00 00 00 00 00 00 00 00 00 00"},
       {50, "00 00 00 00 00"},
   };
-  ASSERT_EQ(std::size(expected), parameters().size());
+  // Params 26 and 27 need firmware 3.71 (§6.2 notes); this bird runs 3.67.
+  ASSERT_EQ(std::size(expected) + 2, parameters().size());
   for (const auto& [p, bytesHex] : expected) {
     const Bytes reply = rig.examine(p);
     EXPECT_EQ(hexOf(reply), bytesHex) << "param " << int(p);
@@ -148,6 +148,32 @@ TEST(FobDevice, StandalonePowerUpStateAnswersEveryParameter) {
         << "param " << int(p);
   }
   EXPECT_EQ(rig.device.counters().errorsRaised, 0u);
+}
+
+// The parameter table's firmware limits (§6.2 notes) hold on the device:
+// what a revision lacks is an invalid command (error 6), as the host
+// session expects when it reads the same row.
+TEST(FobDevice, ParametersNewerThanTheFirmwareAreInvalidCommands) {
+  Rig old([] {
+    FlockConfig c = FlockConfig::standalone();
+    c.firmwareMinor = 40;  // 3.40: no params 17 and up but group mode (3.33)
+    return c;
+  }());
+  old.powerOn();
+  EXPECT_TRUE(old.examine(param::kAddressingMode).empty());
+  EXPECT_EQ(hexOf(old.examine(param::kErrorCode)), "06");
+  EXPECT_EQ(hexOf(old.examine(param::kGroupMode)), "00");
+  EXPECT_EQ(old.device.counters().invalidCommands, 1u);
+  EXPECT_FALSE(paramInfo(param::kAddressingMode)->availableOn(3, 40));
+  Rig recent([] {
+    FlockConfig c = FlockConfig::standalone();
+    c.firmwareMinor = 71;
+    return c;
+  }());
+  recent.powerOn();
+  EXPECT_EQ(hexOf(recent.examine(param::kSensorSerial)), "D1 07");
+  EXPECT_EQ(hexOf(recent.examine(param::kTransmitterSerial)), "B9 0B");
+  EXPECT_EQ(recent.device.counters().errorsRaised, 0u);
 }
 
 TEST(FobDevice, PointGivesTheWorkedExampleRecord) {
@@ -556,7 +582,7 @@ class FobDeviceFaults : public ::testing::Test {
 };
 
 TEST_F(FobDeviceFaults, DropPhasingByte) {
-  rig.device.injectFault({DeviceFaultKind::DropPhasingByte});
+  ASSERT_TRUE(rig.device.inject(device::Fault::of(device::fault::kLoseByte)));
   const Bytes b = nextRecords(20ms);  // two cycles
   ASSERT_EQ(b.size(), 11u + 12u);
   EXPECT_EQ(b[0] & 0x80, 0);
@@ -564,18 +590,18 @@ TEST_F(FobDeviceFaults, DropPhasingByte) {
 }
 
 TEST_F(FobDeviceFaults, GarbageBurstTruncateAndFlip) {
-  DeviceFault g{DeviceFaultKind::GarbageBurst};
+  device::Fault g = device::Fault::of(device::fault::kGarbage);
   g.count = 20;
-  rig.device.injectFault(g);
+  ASSERT_TRUE(rig.device.inject(g));
   EXPECT_EQ(nextRecords(10ms).size(), 32u);
-  DeviceFault t{DeviceFaultKind::TruncateRecord};
+  device::Fault t = device::Fault::of(device::fault::kTruncate);
   t.count = 5;
-  rig.device.injectFault(t);
+  ASSERT_TRUE(rig.device.inject(t));
   EXPECT_EQ(nextRecords(10ms).size(), 5u);
-  DeviceFault f{DeviceFaultKind::FlipBits};
+  device::Fault f = device::Fault::of(device::fault::kFlip);
   f.index = 3;
   f.mask = 0x40;
-  rig.device.injectFault(f);
+  ASSERT_TRUE(rig.device.inject(f));
   const Bytes flipped = nextRecords(10ms);
   ASSERT_EQ(flipped.size(), 12u);
   EXPECT_EQ(flipped[3], 0x77 ^ 0x40);
@@ -583,12 +609,12 @@ TEST_F(FobDeviceFaults, GarbageBurstTruncateAndFlip) {
 }
 
 TEST_F(FobDeviceFaults, BirdErrorWarningContinuesFatalStops) {
-  DeviceFault e{DeviceFaultKind::BirdError};
+  device::Fault e = device::Fault::of(kBirdError);
   e.code = error::kSensorSaturated;
-  rig.device.injectFault(e);
+  ASSERT_TRUE(rig.device.inject(e));
   EXPECT_EQ(nextRecords(100ms).size(), 120u);  // WARNING1: operation continues
-  e.code = 1;                                  // System RAM failure: FATAL
-  rig.device.injectFault(e);
+  e.code = 1;  // System RAM failure: FATAL
+  ASSERT_TRUE(rig.device.inject(e));
   EXPECT_LE(nextRecords(100ms).size(), 12u);
   EXPECT_TRUE(nextRecords(100ms).empty());
   // It still answers EXAMINE so the host can read why (our choice).
@@ -597,16 +623,16 @@ TEST_F(FobDeviceFaults, BirdErrorWarningContinuesFatalStops) {
 }
 
 TEST_F(FobDeviceFaults, SilenceHangsTheDeviceForItsDuration) {
-  DeviceFault s{DeviceFaultKind::Silence};
+  device::Fault s = device::Fault::of(device::fault::kSilence);
   s.duration = 300ms;
-  rig.device.injectFault(s);
+  ASSERT_TRUE(rig.device.inject(s));
   EXPECT_TRUE(rig.exchange(hex("4F 01"), 250ms).empty());  // no output, input ignored
   EXPECT_EQ(nextRecords(100ms).size() % 12, 0u);
   EXPECT_GT(nextRecords(100ms).size(), 0u);  // streaming again
 }
 
 TEST_F(FobDeviceFaults, ResetMidStreamReturnsToPowerUpState) {
-  rig.device.injectFault({DeviceFaultKind::ResetMidStream});
+  ASSERT_TRUE(rig.device.inject(device::Fault::of(device::fault::kReset)));
   EXPECT_LE(nextRecords(500ms).size(), 12u);
   EXPECT_TRUE(nextRecords(100ms).empty());
   EXPECT_EQ(hexOf(rig.examine(param::kBirdStatus)), "08 11");
@@ -614,23 +640,30 @@ TEST_F(FobDeviceFaults, ResetMidStreamReturnsToPowerUpState) {
 
 TEST(FobDeviceFaultText, ParsesTheCommandLineForm) {
   std::string error;
-  auto f = parseScheduledDeviceFault("error@4:bird=3,code=32", &error);
+  auto f = device::parseFault("error@4:bird=3,code=32", faultKinds(), &error);
   ASSERT_TRUE(f) << error;
-  EXPECT_EQ(f->fault.kind, DeviceFaultKind::BirdError);
-  EXPECT_EQ(f->fault.address, 3);
-  EXPECT_EQ(f->fault.code, 32);
-  EXPECT_EQ(f->after, 4s);
-  f = parseScheduledDeviceFault("flip@1.5:mask=0x40,index=2", &error);
+  EXPECT_EQ(f->kind, kBirdError);
+  EXPECT_EQ(f->bird, 3);
+  EXPECT_EQ(f->code, 32u);
+  EXPECT_EQ(f->at, 4s);
+  f = device::parseFault("flip@1.5:mask=0x40,index=2", faultKinds(), &error);
   ASSERT_TRUE(f) << error;
-  EXPECT_EQ(f->fault.mask, 0x40);
-  EXPECT_EQ(f->after, 1500ms);
-  f = parseScheduledDeviceFault("silence@6:for=1.5", &error);
+  EXPECT_EQ(f->mask, 0x40);
+  EXPECT_EQ(f->at, 1500ms);
+  f = device::parseFault("silence@6:for=1.5", faultKinds(), &error);
   ASSERT_TRUE(f);
-  EXPECT_EQ(f->fault.duration, 1500ms);
-  EXPECT_FALSE(parseScheduledDeviceFault("melt@1", &error));
+  EXPECT_EQ(f->duration, 1500ms);
+  EXPECT_FALSE(device::parseFault("melt@1", faultKinds(), &error));
   EXPECT_NE(error.find("unknown kind"), std::string::npos);
-  EXPECT_FALSE(parseScheduledDeviceFault("error@1:code=99", &error));
-  EXPECT_FALSE(parseScheduledDeviceFault("reset", &error));
+  EXPECT_FALSE(device::parseFault("reset", faultKinds(), &error));
+  EXPECT_FALSE(device::parseFault("reset@1:count=2", faultKinds(), &error));
+  EXPECT_NE(error.find("takes no count"), std::string::npos) << error;
+  // A code the flock has no row for is refused when it fires.
+  Rig rig(FlockConfig::standalone());
+  f = device::parseFault("error@1:code=99", faultKinds(), &error);
+  ASSERT_TRUE(f) << error;
+  EXPECT_FALSE(rig.device.inject(*f));
+  EXPECT_FALSE(rig.device.inject(device::Fault::of("blink")));
 }
 
 // --- addressing modes and DIP switches ----------------------------------------------------
