@@ -126,12 +126,12 @@ void Recogniser::start(Instant origin) {
   inUtterance_ = false;
   origin_ = origin;
   stats_ = {};
-  ps_start_stream(decoder_->ps);
-  streamFrames_ = 0;
   pending_.clear();
   lead_.clear();
   speechRun_ = silenceRun_ = 0;
-  haveFloor_ = false;
+  recentDb_.clear();
+  recentNext_ = 0;
+  lastDb_[0] = lastDb_[1] = 0.0;
 }
 
 Instant Recogniser::position() const {
@@ -153,17 +153,27 @@ void Recogniser::feed(std::span<const std::int16_t> samples) {
 
 void Recogniser::frame(std::span<const std::int16_t> f) {
   ps_decoder_t* ps = decoder_->ps;
-  // The noise floor follows quiet frames at once and loud ones slowly
-  // (a time constant of about 10 s), so speech does not lift it.
-  const double e = energyDb(f);
-  if (!haveFloor_) {
-    noiseFloorDb_ = e;
-    haveFloor_ = true;
+  // Energy smoothed over three frames; the floor is a low percentile of
+  // the last 3 s, so it follows the noise and not the speech.
+  const double raw = energyDb(f);
+  const double e = (raw + lastDb_[0] + lastDb_[1]) / 3.0;
+  lastDb_[1] = lastDb_[0];
+  lastDb_[0] = raw;
+  constexpr std::size_t kFloorFrames = 3 * kFramesPerSecond;
+  if (recentDb_.size() < kFloorFrames) {
+    recentDb_.push_back(e);
+  } else {
+    recentDb_[recentNext_] = e;
+    recentNext_ = (recentNext_ + 1) % kFloorFrames;
   }
-  noiseFloorDb_ += (e < noiseFloorDb_ ? 0.2 : 0.001) * (e - noiseFloorDb_);
-  const bool speech = e > noiseFloorDb_ + config_.vadThresholdDb;
+  scratchDb_.assign(recentDb_.begin(), recentDb_.end());
+  const auto tenth = scratchDb_.begin() + static_cast<std::ptrdiff_t>(scratchDb_.size() / 10);
+  std::nth_element(scratchDb_.begin(), tenth, scratchDb_.end());
+  const double floorDb = *tenth;
+  const bool speech = e > floorDb + config_.vadThresholdDb;
+  const bool goesOn = e > floorDb + config_.vadThresholdDb / 2.0;
   speechRun_ = speech ? speechRun_ + 1 : 0;
-  silenceRun_ = speech ? 0 : silenceRun_ + 1;
+  silenceRun_ = goesOn ? 0 : silenceRun_ + 1;
   if (inUtterance_) {
     ps_process_raw(ps, f.data(), f.size(), FALSE, FALSE);
     if (silenceRun_ >= endFrames_) endUtterance();
@@ -175,6 +185,10 @@ void Recogniser::frame(std::span<const std::int16_t> f) {
   if (speechRun_ >= startFrames_) {
     // Speech: the decoder gets the lead and the start frames, then every
     // frame until the end silence.
+    // Each utterance is a stream of its own for the decoder, so its
+    // segments' frames count from the utterance's frame 0 (the stream's
+    // frame offset in 0.8+5prealpha does not add up to the frames we fed).
+    ps_start_stream(ps);
     ps_start_utt(ps);
     inUtterance_ = true;
     uttStartSample_ = stats_.samples - lead_.size();
@@ -198,11 +212,6 @@ void Recogniser::endUtterance() {
   ps_end_utt(ps);
   inUtterance_ = false;
   lead_.clear();
-  // Segment frames count from the start of the decoder's stream, which
-  // holds only the utterances' frames: this utterance's frame 0 is the
-  // stream frame after the previous utterances'.
-  const auto base = static_cast<int>(streamFrames_);
-  streamFrames_ += static_cast<std::uint64_t>(std::max(0, ps_get_n_frames(ps)));
   const Instant uttOrigin =
       origin_ + fromSeconds(static_cast<double>(uttStartSample_) / kSampleRateHz);
   control::Utterance u;
@@ -211,8 +220,7 @@ void Recogniser::endUtterance() {
     if (!w || w[0] == '<' || w[0] == '[' || w[0] == '(' || isGarbageWord(w)) continue;
     int sf = 0, ef = 0;
     ps_seg_frames(seg, &sf, &ef);
-    sf = std::max(0, sf - base);
-    ef = std::max(sf, ef - base);
+    ef = std::max(sf, ef);
     std::string word(w);
     // Alternative pronunciations are "word(2)".
     if (const auto paren = word.find('('); paren != std::string::npos) word.resize(paren);

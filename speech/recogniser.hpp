@@ -11,9 +11,12 @@
 /// rig's, when the caller stamps the stream's first sample with it).
 ///
 /// Utterances: an energy voice-activity detector of our own splits the
-/// stream (a 10 ms frame is speech when its energy is `vadThresholdDb`
-/// over a tracked noise floor; speech starts after `startSpeech` of it
-/// and ends after `endSilence` without it). Only an utterance's frames,
+/// stream. A 10 ms frame's energy (dB, smoothed over 30 ms) is compared
+/// with the noise floor, the 10th percentile of the last 3 s of frames:
+/// speech starts after `startSpeech` of frames `vadThresholdDb` over the
+/// floor, and ends after `endSilence` of frames under half that (the
+/// hysteresis keeps an utterance whole in noise, where its quieter
+/// phones dip towards the floor). Only an utterance's frames,
 /// with `leadSilence` of audio before it, go to the decoder, so frame 0 of
 /// every utterance is a known sample and the words' instants are exact to
 /// a frame; silence costs no decoding. An utterance is handed to the
@@ -60,8 +63,9 @@ struct RecogniserConfig {
   Duration leadSilence = std::chrono::milliseconds(200);
   /// Speech that must last this long to start an utterance (clicks do not).
   Duration startSpeech = std::chrono::milliseconds(50);
-  /// A frame is speech at this many dB over the noise floor.
-  double vadThresholdDb = 9.0;
+  /// Speech starts at this many dB over the noise floor, and goes on
+  /// while frames stay over half of it.
+  double vadThresholdDb = 7.0;
   /// Further decoder options, name then value ("-beam", "1e-48").
   std::vector<std::pair<std::string, std::string>> options;
 };
@@ -118,9 +122,10 @@ class Recogniser {
   std::vector<std::int16_t> lead_;     ///< the last leadSilence of audio (ring, frames)
   std::size_t leadFrames_ = 20, startFrames_ = 5, endFrames_ = 20;
   std::size_t speechRun_ = 0, silenceRun_ = 0;
-  double noiseFloorDb_ = 0.0;
-  bool haveFloor_ = false;
-  std::uint64_t streamFrames_ = 0;  ///< frames the decoder searched in this stream
+  std::vector<double> recentDb_;     ///< the last 3 s of smoothed frame energies (ring)
+  std::size_t recentNext_ = 0;
+  double lastDb_[2] = {0.0, 0.0};    ///< the two frames' raw energies before this one
+  std::vector<double> scratchDb_;   ///< for the percentile
   RecogniserStats stats_;
   std::vector<std::string> words_;
   std::vector<std::string> missing_;

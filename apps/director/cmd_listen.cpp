@@ -3,6 +3,7 @@
 /// @brief `director listen --audio FILE | --mic [DEVICE]`: the speech recogniser on a file or a
 ///        microphone; prints every recognised word and every command spotted in it with their
 ///        instants (text or JSON lines) and a summary.
+#include <cmath>
 #include <ctime>
 #include <iostream>
 #include <memory>
@@ -41,7 +42,8 @@ class Printer {
   void utterance(const control::Utterance& u, Instant heard, std::optional<Instant> delivered) {
     ++utterances_;
     words_ += u.words.size();
-    const auto t = [&](Instant i) { return toSeconds(i - origin_); };
+    // Seconds from the start of the audio, to the microsecond.
+    const auto t = [&](Instant i) { return std::round(toSeconds(i - origin_) * 1e6) / 1e6; };
     for (const auto& w : u.words) {
       if (json_) {
         std::cout << nlohmann::json{{"type", "word"}, {"word", w.text}, {"start", t(w.start)},

@@ -42,7 +42,7 @@ void addRecogniserOptions(CLI::App* app, speech::RecogniserConfig& c) {
       },
       "A PocketSphinx option NAME=VALUE (e.g. -beam=1e-60); repeatable");
   app->add_option("--vad-threshold-db", c.vadThresholdDb,
-                  "A frame is speech this many dB over the noise floor")
+                  "Speech starts this many dB over the noise floor (and goes on over half of it)")
       ->capture_default_str();
   app->add_option("--model", c.acousticModel, "PocketSphinx acoustic model directory")
       ->capture_default_str();

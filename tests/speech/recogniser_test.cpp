@@ -18,18 +18,6 @@ namespace {
 
 using namespace testing;
 
-/// A command of the table in its fullest words: each element's first
-/// choice, optional words included, optional slots (a modifier) left out
-/// ("flap your wings", "puff up", "reset the view").
-std::string canonical(const control::Grammar::Rule& rule) {
-  std::string out;
-  for (const auto& e : rule.elements) {
-    if (e.choices.empty() || (e.optional && !e.slot.empty())) continue;
-    out += (out.empty() ? "" : " ") + e.choices.front();
-  }
-  return out;
-}
-
 std::unique_ptr<Recogniser> commandRecogniser() {
   Status status;
   auto r = Recogniser::create({}, control::commandGrammar(), status);
@@ -81,7 +69,7 @@ class Recognition : public ::testing::Test {
     for (const auto& rule : grammar.rules()) {
       if (seen[rule.name]) continue;
       seen[rule.name] = true;
-      const std::string text = canonical(rule);
+      const std::string text = commandWords(rule);
       const auto clip = speak(text);
       ASSERT_FALSE(clip.empty()) << "espeak-ng failed on '" << text << "'";
       const auto [a, b] = voicedSpan(clip);

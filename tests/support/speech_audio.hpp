@@ -55,6 +55,18 @@ inline std::vector<std::int16_t> soxNoise(double seconds, const std::string& kin
   return parseAudio(bytes, true, status).samples;
 }
 
+/// A command of the table in its fullest words: each element's first
+/// choice, optional words included, optional slots (a modifier) left out
+/// ("flap your wings", "puff up", "reset the view").
+inline std::string commandWords(const control::Grammar::Rule& rule) {
+  std::string out;
+  for (const auto& e : rule.elements) {
+    if (e.choices.empty() || (e.optional && !e.slot.empty())) continue;
+    out += (out.empty() ? "" : " ") + e.choices.front();
+  }
+  return out;
+}
+
 /// A timeline of silence with clips placed at given seconds.
 struct Timeline {
   std::vector<std::int16_t> samples;

@@ -33,3 +33,10 @@ add_test(NAME Ser2net.BenchAgainstARigBehindSer2net
           ${CMAKE_CURRENT_BINARY_DIR}/ser2net-bench ${PROJECT_SOURCE_DIR}/tests/scenario/data/against-rig.yaml)
 set_tests_properties(Ser2net.DriversReadThroughSer2net Ser2net.BenchAgainstARigBehindSer2net
   PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 60)
+
+# `director listen --audio FILE` (JSON lines and text) and `--mic` through an
+# ALSA PCM defined in a test-local configuration (the file plugin reading
+# the test's audio), on speech espeak-ng and sox make in the test.
+add_test(NAME DirectorListenCli.AudioFileAndAlsaMicrophone
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/listen_cli_test.sh $<TARGET_FILE:director>)
+set_tests_properties(DirectorListenCli.AudioFileAndAlsaMicrophone PROPERTIES LABELS speech TIMEOUT 180)
