@@ -205,6 +205,7 @@ int main(int argc, char** argv) {
   std::vector<Condition> conditions{{"clean", 0.0, false, {}, 0, {}, {}}};
   for (const double snr : snrs)
     conditions.push_back({std::to_string(static_cast<int>(snr)) + " dB", snr, true, {}, 0, {}, {}});
+  Run other;  // the unrelated speech
   std::size_t total = 0, falseCommands = 0;
   std::size_t k = 0;
   std::vector<std::string> failures;
