@@ -12,7 +12,7 @@
 #  4. A device that does not exist, and no input at all, are errors.
 # Usage: listen_cli_test.sh DIRECTOR
 set -euo pipefail
-director=$1
+director=$(realpath "$1")
 dir=$(mktemp -d "/tmp/director-listen-cli-$$-XXXX")
 trap 'rm -rf "$dir"' EXIT
 cd "$dir"
