@@ -39,3 +39,10 @@ add_test(NAME DirectorCalibrateCli.BodyOfAnEmulatedPerson
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli_test.sh $<TARGET_FILE:director>
           ${PROJECT_SOURCE_DIR}/scenarios/rig-thesis.yaml)
 set_tests_properties(DirectorCalibrateCli.BodyOfAnEmulatedPerson PROPERTIES LABELS scenario TIMEOUT 60)
+
+# `director listen --audio FILE` (JSON lines and text) and `--mic` through an
+# ALSA PCM defined in a test-local configuration (the file plugin reading
+# the test's audio), on speech espeak-ng and sox make in the test.
+add_test(NAME DirectorListenCli.AudioFileAndAlsaMicrophone
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/listen_cli_test.sh $<TARGET_FILE:director>)
+set_tests_properties(DirectorListenCli.AudioFileAndAlsaMicrophone PROPERTIES LABELS speech TIMEOUT 180)
