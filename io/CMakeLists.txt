@@ -2,7 +2,7 @@
 # runner. No protocol knowledge lives here.
 director_add_library(io
   SOURCES file.cpp runner.cpp termios.cpp paced_channel.cpp device_link.cpp pty.cpp tcp.cpp link_spec.cpp
-          signals.cpp capture_file.cpp ports.cpp
+          signals.cpp capture_file.cpp ports.cpp line_reader.cpp
           serial_port.cpp asio_impl.cpp
   DEPENDS director::capture director::link Boost::headers Threads::Threads util
   PRIVATE_DEPENDS spdlog::spdlog)

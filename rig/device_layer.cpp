@@ -279,6 +279,13 @@ bms::FrameHub& DeviceLayer::frames() { return impl_->hub; }
 const body::BodyModel& DeviceLayer::model() const { return impl_->model; }
 body::BodyModel& DeviceLayer::model() { return impl_->model; }
 
+bool DeviceLayer::streaming() {
+  if (!frames().latest()) return false;
+  for (const auto& st : status())
+    if (st.stale) return false;
+  return true;
+}
+
 std::vector<DeviceStatus> DeviceLayer::status() const {
   std::vector<DeviceStatus> out;
   for (std::size_t i = 0; i < impl_->slots.size(); ++i) {

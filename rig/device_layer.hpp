@@ -113,6 +113,9 @@ class DeviceLayer {
   [[nodiscard]] body::BodyModel& model();
   /// Every device the layer runs, in adapter-table order.
   [[nodiscard]] std::vector<DeviceStatus> status() const;
+  /// Every device delivering (none stale) and a frame published: a live
+  /// run's time 0 (a scenario's, `director live`'s words and motion).
+  [[nodiscard]] bool streaming();
   /// One device by name; a default status (stale, no state) if none.
   [[nodiscard]] DeviceStatus status(std::string_view name) const;
   /// The names of the devices this layer runs, in adapter-table order.

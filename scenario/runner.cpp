@@ -69,14 +69,6 @@ std::string deviceOfTarget(const rig::DeviceLayer& layer, const std::string& tar
   return target;
 }
 
-// Every device of the layer delivering, and a frame published.
-bool streaming(rig::DeviceLayer& layer) {
-  if (!layer.frames().latest()) return false;
-  for (const auto& st : layer.status())
-    if (st.stale) return false;
-  return true;
-}
-
 std::vector<std::uint64_t> emittedSoFar(rig::RigFacade& rig) {
   std::vector<std::uint64_t> out;
   for (const auto& a : rig.layer().adapters()) out.push_back(rig.emulators().recordsSent(a->name()));
@@ -109,7 +101,7 @@ Status run(rig::RigFacade& rig, motion::ScriptedSubject& subject, bool scripted,
   // Scenario time 0: every device of the rig delivering and a frame out
   // (not SimRig::runUntilStreaming, which also waits for a frame with no
   // stale part: never, on a partial rig).
-  if (!rig.runUntil([&] { return streaming(rig.layer()); }, streamingLimit)) {
+  if (!rig.runUntil([&] { return rig.layer().streaming(); }, streamingLimit)) {
     r.notes.push_back("not every device was streaming after " +
                       std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
                                          streamingLimit).count()) +

@@ -17,6 +17,16 @@ const SUBJECT_SIDE_CM = -280;
 const SUBJECT_TORSO_CM = 115;
 /// The bee is drawn this many times its size (angles unchanged).
 const BEE_SCALE = 4;
+/// What the camera frames, in stage cm ([x, y]): the subject's outstretched
+/// far arm (y ≈ SUBJECT_SIDE_CM − 95, x ≈ 0) and the bee's wing on the near
+/// right of its 150 cm circle; half the height from the hands to above the
+/// head; the share of the width they may use.
+const FRAME_LEFT_CM = [0, SUBJECT_SIDE_CM - 95];
+const FRAME_RIGHT_CM = [150, 185];
+const FRAME_HALF_HEIGHT_CM = 110;
+const FRAME_MARGIN = 0.92;
+/// The animation engine camera's default distance (docs/director.md § Frames).
+const ENGINE_DISTANCE_CM = 600;
 
 /// Grey at 0, pure red at 1: the colour of a segment of energy e.
 export function energyColor(e, out = new THREE.Color()) {
@@ -310,10 +320,19 @@ export class Scene {
     const az = THREE.MathUtils.degToRad(o.azimuth);
     const el = THREE.MathUtils.degToRad(o.elevation);
     const t = new THREE.Vector3(...o.target);
-    // The stage and the subject beside it both in view: the camera looks at
-    // a point between them, from a little farther than the engine's camera.
-    const d = o.distance * 1.15;
-    const look = new THREE.Vector3(t.x, t.y + SUBJECT_SIDE_CM * 0.3, t.z);
+    // The stage and the subject beside it both in view, as large as the
+    // window allows: seen from the engine camera's side (azimuth 0), the
+    // subject's far arm and the bee on the near side of its circle are the
+    // extremes; the camera sits where both just fit the width (perspective
+    // makes the near bee look wider), from farther when the engine camera
+    // is farther than its default ("animate the view" and zooms still act).
+    const vHalf = THREE.MathUtils.degToRad(this.camera.fov / 2);
+    const k = Math.tan(vHalf) * this.camera.aspect * FRAME_MARGIN;
+    const [lx, ly] = FRAME_LEFT_CM, [rx, ry] = FRAME_RIGHT_CM;
+    const depth = Math.max(((ry - ly) / k + lx + rx) / 2,
+                           FRAME_HALF_HEIGHT_CM / (Math.tan(vHalf) * FRAME_MARGIN));
+    const d = (depth / Math.cos(el)) * (o.distance / ENGINE_DISTANCE_CM);
+    const look = new THREE.Vector3(t.x, ly + k * (depth - lx), t.z);
     this.camera.position.set(look.x + d * Math.cos(el) * Math.cos(az),
                              look.y + d * Math.cos(el) * Math.sin(az),
                              look.z + d * Math.sin(el));

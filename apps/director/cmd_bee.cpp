@@ -18,6 +18,7 @@ namespace {
 
 struct BeeOptions {
   std::string listen = "127.0.0.1:4100";
+  bool logCommands = false;
 };
 
 int runBee(const BeeOptions& options) {
@@ -37,6 +38,11 @@ int runBee(const BeeOptions& options) {
   if (!server) {
     std::cerr << "director bee: " << status.reason() << "\n";
     return status.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
+  }
+  if (options.logCommands) {
+    service.setCommandLog([](std::string_view line, std::string_view reply) {
+      std::cout << "command " << line << " -> " << reply << std::endl;
+    });
   }
   service.start(runner.now());
   std::cout << "listening " << server->address() << std::endl;
@@ -58,6 +64,9 @@ void registerBeeCommand(CLI::App& root, Action& action) {
       "each answered 'ok' or 'error <reason>' (docs/bee-protocol.md)");
   bee->add_option("--listen", options->listen, "HOST:PORT to listen on (port 0: any free port)")
       ->capture_default_str();
+  bee->add_flag("--log-commands", options->logCommands,
+                "Print every command line received and its reply on stdout: `command LINE -> "
+                "REPLY`");
   onChosen(bee, action, [options] { return runBee(*options); });
 }
 

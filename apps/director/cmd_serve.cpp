@@ -4,7 +4,6 @@
 ///        [--calibration FILE]`: the Body Model Server on a rig (docs/rig.md). Prints `listening
 ///        HOST:PORT` and `link <device> <spec> <path>` per link, then a status line per device
 ///        every second; logs device events; stops cleanly on SIGINT/SIGTERM.
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -13,9 +12,7 @@
 
 #include "apps/director/commands.hpp"
 #include "apps/director/event_log.hpp"
-#include "apps/director/motion_file.hpp"
-#include "core/body/calibration.hpp"
-#include "io/file.hpp"
+#include "apps/director/rig_setup.hpp"
 #include "io/signals.hpp"
 #include "rig/live/live_rig.hpp"
 #include "server/bms_client.hpp"
@@ -34,85 +31,28 @@ struct ServeOptions {
   std::uint64_t seed = 1;
 };
 
-std::string statusLine(const rig::DeviceStatus& s) {
-  const device::Counters& c = s.counters;
-  return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
-                     "lost {}, watchdog {}",
-                     s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
-                     c.records, c.resyncs, c.bytesDiscarded, c.reinitialisations, c.recordsLost,
-                     c.watchdogExpiries);
-}
-
 int runServe(const ServeOptions& o) {
-  Status status;
-  const std::string text = io::readTextFile(o.rig, status);
-  if (!status) {
-    spdlog::error("--rig: {}", status.reason());
-    return kExitUsage;
-  }
-  rig::RigFile rigFile;
-  if (Status s = rig::parseRigFile(text, o.rig, &rigFile); !s) {
-    spdlog::error("{}", s.reason());
-    return kExitUsage;
-  }
-  if (o.emulate) rigFile.forceEmulators();
-  std::string error;
-  // HOST:0 picks a free port (printed on the `listening` line).
-  const bool anyPort = o.listen.size() > 2 && o.listen.ends_with(":0");
-  auto endpoint = server::parseEndpoint(anyPort ? o.listen.substr(0, o.listen.size() - 1) + "1"
-                                                : o.listen,
-                                        &error);
-  if (endpoint && anyPort) endpoint->second = 0;
-  if (!endpoint) {
+  RigSetup setup;
+  if (!prepareRig({o.rig, o.emulate, o.motion, o.calibration}, &setup)) return kExitUsage;
+  std::string address, error;
+  std::uint16_t port = 0;
+  if (!parseListenAddress(o.listen, &address, &port, &error)) {
     spdlog::error("--listen: {}", error);
     return kExitUsage;
   }
-
-  motion::MotionScript script;
-  std::string motionName;
-  if (!loadMotionScript(o.motion, &script, &motionName)) return kExitUsage;
-  motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
-
-  // The calibration the body model uses: --calibration, else the rig
-  // file's, else (emulated devices) the emulated subject's own, else the
-  // rig's nominal subject.
-  bool anyEmulated = false;
-  for (const auto& [device, link] : rigFile.links()) anyEmulated = anyEmulated || rig::isEmulator(link);
-  std::string calibrationPath = o.calibration;
-  if (calibrationPath.empty() && rigFile.calibrationFile) {
-    const std::filesystem::path p(*rigFile.calibrationFile);
-    calibrationPath =
-        p.is_absolute() ? p.string() : (std::filesystem::path(o.rig).parent_path() / p).string();
-  }
-  body::SubjectCalibration calibration =
-      anyEmulated ? subject.model().subject() : body::SubjectCalibration::nominal(rigFile.body);
-  std::string calibrationName = anyEmulated ? "the emulated subject's" : "nominal";
-  if (!calibrationPath.empty()) {
-    const std::string c = io::readTextFile(calibrationPath, status);
-    if (!status) {
-      spdlog::error("calibration: {}", status.reason());
-      return kExitUsage;
-    }
-    body::SubjectCalibration parsed;
-    if (Status s = body::parseCalibration(c, body::SubjectCalibration::nominal(rigFile.body), &parsed);
-        !s) {
-      spdlog::error("{}: {}", calibrationPath, s.reason());
-      return kExitUsage;
-    }
-    calibration = parsed;
-    calibrationName = calibrationPath;
-  }
+  const rig::RigFile& rigFile = setup.rigFile;
+  motion::ScriptedSubject& subject = *setup.subject;
 
   io::RealtimeRunner runner;
   // The script's time 0 is now, so `start: 5` in a motion script is 5 s
   // after the server starts (not 5 s after the machine booted).
   subject.setStart(runner.now());
   rig::LiveRigOptions options;
-  options.server.address = endpoint->first;
-  options.server.port = endpoint->second;
+  options.server.address = address;
+  options.server.port = port;
   options.server.maxClients = o.maxClients;
   options.seed = o.seed;
-  rig::LiveRig live(runner, rigFile, subject, calibration, options);
+  rig::LiveRig live(runner, rigFile, subject, setup.calibration, options);
   if (Status s = live.start(); !s) {
     spdlog::error("{}", s.reason());
     return kExitCheckFailed;
@@ -123,7 +63,8 @@ int runServe(const ServeOptions& o) {
   }
   std::cout.flush();
   spdlog::info("rig '{}': model at {} Hz; calibration: {}; emulated motion: {}", rigFile.name,
-               rigFile.modelUpdateHz, calibrationName, anyEmulated ? motionName : "none");
+               rigFile.modelUpdateHz, setup.calibrationName,
+               setup.anyEmulated ? setup.motionName : "none");
   live.layer().onDeviceEvent([](const device::Event& e) {
     logEvent(e, fmt::format("{} {}", e.device, e.describe()));
   });
@@ -141,7 +82,7 @@ int runServe(const ServeOptions& o) {
     statusTimer.startHz(runner.now() + fromSeconds(o.statusSeconds), 1.0 / o.statusSeconds,
                         [&](std::int64_t, Instant) {
                           for (const rig::DeviceStatus& s : live.layer().status())
-                            std::cout << statusLine(s) << "\n";
+                            std::cout << deviceStatusLine(s) << "\n";
                           std::cout.flush();
                         });
   }
@@ -151,7 +92,7 @@ int runServe(const ServeOptions& o) {
     live.stop("server stopping (" + std::string(name) + ")", [&] { runner.stop(); });
   });
   runner.run();
-  for (const rig::DeviceStatus& s : live.layer().status()) spdlog::info("{}", statusLine(s));
+  for (const rig::DeviceStatus& s : live.layer().status()) spdlog::info("{}", deviceStatusLine(s));
   if (live.server()) {
     const auto stats = live.server()->stats();
     spdlog::info("served {} clients; {} records sent, {} dropped for slow readers",

@@ -81,15 +81,30 @@ std::vector<Utterance> parseTranscript(std::string_view text, Status& status, In
 
 TranscriptPlayer::TranscriptPlayer(Executor& executor, std::vector<Utterance> utterances,
                                    Duration latency)
-    : executor_(executor), utterances_(std::move(utterances)), latency_(latency) {}
+    : executor_(executor) {
+  for (auto& u : utterances) {
+    const Instant at = u.end + latency;
+    utterances_.push_back({std::move(u), at});
+  }
+}
+
+TranscriptPlayer::TranscriptPlayer(Executor& executor, std::vector<TimedUtterance> utterances)
+    : executor_(executor), utterances_(std::move(utterances)) {}
+
+void TypedLines::line(std::string_view text, Instant at) {
+  Utterance u;
+  u.start = u.end = at;
+  for (const auto w : text::words(text)) u.words.push_back({std::string(w), at, at});
+  if (!u.words.empty() && handler_) handler_(u);
+}
 
 void TranscriptPlayer::start() {
   timers_.clear();
   for (std::size_t i = 0; i < utterances_.size(); ++i) {
     auto timer = std::make_unique<Timer>(executor_);
-    timer->armAt(utterances_[i].end + latency_, [this, i] {
+    timer->armAt(utterances_[i].deliverAt, [this, i] {
       ++delivered_;
-      if (handler_) handler_(utterances_[i]);
+      if (handler_) handler_(utterances_[i].utterance);
     });
     timers_.push_back(std::move(timer));
   }

@@ -36,14 +36,43 @@ struct Utterance {
   [[nodiscard]] std::string text() const;
 };
 
-/// What a speech recogniser is to the controller: something that calls
-/// back with each utterance once it has been recognised (at or after its
-/// end). A recogniser for real audio implements this later.
+/// A source of timed words (ARCHITECTURE.md: "Speech is a source of timed
+/// words"): transcripts, typed lines and the recogniser on audio or a
+/// microphone (speech/) all push each utterance, once recognised (at or
+/// after its end), to the handler, on the thread of the executor the
+/// consumer runs on. Push-based: no source is ever asked for words, so a
+/// real-time event loop never blocks on one. Every word carries its start
+/// and end instant in the rig's time base; the controller spots commands
+/// inside the utterance and fuses by those instants, never by the time
+/// the utterance arrived (docs/director.md § Speech sources).
 class SpeechSource {
  public:
   using Handler = std::function<void(const Utterance&)>;
   virtual ~SpeechSource() = default;
   virtual void setHandler(Handler handler) = 0;
+};
+
+/// Lines typed by a person (a terminal, a web page's text box): each line
+/// becomes an utterance the moment it is entered. Typing has no word
+/// instants, so every word starts and ends at the line's instant `at`
+/// (the utterance has no duration); a "like this" typed while or just
+/// after gesturing fuses with the gesture through the fusion window.
+class TypedLines final : public SpeechSource {
+ public:
+  void setHandler(Handler handler) override { handler_ = std::move(handler); }
+  /// Delivers `line` (words split on blanks) as entered at `at`; blank
+  /// lines are ignored. Call on the consumer's thread.
+  void line(std::string_view text, Instant at);
+
+ private:
+  Handler handler_;
+};
+
+/// An utterance and the instant it is delivered at (a recogniser's
+/// decision, or the utterance's end plus a latency).
+struct TimedUtterance {
+  Utterance utterance;
+  Instant deliverAt{};
 };
 
 /// Parses a transcript: one utterance per line,
@@ -61,6 +90,9 @@ class TranscriptPlayer final : public SpeechSource {
  public:
   TranscriptPlayer(Executor& executor, std::vector<Utterance> utterances,
                    Duration latency = std::chrono::milliseconds(300));
+  /// Each utterance at its own delivery instant (a recogniser's output
+  /// replayed in virtual time).
+  TranscriptPlayer(Executor& executor, std::vector<TimedUtterance> utterances);
   void setHandler(Handler handler) override { handler_ = std::move(handler); }
   /// Schedules every delivery (call once, after setHandler).
   void start();
@@ -68,8 +100,7 @@ class TranscriptPlayer final : public SpeechSource {
 
  private:
   Executor& executor_;
-  std::vector<Utterance> utterances_;
-  Duration latency_;
+  std::vector<TimedUtterance> utterances_;
   Handler handler_;
   std::vector<std::unique_ptr<Timer>> timers_;
   std::size_t delivered_ = 0;

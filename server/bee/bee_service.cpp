@@ -22,6 +22,12 @@ void BeeService::start(Instant first) {
 }
 
 std::optional<std::string> BeeService::handle(std::string_view line, ClientState& client) {
+  auto reply = answer(line, client);
+  if (reply && commandLog_) commandLog_(line, *reply);
+  return reply;
+}
+
+std::optional<std::string> BeeService::answer(std::string_view line, ClientState& client) {
   auto parsed = creatures::parseBeeCommand(line);
   if (parsed.status && !parsed.command) return std::nullopt;  // blank or comment
   ++client.lines;

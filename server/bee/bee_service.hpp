@@ -50,16 +50,25 @@ class BeeService {
     sink_ = std::move(sink);
   }
 
+  /// Sees every line that got a reply, with its reply (`director bee
+  /// --log-commands`: what arrived, in order).
+  void setCommandLog(std::function<void(std::string_view line, std::string_view reply)> log) {
+    commandLog_ = std::move(log);
+  }
+
   creatures::Bee& bee() { return bee_; }
   creatures::Animator& animator() { return animator_; }
   [[nodiscard]] std::uint64_t commands() const { return commands_; }
   [[nodiscard]] std::uint64_t rejected() const { return rejected_; }
 
  private:
+  [[nodiscard]] std::optional<std::string> answer(std::string_view line, ClientState& client);
+
   Executor& executor_;
   creatures::Bee bee_;
   creatures::Animator animator_;
   std::function<void(const creatures::AnimationFrame&, const std::string&)> sink_;
+  std::function<void(std::string_view, std::string_view)> commandLog_;
   std::uint64_t commands_ = 0;
   std::uint64_t rejected_ = 0;
 };

@@ -22,14 +22,23 @@ namespace director::testing {
 /// A child `director` with its stdout on a pipe (stderr goes to ours).
 class DirectorProcess {
  public:
-  explicit DirectorProcess(std::vector<std::string> args) {
+  /// `withStdin`: its standard input is a pipe (writeLine, closeStdin);
+  /// otherwise it inherits ours.
+  explicit DirectorProcess(std::vector<std::string> args, bool withStdin = false) {
     int fds[2];
+    int in[2] = {-1, -1};
     if (pipe(fds) != 0) return;
+    if (withStdin && pipe(in) != 0) return;
     pid_ = fork();
     if (pid_ == 0) {
       dup2(fds[1], STDOUT_FILENO);
       close(fds[0]);
       close(fds[1]);
+      if (withStdin) {
+        dup2(in[0], STDIN_FILENO);
+        close(in[0]);
+        close(in[1]);
+      }
       std::vector<char*> argv;
       std::string bin = DIRECTOR_BINARY;  // the test target defines it
       argv.push_back(bin.data());
@@ -40,6 +49,10 @@ class DirectorProcess {
     }
     close(fds[1]);
     out_ = fds[0];
+    if (withStdin) {
+      close(in[0]);
+      in_ = in[1];
+    }
   }
   ~DirectorProcess() {
     if (pid_ > 0 && !exited_) {
@@ -47,6 +60,7 @@ class DirectorProcess {
       waitpid(pid_, nullptr, 0);
     }
     if (out_ >= 0) close(out_);
+    closeStdin();
   }
   DirectorProcess(const DirectorProcess&) = delete;
   DirectorProcess& operator=(const DirectorProcess&) = delete;
@@ -71,6 +85,15 @@ class DirectorProcess {
       buffer_.append(chunk, static_cast<std::size_t>(n));
     }
   }
+  /// Writes `line` and a newline to its standard input.
+  bool writeLine(const std::string& line) {
+    const std::string text = line + "\n";
+    return in_ >= 0 && write(in_, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  }
+  void closeStdin() {
+    if (in_ >= 0) close(in_);
+    in_ = -1;
+  }
   int stop(int signal) {
     kill(pid_, signal);
     return wait();
@@ -85,6 +108,7 @@ class DirectorProcess {
  private:
   pid_t pid_ = -1;
   int out_ = -1;
+  int in_ = -1;
   bool exited_ = false;
   std::string buffer_;
 };

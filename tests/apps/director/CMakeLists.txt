@@ -20,3 +20,19 @@ add_test(NAME DirectorReadCli.EyeReadsTheEmulatedTracker
           "^[0-9.]+ eye #[0-9]+ (pupil_px|LOSS-OF-TRACK)" --duration 1.5)
 set_tests_properties(DirectorReadCli.GloveReadsTheEmulatedGlove DirectorReadCli.EyeReadsTheEmulatedTracker
   PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 30)
+
+# `director live` as a user runs it (ring 4, real time): the thesis 1.3
+# interaction to a `director bee` process (a rate case: ~35 s of wall clock
+# whose checks are the interaction's timing, left out of the sanitizer
+# preset, which runs the same wiring in the short stdin case), and lines
+# typed on standard input.
+director_add_test(director_live
+  SOURCES live_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json
+  LABELS realtime
+  RATE_CASES "DirectorLive.Thesis13*"
+  TIMEOUT 150)
+add_dependencies(test_director_live director)
+target_compile_definitions(test_director_live PRIVATE
+  DIRECTOR_BINARY="$<TARGET_FILE:director>"
+  DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// @brief The viewer page in a real browser (Debian's headless Chromium over the DevTools protocol,
-///        tests/support/chromium.hpp), label `browser`: - live: the emulated subject flapping in
-///        real time, the bee in process: no console error, frames at 60 Hz ± 10 %, the drawn
-///        shoulder angle moves with the subject, "fly" typed in the text box reaches the server
-///        callback and makes the bee fly (its drawn wings move), a screenshot; - DataView:
+///        tests/support/chromium.hpp), label `browser`: - live: `director live` on the emulated
+///        thesis rig, the subject flapping, the bee in process: no console error, frames at
+///        60 Hz ± 10 %, the drawn shoulder angle moves with the subject, "fly" typed in the text
+///        box gives a `fly` command in the decision log and makes the bee fly (its drawn wings
+///        move), a screenshot; - DataView:
 ///        `director view` on a recording `director record` made from `director serve --emulate` in
 ///        this test: seeking shows that instant, the colouring is the selected attention model's
 ///        energy at that frame, the speed sets how fast the position moves, a screenshot.
@@ -17,7 +18,6 @@
 #include "core/segment/segmenter.hpp"
 #include "server/viewer/dataview.hpp"
 #include "server/viewer/viewer_server.hpp"
-#include "tests/server/viewer/live_like.hpp"
 #include "tests/support/chromium.hpp"
 #include "tests/support/director_process.hpp"
 
@@ -64,35 +64,42 @@ std::string rangeOver(const std::string& expr, int ms) {
          " else resolve({lo, hi}); } f(); })";
 }
 
-TEST(ViewerBrowser, LiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTextBox) {
-  io::RealtimeRunner runner;
-  ViewerConfig config;
-  config.web.root = DIRECTOR_WEB_ROOT;
-  config.hello.title = "live-like test: flap-arms";
-  ViewerServer view(runner, config);
-  ASSERT_TRUE(view.start());
-  testing::LiveLike live(runner, view, {"flap-arms", 100.0, true});
-  live.start();
+TEST(ViewerBrowser, DirectorLiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTextBox) {
+  // The live system as a user starts it: the emulated thesis rig, the
+  // subject flapping its arms, bee mode, the viewer on any free port.
+  DirectorProcess live({"live", "--rig", DIRECTOR_SOURCE_DIR "/scenarios/rig-thesis.yaml",
+                        "--emulate", "--motion", "flap-arms", "--bee-mode", "--listen",
+                        "127.0.0.1:0", "--view", "127.0.0.1:0"});
+  std::string url;
+  while (auto line = live.readLine(30s)) {
+    if (line->rfind("viewer ", 0) == 0) {
+      url = line->substr(7);
+      break;
+    }
+  }
+  ASSERT_EQ(url.rfind("http://127.0.0.1:", 0), 0U) << url;
 
+  io::RealtimeRunner runner;
   Chromium browser(runner, outputDir() / "viewer-live-chromium.log");
   ASSERT_TRUE(browser.ok()) << browser.error();
   std::string why;
-  ASSERT_TRUE(browser.open(view.url(), 30s, &why)) << why;
+  ASSERT_TRUE(browser.open(url, 30s, &why)) << why;
+  // The first frames come once the rig streams (time 0).
   ASSERT_EQ(eval(browser,
-                 "directorViewer.waitFor(() => directorViewer.framesDrawn > 30, 15000)"
+                 "directorViewer.waitFor(() => directorViewer.framesDrawn > 30, 25000)"
                  ".then(() => directorViewer.hello.protocol)",
-                 20s),
+                 30s),
             "director-viewer");
 
   // Frames at 60 Hz ± 10 %, counted as they arrive over three seconds,
-  // after a second for the page to settle (its first frames arrive while
-  // the scripts load).
+  // after a second for the page to settle.
   const Json rate =
       eval(browser, "new Promise(r => setTimeout(() => r(directorViewer.rate(3000)), 4050))");
   EXPECT_NEAR(rate.get<double>(), 60.0, 6.0);
 
-  // The subject flaps its arms (±30° at 2 Hz): the drawn shoulder angle
-  // moves, and it is the frame's own shoulder elevation.
+  // The emulated subject flaps its arms (±30° at 2 Hz), measured by the
+  // emulated flock: the drawn shoulder angle moves, and it is the frame's
+  // own shoulder elevation.
   const Json shoulder = eval(browser, rangeOver("directorViewer.drawn.shoulderDeg.left", 1000));
   EXPECT_GT(shoulder["hi"].get<double>() - shoulder["lo"].get<double>(), 30.0) << shoulder;
   const Json same = eval(browser,
@@ -101,17 +108,34 @@ TEST(ViewerBrowser, LiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTextBox) {
   EXPECT_NEAR(same[0].get<double>(), same[1].get<double>(), 0.5);
   // Flapping shoulders are the loudest pair: the upper arms are drawn red.
   EXPECT_GT(eval(browser, "directorViewer.drawn.colors['left.upperarm']").get<double>(), 0.3);
+  // Every device of the rig on the status line.
+  EXPECT_EQ(eval(browser,
+                 "directorViewer.waitFor(() => directorViewer.status && "
+                 "directorViewer.status.devices.length >= 4, 5000)"
+                 ".then(() => directorViewer.status.devices.map(d => d.name).sort().join(' '))"),
+            "eye flock glove-left glove-right");
 
   // Before "fly" the bee rests (no program): wings level.
   const Json resting = eval(browser, rangeOver("directorViewer.drawn.wingDeg.left", 300));
   EXPECT_LT(resting["hi"].get<double>() - resting["lo"].get<double>(), 1.0) << resting;
 
-  // Type "fly" in the text box and press Enter.
+  // Type "fly" in the text box and press Enter: the live system's decision
+  // log (its stdout) says it sent the bee's fly command.
   eval(browser, "document.getElementById('utterance').focus(), true");
   ASSERT_TRUE(browser.insertText("fly"));
   ASSERT_TRUE(browser.pressEnter());
-  ASSERT_TRUE(runner.runUntil([&] { return !live.typed.empty(); }, 5s)) << "no utterance arrived";
-  EXPECT_EQ(live.typed.front().text, "fly");
+  std::optional<Json> fly;
+  while (auto line = live.readLine(10s)) {
+    if (line->empty() || (*line)[0] != '{') continue;
+    const Json d = Json::parse(*line);
+    if (d.value("rule", "") == "fly") {
+      fly = d;
+      break;
+    }
+  }
+  ASSERT_TRUE(fly) << "no fly decision in the log";
+  EXPECT_EQ((*fly)["sent"], Json::array({"fly 30 0.5 0.5 0.5 0.5"})) << *fly;
+  EXPECT_EQ((*fly)["utterance"]["text"], "fly") << *fly;
   EXPECT_EQ(eval(browser,
                  "directorViewer.waitFor(() => directorViewer.events.find(e => "
                  "e.kind === 'command' && e.text.startsWith('fly')), 5000).then(e => e.text)"),
@@ -127,10 +151,7 @@ TEST(ViewerBrowser, LiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTextBox) {
 
   ASSERT_TRUE(browser.screenshot(outputDir() / "viewer-live.png", &why)) << why;
   EXPECT_TRUE(browser.consoleErrors().empty()) << joined(browser.consoleErrors());
-  const ViewerStats stats = view.stats();
-  EXPECT_EQ(stats.web.connectionsAccepted, 1U);
-  EXPECT_EQ(stats.utterances, 1U);
-  live.stop();
+  EXPECT_EQ(live.stop(SIGINT), 0);
 }
 
 /// The recording's own energy colour of one segment at one frame: its

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// @brief What `director serve` and `director live` both do before a rig
+///        runs: the rig file (all devices emulated with --emulate), the
+///        emulated subject's motion, the body model's calibration, the
+///        --listen address, and one status line per device.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/motion/scripted_subject.hpp"
+#include "rig/device_layer.hpp"
+#include "rig/rig_file.hpp"
+
+namespace director::app {
+
+struct RigSetupOptions {
+  std::string rig;              ///< the rig file
+  bool emulate = false;         ///< every device on a built-in emulator
+  std::string motion = "idle";  ///< built-in motion or motion-script file
+  std::string calibration;      ///< overrides the rig file's `calibration:`
+};
+
+struct RigSetup {
+  rig::RigFile rigFile;
+  std::optional<motion::ScriptedSubject> subject;  ///< set by prepareRig
+  body::SubjectCalibration calibration;
+  std::string calibrationName;  ///< "nominal", "the emulated subject's" or the file
+  std::string motionName;       ///< "built-in NAME" or the motion file
+  bool anyEmulated = false;
+};
+
+/// Reads and checks everything; on failure logs why (naming the file and
+/// line) and returns false. The calibration is --calibration, else the rig
+/// file's, else (emulated devices) the emulated subject's own, else the
+/// rig's nominal subject.
+bool prepareRig(const RigSetupOptions& options, RigSetup* out);
+
+/// "HOST:PORT" (port 0: any free port) → address and port; false with the
+/// reason in `error`.
+bool parseListenAddress(const std::string& text, std::string* address, std::uint16_t* port,
+                        std::string* error);
+
+/// "status flock: streaming, 100.0 Hz, records ..., resyncs ..., ..."
+[[nodiscard]] std::string deviceStatusLine(const rig::DeviceStatus& s);
+
+}  // namespace director::app
