@@ -81,6 +81,9 @@ class LiveSystem {
     options.server.address = listenAddress;
     options.server.port = listenPort;
     options.seed = o_.seed;
+    options.onLinkWarning = [](const std::string& device, const std::string& warning) {
+      spdlog::warn("{}: {}", device, warning);
+    };
     setup_.subject->setStart(runner_.now());
     rig_ = std::make_unique<rig::LiveRig>(runner_, setup_.rigFile, *setup_.subject,
                                           setup_.calibration, options);

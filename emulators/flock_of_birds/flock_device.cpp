@@ -96,7 +96,7 @@ Status FlockDevice::attach(int fbbAddress, link::DeviceEnd& end) {
   Port& p = *port;
   p.end = &end;
   p.owner = s.indexOf(*u);
-  p.byteByByte = end.capabilities().modemLines;
+  p.byteByByte = end.capabilities().modemLines && end.capabilities().kind == "sim";
   u->port = static_cast<int>(s.ports.size());
   s.ports.push_back(std::move(port));
 
