@@ -45,6 +45,7 @@ director_add_test(director_live
   LABELS realtime
   RATE_CASES "DirectorLive.Thesis13*"
   TIMEOUT 150)
+target_include_directories(test_director_live PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_director_live director)
 target_compile_definitions(test_director_live PRIVATE
   DIRECTOR_BINARY="$<TARGET_FILE:director>"
