@@ -37,7 +37,7 @@ set_tests_properties(Ser2net.DriversReadThroughSer2net Ser2net.BenchAgainstARigB
 # `director live` as a user runs it (ring 4, real time): the thesis 1.3
 # interaction to a `director bee` process (a rate case: ~35 s of wall clock
 # whose checks are the interaction's timing, left out of the sanitizer
-# preset, which runs the same wiring in the short stdin case), and lines
+# preset, which runs the same wiring in the sub-second stdin case), and lines
 # typed on standard input.
 director_add_test(director_live
   SOURCES live_test.cpp
