@@ -265,6 +265,10 @@ double RigFile::frameRateHz() const {
   return hz;
 }
 
+double RigFile::everyFrameClientHz() const {
+  return modelUpdate.mode == UpdateMode::Fixed ? modelUpdate.hz : 1000.0;
+}
+
 int EyeSpec::effectiveBaud() const {
   return baud != 0 ? baud : static_cast<int>(eye::defaultLineSettings(protocol).baud);
 }

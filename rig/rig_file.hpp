@@ -128,6 +128,11 @@ struct RigFile {
   /// or on sample the sum of the devices' sample-set rates (a flock's bird
   /// set counts once). The stream scheduling rule's F (protocol § 7.1).
   [[nodiscard]] double frameRateHz() const;
+  /// The rate a client asks for to get every frame (the bench's client,
+  /// `director live`'s controller): the cycle's rate in the fixed cycle; on
+  /// sample the protocol's highest rate (§ 9), as frames come at each
+  /// device's own instants, sometimes close together.
+  [[nodiscard]] double everyFrameClientHz() const;
   /// Every device on a built-in emulator.
   void forceEmulators();
 };

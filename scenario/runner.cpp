@@ -25,16 +25,6 @@
 namespace director::scenario {
 namespace {
 
-// The bench's client asks for every frame: the cycle's rate in the fixed
-// cycle; on sample the protocol's highest rate (§ 9), as frames come at
-// each device's own instants, sometimes close together.
-double benchClientHz(const rig::RigFile& rig) {
-  return rig.modelUpdate.mode == rig::UpdateMode::Fixed ? rig.modelUpdate.hz : 1000.0;
-}
-
-}  // namespace
-namespace {
-
 // This process's user and system CPU seconds so far (all its threads).
 std::pair<double, double> cpuSeconds() {
   rusage u{};
@@ -84,14 +74,6 @@ std::string deviceOfTarget(const rig::DeviceLayer& layer, const std::string& tar
   return target;
 }
 
-// Every device of the layer delivering, and a frame published.
-bool streaming(rig::DeviceLayer& layer) {
-  if (!layer.frames().latest()) return false;
-  for (const auto& st : layer.status())
-    if (st.stale) return false;
-  return true;
-}
-
 std::vector<std::uint64_t> emittedSoFar(rig::RigFacade& rig) {
   std::vector<std::uint64_t> out;
   for (const auto& a : rig.layer().adapters()) out.push_back(rig.emulators().recordsSent(a->name()));
@@ -124,7 +106,7 @@ Status run(rig::RigFacade& rig, motion::ScriptedSubject& subject, bool scripted,
   // Scenario time 0: every device of the rig delivering and a frame out
   // (not SimRig::runUntilStreaming, which also waits for a frame with no
   // stale part: never, on a partial rig).
-  if (!rig.runUntil([&] { return streaming(rig.layer()); }, streamingLimit)) {
+  if (!rig.runUntil([&] { return rig.layer().streaming(); }, streamingLimit)) {
     r.notes.push_back("not every device was streaming after " +
                       std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
                                          streamingLimit).count()) +
@@ -139,7 +121,7 @@ Status run(rig::RigFacade& rig, motion::ScriptedSubject& subject, bool scripted,
   handlers.sample = [&](const bms::BodySample& s) { obs.onClientSample(s, director.mc); };
   Status cs;
   auto client = rig.connect(
-      bms::SessionConfig{body::kMaskAll, bms::toMilliHz(benchClientHz(l.rig)), bms::Mode::Stream},
+      bms::SessionConfig{body::kMaskAll, bms::toMilliHz(l.rig.everyFrameClientHz()), bms::Mode::Stream},
       handlers, cs);
   if (!client) return {cs.code(), "BMS client: " + cs.reason()};
 

@@ -46,3 +46,20 @@ set_tests_properties(DirectorCalibrateCli.BodyOfAnEmulatedPerson PROPERTIES LABE
 add_test(NAME DirectorListenCli.AudioFileAndAlsaMicrophone
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/listen_cli_test.sh $<TARGET_FILE:director>)
 set_tests_properties(DirectorListenCli.AudioFileAndAlsaMicrophone PROPERTIES LABELS speech TIMEOUT 180)
+
+# `director live` as a user runs it (ring 4, real time): the thesis 1.3
+# interaction to a `director bee` process (a rate case: ~35 s of wall clock
+# whose checks are the interaction's timing, left out of the sanitizer
+# preset, which runs the same wiring in the sub-second stdin case), and lines
+# typed on standard input.
+director_add_test(director_live
+  SOURCES live_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json
+  LABELS realtime
+  RATE_CASES "DirectorLive.Thesis13*"
+  TIMEOUT 150)
+target_include_directories(test_director_live PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(test_director_live director)
+target_compile_definitions(test_director_live PRIVATE
+  DIRECTOR_BINARY="$<TARGET_FILE:director>"
+  DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
