@@ -2,7 +2,8 @@
 # thesis 1.3 on the full rig of the thesis — four birds on one port, two
 # CyberGloves at 85 Hz, the ISCAN eye tracker at 60 Hz — all emulated.
 #   "fly"                               → fly 30 0.5 0.5 0.5 0.5
-#   "fly like this" with finger flaps   → bounce 30 ... + control 5 wings finger
+#   "fly like this" with finger flaps   → bounce 40 1 ... + control 5 wings finger
+#                                          (4 Hz flaps: a bounce every 2 beats, in step, 5.4)
 #   "fly like this" with arm flaps      → bounce 30 ... + control 6 wings shoulder
 name: default
 description: thesis 1.3 on the full four-bird, two-glove, eye-tracker rig
@@ -23,7 +24,7 @@ assertions:
   - command: {send: "control 6 wings shoulder", within: [25.7, 32]}
   - commands:
       - fly 30 0.5 0.5 0.5 0.5
-      - bounce 30 0.5 0.5 0.5 0.5
+      - bounce 40 1 0.5 0.5 0.5
       - control 5 wings finger
       - bounce 30 0.5 0.5 0.5 0.5
       - control 6 wings shoulder

@@ -182,14 +182,23 @@ void MasterController::fuse(Remembered& r) {
   // from the lowest point of the first one, and the bounce takes the
   // example's period: each pass through the data is `cycles` bounces, both
   // starting at the bottom on the same animation cycle, so the bounce and
-  // the wings move in step for every pass.
-  std::size_t from = 0, count = both.size(), cycles = 0;
+  // the wings move in step for every pass. An example faster than the
+  // bee's fastest bounce gets one bounce every `perBounce` cycles, the
+  // fewest that bring the bounce within its range, and the data holds a
+  // whole number of bounces, so the two still end together.
+  std::size_t from = 0, count = both.size(), cycles = 0, perBounce = 1;
   if (f.periodic && rate > 0.0) {
+    // 2 % over the fastest bounce is within the period estimate's error
+    // on a few seconds of example: that is the fastest bounce, k = 1.
+    constexpr double kEstimateMargin = 0.02;
+    perBounce = static_cast<std::size_t>(
+        std::max(1.0, std::ceil(f.frequencyHz / bee.maxBounceHz - kEstimateMargin)));
     const double periodSamples = f.periodSeconds * rate;
     const auto first = std::min(both.size(), static_cast<std::size_t>(std::ceil(periodSamples)));
     const auto low = std::min_element(both.begin(), both.begin() + static_cast<std::ptrdiff_t>(first));
     const auto start = static_cast<std::size_t>(low - both.begin());
     cycles = static_cast<std::size_t>(static_cast<double>(both.size() - start) / periodSamples);
+    cycles -= cycles % perBounce;
     if (cycles >= 1) {
       from = start;
       count = std::min(
@@ -213,10 +222,12 @@ void MasterController::fuse(Remembered& r) {
       std::max<long long>(1, std::llround(config_.controlRepeatsPerSecond * toSeconds(s.length())));
   if (cycles >= 1) {
     auto bounce = creatures::parseBeeCommand(config_.defaultBounce).command.value();
-    bounce.repeat = static_cast<std::uint32_t>(static_cast<std::size_t>(n) * cycles);
-    bounce.values[0] = unitOf(f.frequencyHz, bee.minBounceHz, bee.maxBounceHz);
+    bounce.repeat = static_cast<std::uint32_t>(static_cast<std::size_t>(n) * cycles / perBounce);
+    bounce.values[0] =
+        unitOf(f.frequencyHz / static_cast<double>(perBounce), bee.minBounceHz, bee.maxBounceHz);
     lines.push_back(creatures::formatBeeCommand(bounce));
-    std::snprintf(buf, sizeof buf, "; bounce in step: %zu cycles per pass", cycles);
+    std::snprintf(buf, sizeof buf, "; bounce in step: %zu cycles per pass, a bounce every %zu",
+                  cycles, perBounce);
     note += buf;
   } else {
     lines.push_back(config_.defaultBounce);

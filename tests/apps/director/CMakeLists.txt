@@ -5,7 +5,7 @@ add_test(NAME DirectorDirect.ThesisInteraction
           --gesture finger@10+4 --gesture shoulder@25+4.5)
 set_tests_properties(DirectorDirect.ThesisInteraction PROPERTIES
   LABELS scenario
-  PASS_REGULAR_EXPRESSION "\"sent\":\\[\"fly 30 0.5 0.5 0.5 0.5\"\\].*\"pair\":\"finger\".*\"sent\":\\[\"bounce 30 0.5 0.5 0.5 0.5\",\"control 5 wings finger\"\\].*\"pair\":\"shoulder\".*\"control 6 wings shoulder\"")
+  PASS_REGULAR_EXPRESSION "\"sent\":\\[\"fly 30 0.5 0.5 0.5 0.5\"\\].*\"pair\":\"finger\".*\"sent\":\\[\"bounce 45 1 0.5 0.5 0.5\",\"control 5 wings finger\"\\].*\"pair\":\"shoulder\".*\"control 6 wings shoulder\"")
 add_test(NAME DirectorDirect.BadGestureIsUsageError
   COMMAND director direct --transcript ${PROJECT_SOURCE_DIR}/scenarios/bee/thesis-1.3.transcript --gesture knee@1+2)
 set_tests_properties(DirectorDirect.BadGestureIsUsageError PROPERTIES LABELS scenario WILL_FAIL TRUE)

@@ -229,17 +229,18 @@ TEST(Scenario, ModifiersActOnTheLastCommand) {
                 "fly 30 0.5 0.5 0.5 0.5", "fly 30 0.5 0.5 0.5 0.75", "fly 30 0.5 0.5 0.5 1",
                 "fly 30 0.5 0.5 0.5 1",  // at its limit
                 "fly 30 0.5 0.5 0.5 0.75", "fly 30 0.75 0.5 0.5 0.75", "fly 30 0.5 0.5 0.5 0.75",
-                // 2.5 Hz wrist flaps: the bounce's fastest rate (2 Hz, speed 1)
-                "bounce 55 1 0.5 0.5 0.5", "control 5 wings wrist",
-                "bounce 55 1 0.5 0.75 0.5",   // faster: the bounce's forward speed
-                "bounce 55 1 0.75 0.75 0.5",  // higher: its height
+                // 2.5 Hz wrist flaps: faster than the bounce's 2 Hz, so a
+                // bounce every two beats (1.25 Hz, speed 0.571), in step
+                "bounce 25 0.571 0.5 0.5 0.5", "control 5 wings wrist",
+                "bounce 25 0.571 0.5 0.75 0.5",   // faster: the bounce's forward speed
+                "bounce 25 0.571 0.75 0.75 0.5",  // higher: its height
             }));
   // The control sent with the bounce keeps the wings: modifiers re-send
   // the bounce only, and a bounce drives the wings only as a fallback.
   const auto programs = rig.bee.programs();
   ASSERT_EQ(programs.size(), 2u);
   EXPECT_EQ(programs[0].command.verb, creatures::BeeVerb::Control);
-  EXPECT_EQ(formatBeeCommand(programs[1].command), "bounce 55 1 0.75 0.75 0.5");
+  EXPECT_EQ(formatBeeCommand(programs[1].command), "bounce 25 0.571 0.75 0.75 0.5");
   EXPECT_EQ(rig.controller.history().size(), 10u);
 }
 
