@@ -16,6 +16,25 @@
 namespace director::app {
 namespace {
 
+/// A command as --log-commands prints it: a `data` line's values counted,
+/// not listed ("data left.finger.flex 85 [412 values]"), since one example
+/// is thousands of numbers (and a reader of the log that falls behind by a
+/// pipe's 64 KiB would stall the bee's replies).
+std::string loggedCommand(std::string_view line) {
+  if (line.rfind("data ", 0) != 0) return std::string(line);
+  std::size_t tokens = 0, headEnd = line.size();
+  for (std::size_t i = 0; i < line.size();) {
+    while (i < line.size() && line[i] == ' ') ++i;
+    if (i == line.size()) break;
+    if (++tokens == 4) headEnd = i;  // verb, target, rate: then the values
+    while (i < line.size() && line[i] != ' ') ++i;
+  }
+  if (tokens < 4) return std::string(line);
+  std::string head(line.substr(0, headEnd));
+  while (!head.empty() && head.back() == ' ') head.pop_back();
+  return head + " [" + std::to_string(tokens - 3) + " values]";
+}
+
 struct BeeOptions {
   std::string listen = "127.0.0.1:4100";
   bool logCommands = false;
@@ -41,7 +60,7 @@ int runBee(const BeeOptions& options) {
   }
   if (options.logCommands) {
     service.setCommandLog([](std::string_view line, std::string_view reply) {
-      std::cout << "command " << line << " -> " << reply << std::endl;
+      std::cout << "command " << loggedCommand(line) << " -> " << reply << std::endl;
     });
   }
   service.start(runner.now());
@@ -66,7 +85,7 @@ void registerBeeCommand(CLI::App& root, Action& action) {
       ->capture_default_str();
   bee->add_flag("--log-commands", options->logCommands,
                 "Print every command line received and its reply on stdout: `command LINE -> "
-                "REPLY`");
+                "REPLY` (a data line's values counted: `data TARGET RATE [N values]`)");
   onChosen(bee, action, [options] { return runBee(*options); });
 }
 
