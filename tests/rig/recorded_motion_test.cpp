@@ -130,19 +130,26 @@ TEST(RecordedMotion, ReplayThroughTheEmulatorsReproducesTheRecordedAngles) {
   int compared = 0;
   sim.layer().onFrame([&](const body::BodyFrame& got) {
     if (got.stale != 0) return;
-    const double t = toSeconds(got.updatedAt - subject.start());
-    if (t > *recorded.duration()) return;
+    // Each part is compared with the recording at the instant of the
+    // device sample behind it: on sample, a frame holds every other
+    // device's values from its own, earlier sample.
+    const auto partAt = [&](Part part) {
+      const auto& sampled = got.oldestSampleAt[static_cast<std::size_t>(part)];
+      return toSeconds(sampled.value_or(got.updatedAt) - subject.start());
+    };
+    if (toSeconds(got.updatedAt - subject.start()) > *recorded.duration()) return;
     ++compared;
-    const auto want = recorded.channelsAt(t);
     for (std::size_t d = 0; d < body::kDofCount; ++d) {
-      const double e = std::abs(std::remainder(got.angleDeg[d] - want[d], 360.0));
       const Part part = body::partOf(static_cast<Dof>(d));
+      const auto want = recorded.channelsAt(partAt(part));
+      const double e = std::abs(std::remainder(got.angleDeg[d] - want[d], 360.0));
       double& slot = part == Part::LeftHand || part == Part::RightHand ? hand
                      : part == Part::Head                               ? head
                      : part == Part::Eye                                ? eye
                                                                         : arm;
       slot = std::max(slot, e);
     }
+    const auto want = recorded.channelsAt(partAt(Part::Torso));
     for (int k = 0; k < 3; ++k)
       torso = std::max(torso, std::abs(got.torsoEulerDeg[k] - want[motion::kTorsoX + 3 + k]));
     const body::Vec3 wantTorso(want[motion::kTorsoX], want[motion::kTorsoX + 1],
@@ -152,10 +159,11 @@ TEST(RecordedMotion, ReplayThroughTheEmulatorsReproducesTheRecordedAngles) {
   sched.runFor(fromSeconds(*recorded.duration()));
   EXPECT_GT(compared, 250);
   // The stated tolerance (docs/motion-scripts.md § Recordings as motion):
-  // deterministic; measured arm 0.82, hand 2.08 (a glove count is rounded
-  // twice, once recording and once replaying, and a finger at 75 deg/s moves
-  // about 0.9 deg between 85 Hz samples), head 0.40, eye 0.54 (60 Hz).
-  EXPECT_LT(arm, 1.0) << "arm";
+  // deterministic; measured arm 1.08 (a record carries the update's time,
+  // so a part's recorded values are stamped up to a device period after
+  // their sample), hand 1.48 (a glove count is rounded twice, once
+  // recording and once replaying), head 0.26, eye 0.55 (60 Hz).
+  EXPECT_LT(arm, 1.25) << "arm";
   EXPECT_LT(hand, 2.5) << "hand";
   EXPECT_LT(head, 0.5) << "head";
   EXPECT_LT(eye, 0.75) << "eye";

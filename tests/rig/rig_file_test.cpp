@@ -106,6 +106,9 @@ struct BadCase {
   const char* expected;  // a prefix-free substring: "<file>:<line>: <field>: <reason start>"
 };
 
+/// CTest names each case by its expected message (not the pointers' bytes).
+[[maybe_unused]] void PrintTo(const BadCase& c, std::ostream* os) { *os << c.expected; }
+
 class RigFileErrors : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(RigFileErrors, NamesFileLineAndField) {
