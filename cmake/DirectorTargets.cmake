@@ -5,8 +5,12 @@
 #     root is the repository root, so code includes "core/time.hpp",
 #     "drivers/flock_of_birds/codec.hpp" and so on.
 #   director_add_test(<name> SOURCES ... DEPENDS ... [LABELS ...] [SERIAL]
-#                     [RATE_CASES <gtest pattern>...])
+#                     [PROGRAM] [RATE_CASES <gtest pattern>...])
 #     builds one GoogleTest program and registers each TEST with CTest.
+#     PROGRAM: it starts the director program (DIRECTOR_BINARY is its path;
+#     label `program`). Every other test program is in the target
+#     director_in_process_tests, the sanitizer preset's build
+#     (docs/conventions.md § Tests).
 
 include_guard(GLOBAL)
 
@@ -136,9 +140,16 @@ option(DIRECTOR_BROWSER_TESTS "Test the viewer page in headless Chromium (label 
 # Chromium; always with realtime). Real-time tests run one at a
 # time (RESOURCE_LOCK) so they do not disturb each other's timing.
 function(director_add_test name)
-  cmake_parse_arguments(ARG "SERIAL;NO_UNITY" "TIMEOUT" "SOURCES;DEPENDS;LABELS;RATE_CASES" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL;NO_UNITY;PROGRAM" "TIMEOUT" "SOURCES;DEPENDS;LABELS;RATE_CASES" ${ARGN})
   set(target test_${name})
   add_executable(${target} ${ARG_SOURCES})
+  if(ARG_PROGRAM)
+    # It starts the director program (DIRECTOR_BINARY) as a user would.
+    add_dependencies(${target} director)
+    target_compile_definitions(${target} PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")
+  else()
+    set_property(GLOBAL APPEND PROPERTY DIRECTOR_IN_PROCESS_TESTS ${target})
+  endif()
   target_link_libraries(${target} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
   director_apply_warnings(${target})
   director_apply_extra_flags(${target} DIRECTOR_TEST_CXX_FLAGS)
@@ -153,10 +164,13 @@ function(director_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  if(ARG_PROGRAM)
+    list(APPEND ARG_LABELS program)
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
-  set(props LABELS "${ARG_LABELS}")
+  set(props "")
   if(ARG_SERIAL OR "realtime" IN_LIST ARG_LABELS)
     # COST: CTest starts these first, so the one-at-a-time chain of real-time
     # tests (about a minute) overlaps the rest of the suite instead of
@@ -179,6 +193,14 @@ function(director_add_test name)
       DISCOVERY_TIMEOUT 60
       ${discover_filter}
       PROPERTIES ${props} TIMEOUT ${ARG_TIMEOUT})
+    # The labels after discovery, from a CTest include file: gtest_discover_tests
+    # passes its PROPERTIES through a command line, which splits a list value
+    # ("realtime;program"), so every label after the first would be read as a
+    # property name and the ones after it lost (RESOURCE_LOCK among them).
+    set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
+    file(WRITE "${labels_file}"
+         "if(${target}_TESTS)\n  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
   else()
     # The whole program as one test: gtest still names each failing case.
     set(filter_argument "")
@@ -186,6 +208,6 @@ function(director_add_test name)
       set(filter_argument "--gtest_filter=${filter}")
     endif()
     add_test(NAME ${target} COMMAND ${target} ${filter_argument} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(${target} PROPERTIES ${props} TIMEOUT 900)
+    set_tests_properties(${target} PROPERTIES LABELS "${ARG_LABELS}" ${props} TIMEOUT 900)
   endif()
 endfunction()

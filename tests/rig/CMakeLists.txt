@@ -8,10 +8,9 @@ target_compile_definitions(test_rig PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURC
 director_add_test(rig_realtime
   SOURCES serve_cli_test.cpp
   DEPENDS director::rig nlohmann_json::nlohmann_json
-  LABELS realtime)
-add_dependencies(test_rig_realtime director)
-target_compile_definitions(test_rig_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>"
-                           DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  LABELS realtime
+  PROGRAM)
+target_compile_definitions(test_rig_realtime PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Ring 3: the live rig end to end over ptys (an adapter unplugged and back).
 director_add_test(rig_live_realtime

@@ -56,10 +56,13 @@ director_add_test(director_live
   SOURCES live_test.cpp
   DEPENDS nlohmann_json::nlohmann_json
   LABELS realtime
+  PROGRAM
   RATE_CASES "DirectorLive.Thesis13*"
   TIMEOUT 150)
 target_include_directories(test_director_live PRIVATE ${PROJECT_SOURCE_DIR})
-add_dependencies(test_director_live director)
-target_compile_definitions(test_director_live PRIVATE
-  DIRECTOR_BINARY="$<TARGET_FILE:director>"
-  DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(test_director_live PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Every test here runs the director program: label `program` (the sanitizer
+# preset builds no program and leaves them out: docs/conventions.md § Tests).
+get_property(_program_tests DIRECTORY PROPERTY TESTS)
+set_property(TEST ${_program_tests} APPEND PROPERTY LABELS program)

@@ -9,6 +9,5 @@ director_add_test(glove_realtime
   SOURCES realtime_test.cpp
   DEPENDS director::glove_driver director::glove_emulator director::io
   LABELS realtime
+  PROGRAM
   RATE_CASES GloveRealtime.TwoGlovesAt85HzOverPtysFor10Seconds)
-target_compile_definitions(test_glove_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")
-add_dependencies(test_glove_realtime director)

@@ -6,7 +6,5 @@ director_add_test(fob_realtime
   SOURCES realtime_test.cpp cli_test.cpp
   DEPENDS director::fob_driver director::fob_emulator director::io director::rig
   LABELS realtime
+  PROGRAM  # the CLI test runs the director program as a user would
   RATE_CASES FobRealtime.FourBirdsInGroupModeOverAPtyForTenSeconds)
-# The CLI test runs the director program as a user would.
-add_dependencies(test_fob_realtime director)
-target_compile_definitions(test_fob_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")

@@ -8,7 +8,6 @@ director_add_test(eye_realtime
   SOURCES realtime_test.cpp cli_test.cpp
   DEPENDS director::eye_emulator director::io
   LABELS realtime
+  PROGRAM
   RATE_CASES EyeRealtime.IscanAt60HzForTenSecondsOverAPtyLosesNothing
              EyeRealtime.AslAt60HzForFiveSecondsOverAPtyLosesNothing)
-target_compile_definitions(test_eye_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")
-add_dependencies(test_eye_realtime director)

@@ -9,6 +9,5 @@ director_add_test(bee_server
 director_add_test(bee_link
   SOURCES bee_link_test.cpp
   DEPENDS director::bee_link director::io nlohmann_json::nlohmann_json
-  LABELS realtime)
-add_dependencies(test_bee_link director)
-target_compile_definitions(test_bee_link PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")
+  LABELS realtime
+  PROGRAM)

@@ -21,11 +21,11 @@ if(DIRECTOR_BROWSER_TESTS)
     SOURCES browser_test.cpp
     DEPENDS director::viewer director::motion nlohmann_json::nlohmann_json
     LABELS browser realtime
+    PROGRAM
     TIMEOUT 240)
-  add_dependencies(test_viewer_browser director director_web)
+  add_dependencies(test_viewer_browser director_web)
   target_compile_definitions(test_viewer_browser PRIVATE
     DIRECTOR_WEB_ROOT="${DIRECTOR_WEB_ROOT}"
-    DIRECTOR_BINARY="$<TARGET_FILE:director>"
     DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DIRECTOR_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 endif()
