@@ -153,46 +153,29 @@ int runListen(const ListenOptions& o) {
     printer.utterance(u, heard, runner.now());
   });
   const double cpu0 = cpuSeconds();
-  std::unique_ptr<io::AudioCapture> capture;
-  speech::AudioClip clip;
-  std::unique_ptr<PeriodicTimer> feeder;
-  std::size_t fed = 0;
-  const auto done = [&runner] { runner.stop(); };
+  const auto ended = [&runner](const Status& why) {
+    if (!why) std::cerr << "director listen: " << why.reason() << "\n";
+    runner.stop();
+  };
+  std::unique_ptr<LiveAudioFeed> feed;
   if (o.micGiven) {
-    capture = io::AudioCapture::open(o.mic.empty() ? "default" : o.mic, status, speech::kSampleRateHz);
-    if (!capture) {
+    const std::string device = o.mic.empty() ? "default" : o.mic;
+    feed = LiveAudioFeed::microphone(runner, live, device, o.seconds, ended, status);
+    if (!feed) {
       std::cerr << "director listen: " << status.reason() << "\n";
       return kExitCheckFailed;
     }
-    if (o.seconds > 0.0) capture->limit(static_cast<std::uint64_t>(o.seconds * speech::kSampleRateHz));
-    capture->start([&live](std::span<const std::int16_t> s, Instant) { live.push(s); },
-                   [&](Status why) {
-                     if (!why) std::cerr << "director listen: " << why.reason() << "\n";
-                     live.finish([&runner, done] { runner.post(done); });
-                   });
-    std::cerr << "listening on " << (o.mic.empty() ? "default" : o.mic) << " (Ctrl-C to stop)\n";
+    std::cerr << "listening on " << device << " (Ctrl-C to stop)\n";
   } else {
-    clip = loadSpeechAudio(o.audio, status);
-    if (!status) {
+    feed = LiveAudioFeed::file(runner, live, o.audio, origin, ended, status);
+    if (!feed) {
       std::cerr << "director listen: " << status.reason() << "\n";
       return kExitUsage;
     }
-    // 20 ms of audio every 20 ms on absolute deadlines, as a sound card would.
-    feeder = std::make_unique<PeriodicTimer>(runner);
-    feeder->startHz(origin, 50.0, [&](std::int64_t, Instant) {
-      const std::size_t n = std::min<std::size_t>(320, clip.samples.size() - fed);
-      live.push(std::span(clip.samples).subspan(fed, n));
-      fed += n;
-      if (fed >= clip.samples.size()) {
-        feeder->stop();
-        live.finish([&runner, done] { runner.post(done); });
-      }
-    });
   }
   const int rc = io::runUntilSignal(runner);
-  if (capture) capture->stop();
-  const double audio = capture ? static_cast<double>(capture->samples()) / speech::kSampleRateHz
-                               : static_cast<double>(fed) / speech::kSampleRateHz;
+  feed->stop();
+  const double audio = feed->seconds();
   printer.summary(audio, cpuSeconds() - cpu0, stats->stats());
   return rc;
 }

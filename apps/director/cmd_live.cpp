@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief `director live --rig RIG [--emulate] [--motion M] [--transcript T | --stdin]
-///        [--listen H:P] [--view H:P] [--bee tcp:H:P]`: the whole system of thesis Figure 4.1 in
+/// @brief `director live --rig RIG [--emulate] [--motion M] [--transcript T | --stdin |
+///        --speech WAV | --mic [DEV]] [--listen H:P] [--view H:P] [--bee tcp:H:P]`: the whole
+///        system of thesis Figure 4.1 in
 ///        real time. The rig, the body model and the Body Model Server; the master controller fed
 ///        by a BMS client session over TCP (or in process); the creatures at 60 Hz; the bee in
 ///        process or in a `director bee` process; speech from a transcript on the wall clock,
-///        from standard input and from the viewer's text box; every decision as a JSON line on
+///        from audio through the recogniser (a file played on the wall clock, a microphone), from
+///        standard input and from the viewer's text box; every decision as a JSON line on
 ///        stdout; SIGINT/SIGTERM stop it cleanly (docs/director.md § Live).
 #include <cmath>
 #include <iostream>
@@ -20,6 +22,7 @@
 #include "apps/director/commands.hpp"
 #include "apps/director/event_log.hpp"
 #include "apps/director/rig_setup.hpp"
+#include "apps/director/speech_input.hpp"
 #include "core/creatures/animation.hpp"
 #include "core/creatures/bee.hpp"
 #include "core/director/controller.hpp"
@@ -41,6 +44,10 @@ struct LiveOptions {
   std::string listen = "127.0.0.1:" + std::to_string(server::kDefaultPort);
   std::string transcript;
   bool stdinLines = false;
+  std::string speechFile;  ///< audio played on the wall clock from time 0
+  std::string mic;         ///< with micGiven: the ALSA device ("" = default)
+  bool micGiven = false;
+  speech::RecogniserConfig recogniser;
   std::string view;  ///< empty: no viewer
   std::string webRoot = DIRECTOR_WEB_ROOT;
   std::string bee;  ///< empty: in process; "tcp:HOST:PORT"
@@ -129,6 +136,15 @@ class LiveSystem {
         return kExitUsage;
       }
     }
+    if (!o_.speechFile.empty() || o_.micGiven) {
+      // Loaded now (a few seconds), so time 0 is not late; it hears from time 0.
+      Status s;
+      recogniser_ = makeCommandRecogniser(o_.recogniser, s);
+      if (!recogniser_) {
+        spdlog::error("speech: {}", s.reason());
+        return kExitCheckFailed;
+      }
+    }
     std::cout.flush();
     return kExitOk;
   }
@@ -154,6 +170,10 @@ class LiveSystem {
                                                                 fromSeconds(o_.latencyMs / 1000.0));
       transcript_->setHandler([this](const control::Utterance& u) { heard(u); });
       transcript_->start();
+    }
+    if (recogniser_ && !startSpeech(origin)) {
+      failed_ = true;
+      return false;
     }
     if (o_.inProcess) {
       rig_->layer().onFrame([this](const body::BodyFrame& f) { bodyFrame(f); });
@@ -193,6 +213,7 @@ class LiveSystem {
     animator_.stop();
     transcript_.reset();
     if (stdin_) stdin_->stop();
+    if (audio_) audio_->stop();
     if (beeFrames_) beeFrames_->stop();
     if (client_) client_->close();
     if (viewer_) viewer_->stop();
@@ -288,6 +309,36 @@ class LiveSystem {
   }
 
   /// Every utterance, from whichever source: the strip, then the controller.
+  /// The recogniser on the audio, its stream's first sample at `origin`
+  /// (time 0): utterances reach the controller through the same handler
+  /// as every other source, at the instant the recogniser decided.
+  bool startSpeech(Instant origin) {
+    speech_ = std::make_unique<speech::LiveSpeech>(
+        std::move(recogniser_),
+        [this](std::function<void()> f) { runner_.postFromAnyThread(std::move(f)); }, origin);
+    speech_->setHandler([this](const control::Utterance& u) {
+      if (!stopping_) heard(u);
+    });
+    const auto ended = [this](const Status& why) {
+      if (!why)
+        spdlog::warn("speech: {}", why.reason());
+      else
+        spdlog::info("speech: the audio ended");
+    };
+    Status s;
+    audio_ = o_.micGiven ? LiveAudioFeed::microphone(runner_, *speech_,
+                                                     o_.mic.empty() ? "default" : o_.mic, 0.0,
+                                                     ended, s)
+                         : LiveAudioFeed::file(runner_, *speech_, o_.speechFile, origin, ended, s);
+    if (!audio_) {
+      spdlog::error("speech: {}", s.reason());
+      return false;
+    }
+    spdlog::info("speech: hearing {}", o_.micGiven ? "the microphone " + (o_.mic.empty() ? std::string("default") : o_.mic)
+                                                   : o_.speechFile);
+    return true;
+  }
+
   void heard(const control::Utterance& u) {
     if (feed_) feed_->onUtterance(u, runner_.now());
     mc_->onUtterance(u);
@@ -323,6 +374,9 @@ class LiveSystem {
   control::TypedLines typed_;
   std::unique_ptr<control::TranscriptPlayer> transcript_;
   std::unique_ptr<io::LineReader> stdin_;
+  std::unique_ptr<speech::Recogniser> recogniser_;  ///< until time 0, then speech_'s
+  std::unique_ptr<speech::LiveSpeech> speech_;
+  std::unique_ptr<LiveAudioFeed> audio_;
   std::unique_ptr<rig::BmsConnection> client_;
   PeriodicTimer statusTimer_;
   Timer endTimer_;
@@ -349,6 +403,15 @@ int runLive(const LiveOptions& o) {
     if (status) (void)control::parseTranscript(text, status);
     if (!status) {
       spdlog::error("--transcript {}: {}", o.transcript, status.reason());
+      return kExitUsage;
+    }
+  }
+  if (!o.speechFile.empty()) {
+    // Checked now, played from time 0.
+    Status status;
+    (void)loadSpeechAudio(o.speechFile, status);
+    if (!status) {
+      spdlog::error("--speech: {}", status.reason());
       return kExitUsage;
     }
   }
@@ -392,8 +455,24 @@ void registerLiveCommand(CLI::App& root, Action& action) {
   auto* transcript = sub->add_option(
       "--transcript", o->transcript,
       "Timed words 'START END word...' played on the wall clock from time 0 (the rig streaming)");
-  sub->add_flag("--stdin", o->stdinLines, "Each line typed on standard input is an utterance")
-      ->excludes(transcript);
+  auto* typed = sub->add_flag("--stdin", o->stdinLines,
+                              "Each line typed on standard input is an utterance")
+                    ->excludes(transcript);
+  auto* speechFile =
+      sub->add_option("--speech", o->speechFile,
+                      "Audio (WAV, or .raw 16 kHz s16le) played on the wall clock from time 0 "
+                      "into the speech recogniser, as a microphone would deliver it")
+          ->excludes(transcript)
+          ->excludes(typed);
+  sub->add_option_function<std::string>(
+         "--mic", [o](const std::string& d) { o->mic = d; o->micGiven = true; },
+         "Hear an ALSA capture device through the speech recogniser (default: 'default'; "
+         "PulseAudio/PipeWire through it)")
+      ->expected(0, 1)
+      ->excludes(transcript)
+      ->excludes(typed)
+      ->excludes(speechFile);
+  addRecogniserOptions(sub, o->recogniser);
   sub->add_option("--listen", o->listen,
                   "The Body Model Server's address (loopback by default; port 0: any free port)")
       ->capture_default_str();

@@ -47,6 +47,15 @@ add_test(NAME DirectorListenCli.AudioFileAndAlsaMicrophone
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/listen_cli_test.sh $<TARGET_FILE:director>)
 set_tests_properties(DirectorListenCli.AudioFileAndAlsaMicrophone PROPERTIES LABELS speech TIMEOUT 180)
 
+# `director live --speech FILE` and `--mic` (the same ALSA file-plugin PCM):
+# spoken "direct a bee" and "fly" reach the bee through the recogniser. The
+# eye-only rig: the speech path, not the devices', is under test (~11 s).
+add_test(NAME DirectorLiveCli.SpeechFromAFileAndAnAlsaMicrophone
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_speech_cli_test.sh $<TARGET_FILE:director>
+          ${PROJECT_SOURCE_DIR}/scenarios/rigs/eye-alone.yaml)
+set_tests_properties(DirectorLiveCli.SpeechFromAFileAndAnAlsaMicrophone PROPERTIES
+  LABELS "speech;realtime" RESOURCE_LOCK realtime TIMEOUT 120)
+
 # `director live` as a user runs it (ring 4, real time): the thesis 1.3
 # interaction to a `director bee` process (a rate case: ~35 s of wall clock
 # whose checks are the interaction's timing, left out of the sanitizer

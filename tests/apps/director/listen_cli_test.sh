@@ -15,6 +15,8 @@ set -euo pipefail
 director=$(realpath "$1")
 dir=$(mktemp -d "/tmp/director-listen-cli-$$-XXXX")
 trap 'rm -rf "$dir"' EXIT
+# shellcheck source=speech_test_lib.sh
+source "$(dirname "$(realpath "$0")")/speech_test_lib.sh"
 cd "$dir"
 
 # The audio: 16 kHz mono s16 WAV and the same samples as raw for ALSA.
@@ -24,12 +26,6 @@ sox -n -r 16000 -c 1 -b 16 gap.wav trim 0 0.8
 for f in a b; do sox "$f.wav" -r 16000 -c 1 -b 16 "${f}16.wav"; done
 sox gap.wav a16.wav gap.wav b16.wav gap.wav take.wav
 sox take.wav -t raw -e signed-integer -b 16 -r 16000 -c 1 take.raw
-# Where the speech starts: espeak-ng's own leading silence is what sox's
-# silence effect trims (the bytes left after it, at 32000 bytes a second).
-lead() {  # seconds of leading silence in a 16 kHz 16-bit mono file
-  awk -v len="$(soxi -D "$1")" -v left="$(sox "$1" -t raw - silence 1 0.005 1% | wc -c)" \
-    'BEGIN { printf "%.3f", len - left / 32000 }'
-}
 len_a=$(soxi -D a16.wav)
 start_a=$(awk -v l="$(lead a16.wav)" 'BEGIN { printf "%.3f", 0.8 + l }')
 start_b=$(awk -v a="$len_a" -v l="$(lead b16.wav)" 'BEGIN { printf "%.3f", 0.8 + a + 0.8 + l }')
@@ -74,15 +70,7 @@ grep -qE '^summary .* 2 commands' out.txt || fail "text summary"
 echo "ok: --audio (text)"
 
 # 3. The microphone path: an ALSA PCM that reads take.raw.
-cat >asound.conf <<EOF
-pcm.director_listen_test {
-  type file
-  slave { pcm { type null } }
-  file "/dev/null"
-  infile "$dir/take.raw"
-  format "raw"
-}
-EOF
+file_pcm director_listen_test "$dir/take.raw" >asound.conf
 seconds=$(soxi -D take.wav)
 ALSA_CONFIG_PATH="$dir/asound.conf" "$director" listen --mic director_listen_test \
   --seconds "$seconds" --format json >out.txt 2>err.txt || { cat err.txt; fail "--mic exit $?"; }
