@@ -7,7 +7,6 @@
 ///        the measured interval, as a share of one core. bench_server_latency [--seconds S]
 ///        [--clients 1,10,100] [--parts LA,RA,TOR] [--rate HZ] Figures go to docs/performance.md,
 ///        § "Body Model Server (issue 7)".
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/support/thread_cpu.hpp"
 #include "core/bms/values.hpp"
 #include "server/bms_client.hpp"
 #include "server/bms_server.hpp"
@@ -29,12 +29,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-Duration threadCpu() {
-  rusage u{};
-  getrusage(RUSAGE_THREAD, &u);
-  return std::chrono::seconds(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         std::chrono::microseconds(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+using bench::threadCpu;
 
 struct Result {
   std::size_t clients = 0;

@@ -16,7 +16,6 @@
 /// - publish: building and encoding one frame (figure, energy, creatures);
 /// - frames/s each connection received, frames replaced (dropped) for it,
 ///   bytes per frame, the server thread's CPU per frame.
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,6 +32,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/support/thread_cpu.hpp"
 #include "core/body/kinematics.hpp"
 #include "core/creatures/animation.hpp"
 #include "core/creatures/bee.hpp"
@@ -54,12 +54,7 @@ using tcp = boost::asio::ip::tcp;
 
 namespace {
 
-Duration threadCpu() {
-  rusage u{};
-  getrusage(RUSAGE_THREAD, &u);
-  return std::chrono::seconds(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         std::chrono::microseconds(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+using bench::threadCpu;
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
