@@ -15,13 +15,20 @@ void StreamPacer::start(std::uint32_t rateMilliHz, double modelRateHz) {
   rateMilliHz_ = std::max<std::uint32_t>(rateMilliHz, 1);
   period_ = Duration{kPeriodNumerator / rateMilliHz_};
   // § 7.1: a client at least as fast as the model wants every update, and
-  // may run up to one model period ahead of its schedule, so updates that
-  // come close together (devices updating on sample) all go out
-  // (tau = max(P, F)); a slower one chooses among updates F apart
-  // (tau = F / 2); with no model rate, tau = P / 4.
+  // may run ahead of its schedule, so updates that come close together all
+  // go out: tau = max(P, F) for a client as fast as the model; for a
+  // faster one, max(P, kBurstPeriods x F), since a model updating on
+  // sample publishes the samples that queued while its thread was held up
+  // (a loaded machine, a long task) all at once, at the instant it runs
+  // again. A slower client chooses among updates F apart (tau = F / 2);
+  // with no model rate, tau = P / 4. The long-run rate is at most R in
+  // every case: each record sent moves the due instant one period on.
+  constexpr int kBurstPeriods = 8;
   if (modelRateHz > 0) {
     const Duration model = fromSeconds(1.0 / modelRateHz);
-    tolerance_ = period_ <= model ? std::max(period_, model) : model / 2;
+    tolerance_ = period_ < model    ? std::max(period_, kBurstPeriods * model)
+                 : period_ == model ? period_
+                                    : model / 2;
   } else {
     tolerance_ = period_ / 4;
   }

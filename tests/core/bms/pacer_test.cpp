@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/bms/pacer.hpp"
@@ -95,6 +96,24 @@ TEST(Pacer, AFastClientGetsEveryIrregularUpdateAndASlowOneItsRate) {
     EXPECT_NEAR(static_cast<double>(count(100)), 1000.0, 1.0) << seed;
     EXPECT_NEAR(static_cast<double>(count(30)), 300.0, 1.0) << seed;
   }
+}
+
+// On sample, the updates that queued while the model's thread was held up
+// (here 30 ms, every second) are published together: a client faster than
+// the model still gets every one, and never more than its rate.
+TEST(Pacer, AFastClientGetsTheUpdatesOfAStalledLoopPublishedTogether) {
+  std::vector<Instant> updates = mergedStreams(5, 10.0);
+  for (Instant& t : updates) {
+    const double at = toSeconds(t - kTimeZero);
+    const double intoSecond = at - std::floor(at);
+    if (intoSecond < 0.030) t = kTimeZero + fromSeconds(std::floor(at) + 0.030);
+  }
+  StreamPacer pacer;
+  pacer.start(toMilliHz(1000), 330.0);
+  std::size_t n = 0;
+  for (Instant t : updates) n += pacer.admit(t) ? 1 : 0;
+  EXPECT_EQ(n, updates.size());
+  EXPECT_LE(n, 10U * 1000U);
 }
 
 TEST(Pacer, OddRatesAreExactInTheLongRun) {
