@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
+#include <vector>
 
 #include "core/body/text.hpp"
 
@@ -200,6 +202,26 @@ void segmentCheck(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
   r.checks.push_back(c);
 }
 
+/// A sent command line against an expected one, word by word: an
+/// expected word `*` matches any one word (a count derived from the
+/// example, which a wall-clock run may make one cycle longer).
+bool commandMatches(std::string_view expected, std::string_view sent) {
+  const auto words = [](std::string_view line) {
+    std::vector<std::string_view> out;
+    for (std::size_t i = 0; i < line.size();) {
+      const std::size_t end = std::min(line.find(' ', i), line.size());
+      if (end > i) out.push_back(line.substr(i, end - i));
+      i = end + 1;
+    }
+    return out;
+  };
+  const auto want = words(expected), got = words(sent);
+  if (want.size() != got.size()) return false;
+  for (std::size_t i = 0; i < want.size(); ++i)
+    if (want[i] != "*" && want[i] != got[i]) return false;
+  return true;
+}
+
 void commandCheck(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
   CheckResult c = make("command '" + spec.send + "'", spec);
   if (!o.scriptedSubject) {
@@ -212,7 +234,7 @@ void commandCheck(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
   std::string when;
   for (const auto& d : r.decisions)
     for (const auto& line : d.sent)
-      if (line == spec.send) {
+      if (commandMatches(spec.send, line)) {
         when += (when.empty() ? "" : ", ") + text::printf("%.3f s", d.at);
         c.pass = c.pass || (d.at >= spec.fromSeconds && d.at <= spec.toSeconds);
       }
@@ -237,7 +259,8 @@ void commandsCheck(const CheckSpec& spec, RunResult& r, const JudgeOptions& o) {
   };
   c.expected = join(spec.sends);
   c.actual = join(sent);
-  c.pass = sent == spec.sends;
+  c.pass = sent.size() == spec.sends.size() &&
+           std::equal(spec.sends.begin(), spec.sends.end(), sent.begin(), commandMatches);
   r.checks.push_back(c);
 }
 

@@ -22,9 +22,11 @@ assertions:
   - command: {send: "fly 30 0.5 0.5 0.5 0.5", within: [2.4, 3.5]}
   - command: {send: "control 5 wings finger", within: [10.5, 17]}
   - command: {send: "control 6 wings shoulder", within: [25.7, 32]}
+  # The finger bounce's repeat is n x the example's cycles (40 in virtual
+  # time; a wall-clock segment may hold a cycle more): `*`, any one word.
   - commands:
       - fly 30 0.5 0.5 0.5 0.5
-      - bounce 40 1 0.5 0.5 0.5
+      - bounce * 1 0.5 0.5 0.5
       - control 5 wings finger
       - bounce 30 0.5 0.5 0.5 0.5
       - control 6 wings shoulder

@@ -19,6 +19,10 @@ using creatures::BeeVerb;
 using creatures::formatNumber;
 using segment::Side;
 
+/// The period estimate's relative error on a few seconds of example
+/// (features.hpp), within which a derived rate counts as at a limit.
+constexpr double kEstimateMargin = 0.02;
+
 double overlapOf(Instant a0, Instant a1, Instant b0, Instant b1) {
   return std::max(0.0, toSeconds(std::min(a1, b1) - std::max(a0, b0)));
 }
@@ -190,7 +194,6 @@ void MasterController::fuse(Remembered& r) {
   if (f.periodic && rate > 0.0) {
     // 2 % over the fastest bounce is within the period estimate's error
     // on a few seconds of example: that is the fastest bounce, k = 1.
-    constexpr double kEstimateMargin = 0.02;
     perBounce = static_cast<std::size_t>(
         std::max(1.0, std::ceil(f.frequencyHz / bee.maxBounceHz - kEstimateMargin)));
     const double periodSamples = f.periodSeconds * rate;
@@ -223,8 +226,12 @@ void MasterController::fuse(Remembered& r) {
   if (cycles >= 1) {
     auto bounce = creatures::parseBeeCommand(config_.defaultBounce).command.value();
     bounce.repeat = static_cast<std::uint32_t>(static_cast<std::size_t>(n) * cycles / perBounce);
-    bounce.values[0] =
-        unitOf(f.frequencyHz / static_cast<double>(perBounce), bee.minBounceHz, bee.maxBounceHz);
+    // Within the estimate's margin of the fastest bounce, the fastest: a
+    // few milliseconds more or less in the period must not change the line.
+    const double bounceHz = f.frequencyHz / static_cast<double>(perBounce);
+    bounce.values[0] = bounceHz >= bee.maxBounceHz * (1.0 - kEstimateMargin)
+                           ? 1.0
+                           : unitOf(bounceHz, bee.minBounceHz, bee.maxBounceHz);
     lines.push_back(creatures::formatBeeCommand(bounce));
     std::snprintf(buf, sizeof buf, "; bounce in step: %zu cycles per pass, a bounce every %zu",
                   cycles, perBounce);

@@ -167,6 +167,24 @@ TEST(Judge, SegmentsAndCommands) {
   EXPECT_FALSE(r.checks[5].pass);
 }
 
+// `*` in an expected command stands for one word, whatever it is; the
+// word count and every other word must still match.
+TEST(Judge, AStarInAnExpectedCommandMatchesOneWord) {
+  RunResult r = run();
+  judge(parsed(std::string(kHead) +
+               "assertions:\n"
+               "  - commands: [\"fly 30 0.5 0.5 0.5 0.5\", \"bounce * 0.5 0.5 0.5 0.5\", \"control * wings finger\"]\n"
+               "  - commands: [\"fly 30 0.5 0.5 0.5 0.5\", \"bounce * 1 0.5 0.5 0.5\", \"control * wings finger\"]\n"
+               "  - commands: [\"fly 30 0.5 0.5 0.5 0.5\", \"bounce *\", \"control * wings finger\"]\n"
+               "  - command: {send: \"control * wings finger\", within: [0, 20]}\n"),
+        r);
+  ASSERT_EQ(r.checks.size(), 4u);
+  EXPECT_TRUE(r.checks[0].pass);
+  EXPECT_FALSE(r.checks[1].pass);  // a word that differs
+  EXPECT_FALSE(r.checks[2].pass);  // fewer words
+  EXPECT_TRUE(r.checks[3].pass);
+}
+
 TEST(Judge, AgainstARigSkipsWhatNeedsTheScript) {
   RunResult r = run();
   judge(parsed(std::string(kHead) + "assertions:\n  - angles:\n  - commands: []\n  - segment: {pair: finger, start: [0, 1]}\n"),
