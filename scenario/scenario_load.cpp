@@ -84,9 +84,8 @@ Status loadScenarioText(std::string_view text, const fs::path& fileName, LoadedS
     const auto bytes = io::readFile(p, status);
     if (!status) return {status.code(), shown + ": speech.audio: " + status.reason()};
     const auto name = p.string();
-    auto clip = speech::parseAudio(bytes, name.ends_with(".raw") || name.ends_with(".pcm"), status);
+    const auto clip = speech::decodeAudioFile(bytes, name, speech::kSampleRateHz, status);
     if (!status) return prefixed(name, status);
-    clip = speech::resample(clip, speech::kSampleRateHz);
     auto recogniser = speech::Recogniser::create({}, control::commandGrammar(), status);
     if (!recogniser) return prefixed(name, status);
     for (auto& h : speech::decodeClip(*recogniser, clip.samples, kTimeZero)) {

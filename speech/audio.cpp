@@ -130,4 +130,12 @@ AudioClip resample(const AudioClip& in, int rateHz) {
   return out;
 }
 
+AudioClip decodeAudioFile(bytes::ByteSpan data, std::string_view fileName, int rateHz,
+                          Status& status) {
+  const bool raw = fileName.ends_with(".raw") || fileName.ends_with(".pcm");
+  const AudioClip clip = parseAudio(data, raw, status);
+  if (!status) return {};
+  return resample(clip, rateHz);
+}
+
 }  // namespace director::speech

@@ -31,4 +31,10 @@ struct AudioClip {
 /// low-pass at the lower Nyquist frequency; the identity at equal rates.
 [[nodiscard]] AudioClip resample(const AudioClip& clip, int rateHz);
 
+/// An audio file's bytes at `rateHz`: raw 16 kHz s16le when `fileName`
+/// ends in .raw or .pcm, else WAV (parseAudio), then resampled. What every
+/// command and scenario that takes an audio file does with it.
+[[nodiscard]] AudioClip decodeAudioFile(bytes::ByteSpan data, std::string_view fileName,
+                                        int rateHz, Status& status);
+
 }  // namespace director::speech

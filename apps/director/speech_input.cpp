@@ -15,13 +15,9 @@ namespace director::app {
 speech::AudioClip loadSpeechAudio(const std::string& path, Status& status) {
   const auto bytes = io::readFile(path, status);
   if (!status) return {};
-  const bool raw = path.ends_with(".raw") || path.ends_with(".pcm");
-  auto clip = speech::parseAudio(bytes, raw, status);
-  if (!status) {
-    status = {status.code(), path + ": " + std::string(status.reason())};
-    return {};
-  }
-  return speech::resample(clip, speech::kSampleRateHz);
+  auto clip = speech::decodeAudioFile(bytes, path, speech::kSampleRateHz, status);
+  if (!status) status = {status.code(), path + ": " + std::string(status.reason())};
+  return clip;
 }
 
 void addRecogniserOptions(CLI::App* app, speech::RecogniserConfig& c) {
