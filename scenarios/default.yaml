@@ -20,14 +20,17 @@ assertions:
   - segment: {pair: finger, start: [9, 12], min_length_s: 3}
   - segment: {pair: shoulder, start: [24, 27], min_length_s: 3}
   - command: {send: "fly 30 0.5 0.5 0.5 0.5", within: [2.4, 3.5]}
-  - command: {send: "control 5 wings finger", within: [10.5, 17]}
-  - command: {send: "control 6 wings shoulder", within: [25.7, 32]}
-  # The finger bounce's repeat is n x the example's cycles (40 in virtual
-  # time; a wall-clock segment may hold a cycle more): `*`, any one word.
+  - command: {send: "control * wings finger", within: [10.5, 17]}
+  - command: {send: "control * wings shoulder", within: [25.7, 32]}
+  # Numbers the controller derives from a gesture are `*` (any one word):
+  # the finger bounce's repeat (n x the example's cycles, 40 in virtual
+  # time), the arm flaps' bounce and both controls' repeats (the segment's
+  # seconds). A wall-clock segment's edges depend on timing; the virtual
+  # run's exact numbers are in golden/default.golden.
   - commands:
       - fly 30 0.5 0.5 0.5 0.5
       - bounce * 1 0.5 0.5 0.5
-      - control 5 wings finger
-      - bounce 30 0.5 0.5 0.5 0.5
-      - control 6 wings shoulder
+      - control * wings finger
+      - bounce * * 0.5 0.5 0.5
+      - control * wings shoulder
   - line-budget: {expect: ok}
