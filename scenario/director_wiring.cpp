@@ -11,6 +11,7 @@ namespace {
 control::ControllerConfig configOf(const LoadedScenario& l) {
   control::ControllerConfig c;
   c.startInBeeMode = l.scenario.beeMode;
+  c.segmenter = l.segmenter;
   return c;
 }
 

@@ -72,7 +72,7 @@ Observer::Observer(const LoadedScenario& l, RunResult& result, rig::DeviceLayer&
   }
   layer_.onSample([this](const rig::SampleEvent& e) { onSample(e); });
   frameSub_ = layer_.frames().subscribe([this](const body::BodyFrame& f) { onFrame(f); });
-  segmenter_ = std::make_unique<segment::Segmenter>(segment::SegmenterConfig{});
+  segmenter_ = std::make_unique<segment::Segmenter>(l.segmenter);
   r_.energyThreshold = segmenter_->config().thresholdValue();
   for (std::size_t p = 0; p < segment::kJointPairCount; ++p)
     r_.energy.push_back({std::string(segment::jointPairName(static_cast<segment::JointPair>(p))), {}});

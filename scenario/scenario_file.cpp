@@ -331,12 +331,14 @@ Status parseScenario(std::string_view text, std::string_view fileName, Scenario*
   if (!r.onlyKeys(root, "",
                   {"name", "description", "rig", "subject", "motion", "utterances", "transcript",
                    "recognition_latency_ms", "bee_mode", "faults", "duration_s", "seed", "noise",
-                   "assertions"}))
+                   "assertions", "segmenter"}))
     return done();
   r.optString(root, "name", "name", &sc.name);
   r.optString(root, "description", "description", &sc.description);
   YAML::Node n;
   if (r.require(root, "rig", "", &n)) readTextRef(r, text, n, "rig", &sc.rig);
+  if (const auto seg = Reader::get(root, "segmenter"))
+    readTextRef(r, text, *seg, "segmenter", &sc.segmenter);
   if (const auto s = Reader::get(root, "subject"); s && r.onlyKeys(*s, "subject", {"stature_cm", "calibration"})) {
     double stature = 0.0;
     if (Reader::get(*s, "stature_cm") &&

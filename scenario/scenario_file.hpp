@@ -114,6 +114,9 @@ struct Scenario {
   std::uint64_t seed = 1;
   bool noise = true;        ///< the script's sensor noise
   std::vector<CheckSpec> checks;
+  /// `segmenter:` a segmenter file (docs/segmenter-file.md) by path or
+  /// inline; empty = the thesis's settings. Parsed at load.
+  TextRef segmenter;
 };
 
 /// Parses scenario text. `fileName` prefixes every error.

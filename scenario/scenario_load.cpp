@@ -4,6 +4,7 @@
 #include "scenario/scenario_load.hpp"
 
 #include "core/motion/gestures.hpp"
+#include "core/segment/segmenter_file.hpp"
 #include "io/file.hpp"
 
 namespace director::scenario {
@@ -83,6 +84,15 @@ Status loadScenarioText(std::string_view text, const fs::path& fileName, LoadedS
     if (const Status s = body::parseCalibration(sc.subject.calibration.text, l.calibration, &loaded); !s)
       return prefixed(name, s);
     l.calibration = loaded;
+  }
+
+  // The segmenter: a segmenter file beside the scenario, or inline.
+  if (!sc.segmenter.empty()) {
+    std::string name = shown;
+    if (const Status s = readRef(dir, sc.segmenter, &name); !s)
+      return {s.code(), shown + ": segmenter: " + s.reason()};
+    if (const Status s = segment::parseSegmenterFile(sc.segmenter.text, name, &l.segmenter); !s)
+      return s;
   }
   *out = std::move(l);
   return Status::ok();

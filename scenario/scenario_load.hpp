@@ -9,6 +9,7 @@
 
 #include "core/body/calibration.hpp"
 #include "core/motion/script.hpp"
+#include "core/segment/segmenter.hpp"
 #include "rig/rig_file.hpp"
 #include "scenario/scenario_file.hpp"
 
@@ -19,6 +20,8 @@ struct LoadedScenario {
   rig::RigFile rig;
   motion::MotionScript motion;
   body::SubjectCalibration calibration;
+  /// The segmenter of the run (the scenario's `segmenter:`, or the thesis's).
+  segment::SegmenterConfig segmenter;
   std::filesystem::path file;  ///< the scenario file as given
 };
 

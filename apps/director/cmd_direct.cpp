@@ -13,6 +13,7 @@
 #include "apps/director/commands.hpp"
 #include "core/director/controller.hpp"
 #include "core/scheduler.hpp"
+#include "core/segment/segmenter_file.hpp"
 #include "core/segment/synthetic.hpp"
 #include "io/file.hpp"
 
@@ -26,6 +27,8 @@ struct DirectOptions {
   std::string partnerMotion;
   std::string frames;
   std::string saveMotion;
+  std::string segmenter;
+  bool showSegmenter = false;
   double seconds = 0.0;
   bool beeMode = false;
   double latencyMs = 300.0;
@@ -122,6 +125,14 @@ int runDirect(const DirectOptions& o) {
   animator.add(bee);
   control::ControllerConfig config;
   config.startInBeeMode = o.beeMode;
+  if (!o.segmenter.empty()) {
+    const std::string text = io::readTextFile(o.segmenter, status);
+    if (status) status = segment::parseSegmenterFile(text, o.segmenter, &config.segmenter);
+    if (!status) {
+      std::cerr << "director direct: --segmenter: " << status.reason() << "\n";
+      return kExitUsage;
+    }
+  }
   control::MasterController mc(scheduler, link, config);
   mc.attach(animator);
   if (!o.partnerMotion.empty()) {
@@ -154,6 +165,8 @@ int runDirect(const DirectOptions& o) {
   animator.start(scheduler, kTimeZero);
   scheduler.runUntil(kTimeZero + fromSeconds(seconds));
   std::cout.flush();
+  // The settings the controller's segmenter ran with, as a segmenter file.
+  if (o.showSegmenter) std::cerr << segment::formatSegmenterFile(mc.segmenter().config());
   if (!o.saveMotion.empty()) {
     if (!recorded) {
       std::cerr
@@ -188,6 +201,11 @@ void registerDirectCommand(CLI::App& root, Action& action) {
                      "A saved motion for 'playback motion' and 'interact with partner'");
   direct->add_option("--frames", o->frames, "Write every animation frame here (JSON lines)");
   direct->add_option("--save-motion", o->saveMotion, "Write what 'record motion' recorded here");
+  direct->add_option("--segmenter", o->segmenter,
+                     "Segmenter settings (docs/segmenter-file.md; `director analyze` saves them)");
+  direct->add_flag("--show-segmenter", o->showSegmenter,
+                   "After the run, print the segmenter settings it used (a segmenter file) on "
+                   "stderr");
   direct->add_option("--seconds", o->seconds,
                      "Virtual seconds to run (default: the inputs + 12 s)");
   direct->add_option("--latency-ms", o->latencyMs, "Speech recognition latency")

@@ -1,4 +1,4 @@
 # core/segment/: the gesture segmenter of thesis 3.4.2 / 4.2.1 (issue 8).
 director_add_library(segment
-  SOURCES attention.cpp segmenter.cpp synthetic.cpp
+  SOURCES attention.cpp segmenter.cpp synthetic.cpp segmenter_file.cpp
   DEPENDS director::body director::core)

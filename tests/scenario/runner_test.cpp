@@ -74,6 +74,34 @@ TEST(Runner, AnUnknownFaultTargetIsABadFile) {
   EXPECT_NE(s.reason().find("no device 'eye' in the rig"), std::string::npos) << s.reason();
 }
 
+TEST(Runner, TheScenariosSegmenterDrivesTheRun) {
+  // Inline: short segments kept, a threshold the finger flaps cross.
+  const std::string text = std::string(kGloveRig) +
+                           "motion: flap-fingers\nduration_s: 3\n"
+                           "segmenter:\n  segmenter: 1\n  threshold: 55\n  min_length_s: 0.5\n";
+  LoadedScenario l;
+  ASSERT_TRUE(loadScenarioText(text, "inline.yaml", &l));
+  EXPECT_EQ(l.segmenter.thresholdValue(), 55.0);
+  EXPECT_EQ(l.segmenter.minSegmentValue(), std::chrono::milliseconds(500));
+  const RunResult r = runText(text);
+  EXPECT_EQ(r.energyThreshold, 55.0);
+  bool kept = false;
+  for (const auto& s : r.segments) kept = kept || (s.kept && s.pair == "finger");
+  EXPECT_TRUE(kept) << reportJson(r) << "\n(the thesis's 3 s minimum would keep none in 3 s)";
+
+  // A bad field names the scenario's own line.
+  const Status bad = loadScenarioText(std::string(kGloveRig) +
+                                          "duration_s: 1\nsegmenter:\n  segmenter: 1\n  "
+                                          "cutoff_hz: fast\n",
+                                      "inline.yaml", &l);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.reason().find("inline.yaml: line 9, column "), std::string::npos) << bad.reason();
+  EXPECT_NE(bad.reason().find("cutoff_hz: expected a number"), std::string::npos) << bad.reason();
+  // A file beside the scenario that is not there.
+  EXPECT_FALSE(loadScenarioText(std::string(kGloveRig) + "duration_s: 1\nsegmenter: none.yaml\n",
+                                "inline.yaml", &l));
+}
+
 TEST(Runner, BadRigInlineNamesTheScenarioLine) {
   LoadedScenario l;
   const Status s = loadScenarioText("duration_s: 1\nrig:\n  name: x\n  glovez: []\n", "inline.yaml", &l);

@@ -20,3 +20,17 @@ add_test(NAME DirectorReadCli.EyeReadsTheEmulatedTracker
           "^[0-9.]+ eye #[0-9]+ (pupil_px|LOSS-OF-TRACK)" --duration 1.5)
 set_tests_properties(DirectorReadCli.GloveReadsTheEmulatedGlove DirectorReadCli.EyeReadsTheEmulatedTracker
   PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 30)
+
+# `director direct --segmenter`: a segmenter file that keeps no gesture
+# turns "fly like this" into a wait for a gesture (no control line), and a
+# bad one is a usage error naming the line and field.
+add_test(NAME DirectorDirect.SegmenterFileIsUsed
+  COMMAND sh -c "out=$(\"$1\" direct --transcript \"$2\" --gesture finger@10+4 --segmenter \"$3\" --show-segmenter 2>&1) || exit 1; echo \"$out\"; echo \"$out\" | grep -q 'threshold: 100000' && ! echo \"$out\" | grep -q 'control 5 wings finger'"
+          sh $<TARGET_FILE:director> ${PROJECT_SOURCE_DIR}/scenarios/bee/thesis-1.3.transcript
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/deaf.segmenter.yaml)
+set_tests_properties(DirectorDirect.SegmenterFileIsUsed PROPERTIES LABELS scenario)
+add_test(NAME DirectorDirect.BadSegmenterFileIsExit2
+  COMMAND sh -c "out=$(\"$1\" direct --transcript \"$2\" --segmenter \"$3\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -qF 'bad.segmenter.yaml: line 3, column 31: weights.elbow: expected a number'"
+          sh $<TARGET_FILE:director> ${PROJECT_SOURCE_DIR}/scenarios/bee/thesis-1.3.transcript
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.segmenter.yaml)
+set_tests_properties(DirectorDirect.BadSegmenterFileIsExit2 PROPERTIES LABELS scenario)

@@ -1,3 +1,3 @@
 director_add_test(segment
-  SOURCES segmenter_test.cpp
+  SOURCES segmenter_test.cpp segmenter_file_test.cpp
   DEPENDS director::segment director::core)

@@ -1,0 +1,3 @@
+segmenter: 1
+model: kinetic-energy
+weights: {shoulder: 1, elbow: heavy}
