@@ -6,13 +6,15 @@
 # overrides it). The page fetches nothing else.
 set(DIRECTOR_WEB_ROOT ${PROJECT_BINARY_DIR}/web CACHE INTERNAL "The built viewer page")
 
-set(page_files index.html viewer.js scene.js plots.js style.css)
+set(page_files index.html viewer.js scene.js plots.js style.css
+  analyzer.html analyzer.js analyzer-plots.js analyzer.css analyzer-report.html analyzer-report.js)
 # source (under node_modules) -> name under build/web/lib
 set(library_files
   three/build/three.module.js three.module.js
   three/build/three.core.js three.core.js
   three/LICENSE three-LICENSE.txt
   uplot/dist/uPlot.esm.js uPlot.esm.js
+  uplot/dist/uPlot.iife.min.js uPlot.iife.min.js
   uplot/dist/uPlot.min.css uPlot.min.css
   uplot/LICENSE uplot-LICENSE.txt)
 

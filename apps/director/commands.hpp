@@ -24,6 +24,7 @@ void registerConvertCommand(CLI::App& root, Action& action);  // cmd_convert.cpp
 void registerServeCommand(CLI::App& root, Action& action);    // cmd_serve.cpp
 void registerBenchCommand(CLI::App& root, Action& action);    // cmd_bench.cpp
 void registerViewCommand(CLI::App& root, Action& action);     // cmd_view.cpp
+void registerAnalyzeCommand(CLI::App& root, Action& action);  // cmd_analyze.cpp
 
 // Devices under `director emulate`, one per cmd_emulate_<device>.cpp.
 void registerEmulateEyeCommand(CLI::App& emulate, Action& action);    // cmd_emulate_eye.cpp

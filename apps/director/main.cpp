@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   registerServeCommand(app, action);
   registerBenchCommand(app, action);
   registerViewCommand(app, action);
+  registerAnalyzeCommand(app, action);
 
   try {
     app.parse(argc, argv);

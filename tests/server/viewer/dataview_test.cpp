@@ -14,6 +14,7 @@
 #include "core/scheduler.hpp"
 #include "server/recording_file.hpp"
 #include "server/viewer/dataview.hpp"
+#include "tests/server/viewer/test_recording.hpp"
 #include "tests/support/temp_file.hpp"
 
 namespace director::viewer {
@@ -23,51 +24,8 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using segment::AttentionModel;
 
-constexpr Instant kRecorded{std::chrono::seconds(5000)};  // the recording's own clock
-
-/// 8 s at 100 Hz: still, the left arm flapping from 2 s to 5 s (±30° about
-/// 60° at 2 Hz), still again.
-std::vector<body::BodyFrame> flapFrames() {
-  std::vector<body::BodyFrame> frames;
-  const auto dims = body::BodyDimensions::fromStature(175);
-  for (int n = 0; n < 800; ++n) {
-    const double t = n / 100.0;
-    body::Posture p;
-    p.torsoPositionCm = body::Vec3(60, 0, 0);
-    p.angle(body::Dof::LeftShoulderElevation) =
-        60.0 + (t >= 2.0 && t < 5.0 ? 30.0 * std::sin(2 * body::kPi * 2.0 * (t - 2.0)) : 0.0);
-    body::BodyFrame f;
-    body::fillFrame(body::canonicalPosture(p), body::forwardKinematics(p, dims), f);
-    f.sequence = static_cast<std::uint64_t>(n + 1);
-    f.updatedAt = kRecorded + std::chrono::milliseconds(10 * n);
-    frames.push_back(f);
-  }
-  return frames;
-}
-
-fs::path writeRecording(const std::string& name, const std::vector<body::BodyFrame>& frames) {
-  const fs::path path = testing::tempFile("viewer", name);
-  Status status;
-  auto writer = server::RecordingWriter::create(
-      path, {{"rig", "thesis"}, {"subject", "test"}, {"model-rate-mhz", "100000"}}, status);
-  EXPECT_TRUE(status) << status.toString();
-  bms::Calibration c;
-  c.config = {body::kMaskAll, 100'000, bms::Mode::Stream};
-  c.limits = bms::calibrationLimits(bms::Ranges{}, body::kMaskAll);
-  EXPECT_TRUE(writer->append(kRecorded, bms::encode(c)));
-  for (const body::BodyFrame& f : frames) {
-    bms::DataRecord d;
-    d.frameSequence = static_cast<std::uint32_t>(f.sequence);
-    d.recordSequence = static_cast<std::uint32_t>(f.sequence);
-    d.mask = body::kMaskAll;
-    d.modelUpdatedAt = f.updatedAt;
-    d.timestamp = bms::timestampOf(f.updatedAt, kTimeZero);
-    bms::quantizeFrame(f, d.mask, d.values);
-    EXPECT_TRUE(writer->append(f.updatedAt + 1ms, bms::encode(d)));
-  }
-  EXPECT_TRUE(writer->close());
-  return path;
-}
+using testing::flapFrames;
+using testing::writeRecording;
 
 struct Played {
   std::vector<FrameInputs> frames;  // pointers valid while the player lives
