@@ -37,10 +37,10 @@ struct ServeOptions {
 std::string statusLine(const rig::DeviceStatus& s) {
   const device::Counters& c = s.counters;
   return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
-                     "lost {}, watchdog {}",
+                     "lost {}, watchdog {}, reconnections {}",
                      s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
                      c.records, c.resyncs, c.bytesDiscarded, c.reinitialisations, c.recordsLost,
-                     c.watchdogExpiries);
+                     c.watchdogExpiries, c.reconnections);
 }
 
 int runServe(const ServeOptions& o) {
@@ -112,6 +112,9 @@ int runServe(const ServeOptions& o) {
   options.server.port = endpoint->second;
   options.server.maxClients = o.maxClients;
   options.seed = o.seed;
+  options.onLinkWarning = [](const std::string& device, const std::string& warning) {
+    spdlog::warn("{}: {}", device, warning);
+  };
   rig::LiveRig live(runner, rigFile, subject, calibration, options);
   if (Status s = live.start(); !s) {
     spdlog::error("{}", s.reason());

@@ -68,7 +68,9 @@ const device::EventSpec& eventSpec(EventCode code) {
       {std::uint16_t(C::Reinitialising), "reinitialising", EventKind::Reset, Severity::Info},
       {std::uint16_t(C::HandMismatch), "hand-mismatch", EventKind::Error, Severity::Error},
       {std::uint16_t(C::AttemptFailed), "attempt-failed", EventKind::Error, Severity::Error},
-      {std::uint16_t(C::LinkHungUp), "link-hung-up", EventKind::Error, Severity::Error},
+      {std::uint16_t(C::LinkHungUp), "link-hung-up", EventKind::Disconnected,
+       Severity::Warning},
+      {std::uint16_t(C::Reconnected), "reconnected", EventKind::Reconnected, Severity::Info},
   };
   return kTable[static_cast<std::size_t>(code)];
 }
@@ -114,6 +116,7 @@ Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
     pollTicker_.stop();
     pollTimeout_.cancel();
     program_.abort();
+    linkLoss_.hungUp();
     emit(EventCode::LinkHungUp, h.reason);
     setState(SessionState::Idle);
   });
@@ -186,6 +189,9 @@ Status Session::start() {
     return Status::ok();
   }
   target_ = wanted;
+  if (linkLoss_.reconnecting(counters_)) {
+    emit(EventCode::Reconnected, host_.name() + " is back; initialising the glove again");
+  }
   const Status s = host_.setLineSettings(config_.line);
   if (!s && s.code() != Errc::Unsupported) {
     emit(EventCode::AttemptFailed,
