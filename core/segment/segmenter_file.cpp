@@ -22,9 +22,14 @@ constexpr double kMaxCutoffHz = 30.0;
 constexpr double kMaxWeight = 1e3;
 constexpr double kMaxLengthS = 3600.0;
 
+// The shortest exact decimal; plain digits where they read better than an
+// exponent (100000, not 1e+05).
 std::string number(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  char buf[400];
+  const double a = std::fabs(v);
+  const auto r = (a >= 1e-6 && a < 1e15)
+                     ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                     : std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
 
@@ -109,7 +114,7 @@ Status parseSegmenterFile(std::string_view text, std::string_view fileName, Segm
   if (r.ok()) readPairs(r, root, "masses", &c.mass);
   if (r.ok() && c.minSegment && *c.minSegment >= c.maxSegment)
     r.fail(Reader::get(root, "min_length_s").value_or(root), "min_length_s",
-           "must be shorter than max_length_s (" + number(toSeconds(c.maxSegment)) + " s)");
+           "must be shorter than max_length_s (" + number(fileSeconds(c.maxSegment)) + " s)");
   if (!r.ok()) return prefixed(r.status());
   *out = c;
   return Status::ok();
@@ -138,13 +143,17 @@ std::string formatSegmenterFile(const SegmenterConfig& c, std::string_view note)
   if (c.threshold) line("threshold", number(*c.threshold), "in the model's units");
   line("cutoff_hz", number(c.cutoffHz), "the low-pass filter's -3 dB point");
   if (c.minSegment)
-    line("min_length_s", number(toSeconds(*c.minSegment)), "shorter segments are discarded");
-  line("max_length_s", number(toSeconds(c.maxSegment)), "longer ones are closed and reopened");
-  line("velocity_span_ms", number(toSeconds(c.velocitySpan) * 1000.0),
+    line("min_length_s", number(fileSeconds(*c.minSegment)), "shorter segments are discarded");
+  line("max_length_s", number(fileSeconds(c.maxSegment)), "longer ones are closed and reopened");
+  line("velocity_span_ms", number(fileSeconds(c.velocitySpan) * 1000.0),
        "angular velocity over this span");
   line("weights", pairs(c.inertia), "m*d^2 of each distal segment, upper arm = 1");
   line("masses", pairs(c.mass), "m of each distal segment (momentum, position models)");
   return out;
+}
+
+double fileSeconds(Duration d) {
+  return static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(d).count()) / 1e9;
 }
 
 bool sameSettings(const SegmenterConfig& a, const SegmenterConfig& b) {

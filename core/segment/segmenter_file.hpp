@@ -35,6 +35,10 @@ inline constexpr int kSegmenterFileVersion = 1;
 [[nodiscard]] std::string formatSegmenterFile(const SegmenterConfig& config,
                                               std::string_view note = {});
 
+/// A duration as the file writes it: seconds as count / 1e9, exact for
+/// every whole number of milliseconds (toSeconds multiplies by 1e-9).
+[[nodiscard]] double fileSeconds(Duration d);
+
 /// True when every field of a and b is equal (threshold and minimum
 /// length compared as given, unset ≠ set).
 [[nodiscard]] bool sameSettings(const SegmenterConfig& a, const SegmenterConfig& b);

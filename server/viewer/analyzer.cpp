@@ -80,9 +80,9 @@ Json settingsObject(const segment::SegmenterConfig& c) {
   j["model"] = std::string(segment::attentionModelName(c.model));
   j["threshold"] = c.thresholdValue();
   j["cutoff_hz"] = c.cutoffHz;
-  j["min_length_s"] = toSeconds(c.minSegmentValue());
-  j["max_length_s"] = toSeconds(c.maxSegment);
-  j["velocity_span_ms"] = toSeconds(c.velocitySpan) * 1000.0;
+  j["min_length_s"] = segment::fileSeconds(c.minSegmentValue());
+  j["max_length_s"] = segment::fileSeconds(c.maxSegment);
+  j["velocity_span_ms"] = segment::fileSeconds(c.velocitySpan) * 1000.0;
   j["weights"] = pairsJson(c.inertia);
   j["masses"] = pairsJson(c.mass);
   return j;
@@ -212,8 +212,8 @@ Status analyze(const LoadedRecording& recording, const segment::SegmenterConfig&
   std::optional<segment::Segmenter> ke;
   if (config.model != segment::AttentionModel::KineticEnergy) ke.emplace(keConfig);
   const auto add = [&a](const segment::Segment& s, bool kept) {
-    a.segments.push_back({s.id, s.pair, toSeconds(s.start), toSeconds(s.end), s.peakEnergy, kept,
-                          s.truncated});
+    a.segments.push_back(
+        {{s.id, s.pair, toSeconds(s.start), toSeconds(s.end), s.peakEnergy}, kept, s.truncated});
   };
   seg.setListener({.opened = {},
                    .kept = [&](const segment::Segment& s) { add(s, true); },

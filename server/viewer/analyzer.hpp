@@ -47,13 +47,9 @@ inline constexpr std::size_t kAnalyzerPartCount = 8;
 inline constexpr std::size_t kAnalyzerJointCount = 2 * segment::kJointPairCount;
 [[nodiscard]] std::string_view analyzerJointName(std::size_t joint);
 
-/// A segment in recording seconds.
-struct AnalyzedSegment {
-  std::uint64_t id = 0;
-  segment::JointPair pair = segment::JointPair::Shoulder;
-  double startS = 0.0;
-  double endS = 0.0;
-  double peak = 0.0;
+/// A segment in recording seconds (DataView's SegmentView), kept or
+/// discarded.
+struct AnalyzedSegment : SegmentView {
   bool kept = false;
   bool truncated = false;
 };

@@ -75,10 +75,12 @@ TEST(Runner, AnUnknownFaultTargetIsABadFile) {
 }
 
 TEST(Runner, TheScenariosSegmenterDrivesTheRun) {
-  // Inline: short segments kept, a threshold the finger flaps cross.
+  // Inline: a threshold the finger flaps cross, segments closed at 1 s
+  // and kept from 0.5 s (the flaps go on to the end of the run).
   const std::string text = std::string(kGloveRig) +
                            "motion: flap-fingers\nduration_s: 3\n"
-                           "segmenter:\n  segmenter: 1\n  threshold: 55\n  min_length_s: 0.5\n";
+                           "segmenter:\n  segmenter: 1\n  threshold: 55\n  min_length_s: 0.5\n"
+                           "  max_length_s: 1\n";
   LoadedScenario l;
   ASSERT_TRUE(loadScenarioText(text, "inline.yaml", &l));
   EXPECT_EQ(l.segmenter.thresholdValue(), 55.0);
@@ -88,6 +90,7 @@ TEST(Runner, TheScenariosSegmenterDrivesTheRun) {
   bool kept = false;
   for (const auto& s : r.segments) kept = kept || (s.kept && s.pair == "finger");
   EXPECT_TRUE(kept) << reportJson(r) << "\n(the thesis's 3 s minimum would keep none in 3 s)";
+  EXPECT_EQ(l.segmenter.maxSegment, std::chrono::seconds(1));
 
   // A bad field names the scenario's own line.
   const Status bad = loadScenarioText(std::string(kGloveRig) +

@@ -6,7 +6,8 @@
 ///        changed through the page changes the segment count; a region dragged with the mouse and
 ///        set with the sliders is segmented alone; Save writes the segmenter file that `director
 ///        direct --segmenter` then runs with, byte for byte; the static `--report` opens from disk.
-///        Screenshots: build/test-output/analyzer*.png (docs/images/analyzer.png is one).
+///        Screenshots: build/test-output/analyzer.png (the first analysis; docs/images/ has
+///        it), analyzer-momentum.png (the last), analyzer-report.png.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -105,6 +106,8 @@ TEST(AnalyzerBrowser, ThresholdRegionAndSavedSettingsThroughThePage) {
   }
   EXPECT_EQ(eval(browser, "document.getElementById('segment-rows').querySelectorAll('tr.kept').length"),
             2);
+  EXPECT_EQ(eval(browser, "document.querySelectorAll('.plot canvas').length"), 3);
+  ASSERT_TRUE(browser.screenshot(dir / "analyzer.png", &why)) << why;
 
   // A threshold above the gentle flap: one segment, at once.
   setField(browser, "threshold", "100");
@@ -193,7 +196,7 @@ TEST(AnalyzerBrowser, ThresholdRegionAndSavedSettingsThroughThePage) {
   setField(browser, "cutoff", "0.3333333333333333");
   eval(browser, "document.getElementById('region-all').click(), true");
   analysisWhen(browser, "a.region[1] > 13.9 && a.settings.cutoff_hz > 0.33");
-  ASSERT_TRUE(browser.screenshot(dir / "analyzer.png", &why)) << why;
+  ASSERT_TRUE(browser.screenshot(dir / "analyzer-momentum.png", &why)) << why;
   EXPECT_TRUE(browser.consoleErrors().empty()) << joined(browser.consoleErrors());
   EXPECT_EQ(analyzer.stop(SIGINT), 0);
 

@@ -114,7 +114,9 @@ TEST(Analyzer, SeriesAreBoundedAndCarryTheirQuantities) {
 Json ask(AnalyzerSession& s, const Json& request) {
   const Json r = Json::parse(s.handle(request.dump()));
   EXPECT_EQ(r["type"], "reply");
-  if (request.contains("id")) EXPECT_EQ(r["id"], request["id"]);
+  if (request.contains("id")) {
+    EXPECT_EQ(r["id"], request["id"]);
+  }
   return r;
 }
 
