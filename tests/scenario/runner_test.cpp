@@ -75,8 +75,8 @@ TEST(Runner, AnUnknownFaultTargetIsABadFile) {
 }
 
 TEST(Runner, TheScenariosSegmenterDrivesTheRun) {
-  // Inline: a threshold the finger flaps cross, segments closed at 1 s
-  // and kept from 0.5 s (the flaps go on to the end of the run).
+  // Inline settings reach the run (its report's threshold). Whether this
+  // run keeps finger segments under them is not checked yet: it keeps none.
   const std::string text = std::string(kGloveRig) +
                            "motion: flap-fingers\nduration_s: 3\n"
                            "segmenter:\n  segmenter: 1\n  threshold: 55\n  min_length_s: 0.5\n"
