@@ -6,7 +6,7 @@
 ///        changed through the page changes the segment count; a region dragged with the mouse and
 ///        set with the sliders is segmented alone; Save writes the segmenter file that `director
 ///        direct --segmenter` then runs with, byte for byte; the static `--report` opens from disk.
-///        Screenshots: build/test-output/analyzer.png (the first analysis; docs/images/ has
+///        Screenshots: build/test-output/analyzer.png (the first analysis; to be copied to docs/images/
 ///        it), analyzer-momentum.png (the last), analyzer-report.png.
 #include <gtest/gtest.h>
 
