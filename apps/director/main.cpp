@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   registerBenchCommand(app, action);
   registerViewCommand(app, action);
   registerLiveCommand(app, action);
+  registerAnalyzeCommand(app, action);
 
   try {
     app.parse(argc, argv);
