@@ -2,7 +2,7 @@ add_executable(director main.cpp cmd_capture.cpp cmd_emulate.cpp cmd_ports.cpp c
   cmd_bee.cpp cmd_direct.cpp cmd_emulate_eye.cpp cmd_emulate_flock.cpp cmd_flock.cpp cmd_emulate_glove.cpp
   cmd_client.cpp cmd_play.cpp cmd_convert.cpp cmd_glove.cpp cmd_eye.cpp cmd_serve.cpp motion_file.cpp
   cmd_bench.cpp cmd_view.cpp cmd_emulate_replay.cpp cmd_calibrate.cpp cmd_listen.cpp
-  speech_input.cpp cmd_live.cpp rig_setup.cpp cmd_analyze.cpp)
+  speech_input.cpp cmd_live.cpp rig_setup.cpp cmd_analyze.cpp segmenter_input.cpp)
 target_link_libraries(director PRIVATE director::io director::capture director::body director::motion
   director::bee_server director::controller director::eye_emulator director::fob_emulator
   director::glove_emulator director::glove_driver director::eye_driver director::server

@@ -12,8 +12,8 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/segmenter_input.hpp"
 #include "core/segment/segmenter_file.hpp"
-#include "io/file.hpp"
 #include "io/signals.hpp"
 #include "server/viewer/analyzer.hpp"
 #include "server/viewer/viewer_server.hpp"
@@ -54,13 +54,8 @@ int runAnalyze(const AnalyzeOptions& o) {
   if (o.segmenter.empty()) options.segmenterFile = fs::path(o.file).replace_extension(".segmenter.yaml");
   std::error_code ec;
   if (fs::exists(options.segmenterFile, ec)) {
-    Status status;
-    const std::string text = io::readTextFile(options.segmenterFile, status);
-    if (status)
-      status =
-          segment::parseSegmenterFile(text, options.segmenterFile.string(), &options.settings);
-    if (!status) {
-      spdlog::error("--segmenter: {}", status.reason());
+    if (const Status s = readSegmenterFile(options.segmenterFile.string(), &options.settings); !s) {
+      spdlog::error("--segmenter: {}", s.reason());
       return kExitUsage;
     }
   } else if (!o.segmenter.empty() && !o.report.empty()) {

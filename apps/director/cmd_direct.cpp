@@ -14,6 +14,7 @@
 #include "apps/director/speech_input.hpp"
 #include "core/director/controller.hpp"
 #include "core/scheduler.hpp"
+#include "apps/director/segmenter_input.hpp"
 #include "core/segment/segmenter_file.hpp"
 #include "core/segment/synthetic.hpp"
 #include "io/file.hpp"
@@ -154,10 +155,8 @@ int runDirect(const DirectOptions& o) {
   control::ControllerConfig config;
   config.startInBeeMode = o.beeMode;
   if (!o.segmenter.empty()) {
-    const std::string text = io::readTextFile(o.segmenter, status);
-    if (status) status = segment::parseSegmenterFile(text, o.segmenter, &config.segmenter);
-    if (!status) {
-      std::cerr << "director direct: --segmenter: " << status.reason() << "\n";
+    if (const Status s = readSegmenterFile(o.segmenter, &config.segmenter); !s) {
+      std::cerr << "director direct: --segmenter: " << s.reason() << "\n";
       return kExitUsage;
     }
   }

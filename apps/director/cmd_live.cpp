@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// @brief `director live --rig RIG [--emulate] [--motion M] [--transcript T | --stdin |
-///        --speech WAV | --mic [DEV]] [--listen H:P] [--view H:P] [--bee tcp:H:P]`: the whole
+///        --speech WAV | --mic [DEV]] [--segmenter F] [--listen H:P] [--view H:P] [--bee tcp:H:P]`: the whole
 ///        system of thesis Figure 4.1 in
 ///        real time. The rig, the body model and the Body Model Server; the master controller fed
 ///        by a BMS client session over TCP (or in process); the creatures at 60 Hz; the bee in
@@ -22,6 +22,7 @@
 #include "apps/director/commands.hpp"
 #include "apps/director/event_log.hpp"
 #include "apps/director/rig_setup.hpp"
+#include "apps/director/segmenter_input.hpp"
 #include "apps/director/speech_input.hpp"
 #include "core/creatures/animation.hpp"
 #include "core/creatures/bee.hpp"
@@ -48,6 +49,8 @@ struct LiveOptions {
   std::string mic;         ///< with micGiven: the ALSA device ("" = default)
   bool micGiven = false;
   speech::RecogniserConfig recogniser;
+  std::string segmenter;  ///< empty: the thesis's settings (docs/segmenter-file.md)
+  segment::SegmenterConfig segmenterConfig;  ///< read from `segmenter` before the start
   std::string view;  ///< empty: no viewer
   std::string webRoot = DIRECTOR_WEB_ROOT;
   std::string bee;  ///< empty: in process; "tcp:HOST:PORT"
@@ -108,8 +111,14 @@ class LiveSystem {
     if (const int rc = startBee(); rc != kExitOk) return rc;
     control::ControllerConfig config;
     config.startInBeeMode = o_.beeMode;
+    config.segmenter = o_.segmenterConfig;
     mc_ = std::make_unique<control::MasterController>(runner_, *link_, config);
     mc_->attach(animator_);
+    // The settings the controller's segmenter runs with, read back from it.
+    const segment::SegmenterConfig& sc = mc_->segmenter().config();
+    std::cout << "segmenter " << segment::attentionModelName(sc.model) << " threshold "
+              << sc.threshold.value_or(segment::defaultThreshold(sc.model)) << " "
+              << (o_.segmenter.empty() ? std::string("(the thesis's)") : o_.segmenter) << "\n";
     if (const int rc = startViewer(); rc != kExitOk) return rc;
     mc_->setDecisionSink([this](const control::Decision& d) {
       std::cout << control::decisionToJson(d) << std::endl;
@@ -387,7 +396,7 @@ class LiveSystem {
   bool finished_ = false;  ///< and everything it stops has stopped
 };
 
-int runLive(const LiveOptions& o) {
+int runLive(LiveOptions o) {  // a copy: the segmenter file is read into it
   RigSetup setup;
   if (!prepareRig(o.rig, &setup)) return kExitUsage;
   std::string address, error;
@@ -403,6 +412,12 @@ int runLive(const LiveOptions& o) {
     if (status) (void)control::parseTranscript(text, status);
     if (!status) {
       spdlog::error("--transcript {}: {}", o.transcript, status.reason());
+      return kExitUsage;
+    }
+  }
+  if (!o.segmenter.empty()) {
+    if (const Status s = readSegmenterFile(o.segmenter, &o.segmenterConfig); !s) {
+      spdlog::error("--segmenter: {}", s.reason());
       return kExitUsage;
     }
   }
@@ -476,6 +491,8 @@ void registerLiveCommand(CLI::App& root, Action& action) {
   sub->add_option("--listen", o->listen,
                   "The Body Model Server's address (loopback by default; port 0: any free port)")
       ->capture_default_str();
+  sub->add_option("--segmenter", o->segmenter,
+                  "Segmenter settings (docs/segmenter-file.md; `director analyze` saves them)");
   sub->add_option("--view", o->view,
                   "Serve the viewer page on HOST:PORT (e.g. 127.0.0.1:8700; port 0: any free "
                   "port); it prints `viewer URL`");

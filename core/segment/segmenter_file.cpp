@@ -122,7 +122,7 @@ Status parseSegmenterFile(std::string_view text, std::string_view fileName, Segm
 
 std::string formatSegmenterFile(const SegmenterConfig& c, std::string_view note) {
   std::string out =
-      "# Director segmenter settings (docs/segmenter-file.md): director direct --segmenter,\n"
+      "# Director segmenter settings (docs/segmenter-file.md): director live|direct --segmenter,\n"
       "# scenario 'segmenter:', director analyze.\n";
   if (!note.empty()) out += "# " + std::string(note) + "\n";
   const auto line = [&](std::string_view key, const std::string& value, std::string_view comment) {

@@ -4,6 +4,7 @@ director_add_test(scenario_file
 director_add_test(scenario_runner
   SOURCES runner_test.cpp
   DEPENDS director::scenario nlohmann_json::nlohmann_json)
+target_compile_definitions(test_scenario_runner PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The director program's tests carry the label `program` (the sanitizer
 # preset builds no program and leaves them out: docs/conventions.md § Tests).

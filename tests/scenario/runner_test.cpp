@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -116,19 +117,46 @@ TEST(Runner, AnUnknownFaultTargetIsABadFile) {
 }
 
 TEST(Runner, TheScenariosSegmenterDrivesTheRun) {
-  // Inline settings reach the run (its report's threshold). Whether this
-  // run keeps finger segments under them is not checked yet: it keeps none.
-  const std::string text = std::string(kGloveRig) +
-                           "motion: flap-fingers\nduration_s: 3\n"
-                           "segmenter:\n  segmenter: 1\n  threshold: 55\n  min_length_s: 0.5\n"
-                           "  max_length_s: 1\n";
+  // The default scenario's rig and motion (the fingers flap 9.8-14.6 s; its
+  // golden run keeps one finger segment, 10.5-15.1 s, under the thesis's
+  // settings). The scenario's settings are the run's: with a maximum length
+  // of 1.5 s the flapping is cut into finger segments of at most 1.5 s; at a
+  // threshold it never reaches, no finger segment is kept.
+  const auto scenarioWith = [](const std::string& threshold) {
+    return "rig: rig-thesis.yaml\nmotion: motion/thesis-1.3.yaml\nduration_s: 16\n"
+           "segmenter:\n  segmenter: 1\n  threshold: " +
+           threshold + "\n  min_length_s: 0.5\n  max_length_s: 1.5\n";
+  };
+  const auto kept = [](const RunResult& r, double* longest) {
+    std::size_t n = 0;
+    for (const SegmentRecord& sg : r.segments) {
+      if (!sg.kept || sg.pair != "finger") continue;
+      ++n;
+      *longest = std::max(*longest, sg.end - sg.start);
+    }
+    return n;
+  };
+  const std::filesystem::path beside = std::filesystem::path(DIRECTOR_SOURCE_DIR) / "scenarios" / "inline.yaml";
   LoadedScenario l;
-  ASSERT_TRUE(loadScenarioText(text, "inline.yaml", &l));
-  EXPECT_EQ(l.segmenter.thresholdValue(), 55.0);
+  ASSERT_TRUE(loadScenarioText(scenarioWith("20"), beside, &l));
+  EXPECT_EQ(l.segmenter.thresholdValue(), 20.0);
   EXPECT_EQ(l.segmenter.minSegmentValue(), std::chrono::milliseconds(500));
-  const RunResult r = runText(text);
-  EXPECT_EQ(r.energyThreshold, 55.0);
-  EXPECT_EQ(l.segmenter.maxSegment, std::chrono::seconds(1));
+  EXPECT_EQ(l.segmenter.maxSegment, std::chrono::milliseconds(1500));
+  RunOptions o;
+  o.mode = RunMode::Virtual;
+  RunResult heard;
+  ASSERT_TRUE(runScenario(l, o, &heard));
+  EXPECT_EQ(heard.energyThreshold, 20.0);
+  double longest = 0.0;
+  EXPECT_GE(kept(heard, &longest), 3U);  // 4.8 s of flapping, cut every 1.5 s
+  EXPECT_LE(longest, 1.52);  // closed at the first frame past 1.5 s
+
+  ASSERT_TRUE(loadScenarioText(scenarioWith("100000"), beside, &l));
+  RunResult deaf;
+  ASSERT_TRUE(runScenario(l, o, &deaf));
+  EXPECT_EQ(deaf.energyThreshold, 100000.0);
+  longest = 0.0;
+  EXPECT_EQ(kept(deaf, &longest), 0U);
 
   // A bad field names the scenario's own line.
   const Status bad = loadScenarioText(std::string(kGloveRig) +
@@ -136,7 +164,7 @@ TEST(Runner, TheScenariosSegmenterDrivesTheRun) {
                                           "cutoff_hz: fast\n",
                                       "inline.yaml", &l);
   ASSERT_FALSE(bad);
-  EXPECT_NE(bad.reason().find("inline.yaml: line 9, column "), std::string::npos) << bad.reason();
+  EXPECT_NE(bad.reason().find("inline.yaml: line 8, column "), std::string::npos) << bad.reason();
   EXPECT_NE(bad.reason().find("cutoff_hz: expected a number"), std::string::npos) << bad.reason();
   // A file beside the scenario that is not there.
   EXPECT_FALSE(loadScenarioText(std::string(kGloveRig) + "duration_s: 1\nsegmenter: none.yaml\n",

@@ -34,6 +34,13 @@ add_test(NAME DirectorDirect.BadSegmenterFileIsExit2
           sh $<TARGET_FILE:director> ${PROJECT_SOURCE_DIR}/scenarios/bee/thesis-1.3.transcript
           ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.segmenter.yaml)
 set_tests_properties(DirectorDirect.BadSegmenterFileIsExit2 PROPERTIES LABELS scenario)
+# `director live --segmenter` reads the same files through the same code
+# (apps/director/segmenter_input.hpp); a bad one stops it before any device opens.
+add_test(NAME DirectorLive.BadSegmenterFileIsExit2
+  COMMAND sh -c "out=$(\"$1\" live --rig \"$2\" --emulate --segmenter \"$3\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -qF 'bad.segmenter.yaml: line 3, column 31: weights.elbow: expected a number' && ! echo \"$out\" | grep -q '^listening'"
+          sh $<TARGET_FILE:director> ${PROJECT_SOURCE_DIR}/scenarios/rig-thesis.yaml
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.segmenter.yaml)
+set_tests_properties(DirectorLive.BadSegmenterFileIsExit2 PROPERTIES LABELS scenario)
 
 # Devices on another machine (docs/rig.md): the drivers and the bench reach
 # emulated devices through ser2net (installed by ci/setup) and RFC 2217;

@@ -23,6 +23,7 @@ using director::testing::DirectorProcess;
 using Json = nlohmann::json;
 
 const std::string kScenarios = DIRECTOR_SOURCE_DIR "/scenarios/";
+const std::string kTestData = DIRECTOR_SOURCE_DIR "/tests/apps/director/data/";
 
 /// The `commands:` assertion of scenarios/default.yaml: the bee commands of
 /// thesis 1.3 in order (the bench checks the same list).
@@ -147,19 +148,25 @@ TEST(DirectorLive, Thesis13OnTheEmulatedRigSendsTheDefaultScenariosCommandsToADi
 // the viewer's text box); the controller on the body model in process, the
 // bee in process, the viewer served. A few seconds of wall clock.
 TEST(DirectorLive, LinesTypedOnStandardInputDriveTheBeeAndSigintStopsCleanly) {
+  // A segmenter file as `director analyze` saves it: the controller runs with it.
+  const std::string segmenterFile = kTestData + "deaf.segmenter.yaml";
   DirectorProcess live({"live", "--rig", kScenarios + "rig-thesis.yaml", "--emulate", "--stdin",
-                        "--in-process", "--listen", "127.0.0.1:0", "--view", "127.0.0.1:0"},
+                        "--in-process", "--listen", "127.0.0.1:0", "--view", "127.0.0.1:0",
+                        "--segmenter", segmenterFile},
                        true);
   const auto listening = live.readLine(30s);
   ASSERT_TRUE(listening && listening->rfind("listening ", 0) == 0) << listening.value_or("(none)");
   std::string viewer;
+  std::string segmenter;
   while (auto line = live.readLine(30s)) {
+    if (line->rfind("segmenter ", 0) == 0) segmenter = *line;
     if (line->rfind("viewer ", 0) == 0) {
       viewer = line->substr(7);
       break;
     }
   }
   EXPECT_EQ(viewer.rfind("http://127.0.0.1:", 0), 0U) << viewer;
+  EXPECT_EQ(segmenter, "segmenter kinetic-energy threshold 100000 " + segmenterFile);
 
   // Body mode first: "fly" is ignored until "direct a bee".
   ASSERT_TRUE(live.writeLine("fly"));

@@ -54,11 +54,11 @@ TEST(SegmenterFile, AHandWrittenFileSetsOnlyWhatItSays) {
 }
 
 TEST(SegmenterFile, BadFieldsNameTheFileLineAndField) {
-  struct Case {
+  struct BadFile {
     const char* text;
     const char* expected;
   };
-  const Case cases[] = {
+  const BadFile cases[] = {
       {"segmenter: 1\nmodel: kinetic\n", "f.yaml: line 2, column 8: model: unknown attention model"},
       {"segmenter: 1\nmodel: kinetic-enrgy\n", "did you mean 'kinetic-energy'?"},
       {"segmenter: 1\nthreshold: -3\n", "f.yaml: line 2, column 12: threshold:"},
@@ -74,7 +74,7 @@ TEST(SegmenterFile, BadFieldsNameTheFileLineAndField) {
       {"segmenter: 1\nmodel: [\n", "f.yaml: line"},
       {"- 1\n- 2\n", "f.yaml: line 1, column 1: expected a map"},
   };
-  for (const Case& k : cases) {
+  for (const BadFile& k : cases) {
     SegmenterConfig c;
     c.threshold = 7.0;
     const Status s = parseSegmenterFile(k.text, "f.yaml", &c);

@@ -6,8 +6,8 @@
 ///        changed through the page changes the segment count; a region dragged with the mouse and
 ///        set with the sliders is segmented alone; Save writes the segmenter file that `director
 ///        direct --segmenter` then runs with, byte for byte; the static `--report` opens from disk.
-///        Screenshots: build/test-output/analyzer.png (the first analysis; to be copied to docs/images/
-///        it), analyzer-momentum.png (the last), analyzer-report.png.
+///        Screenshots: build/test-output/analyzer.png (the first analysis; docs/images/analyzer.png
+///        is a copy), analyzer-momentum.png (the last), analyzer-report.png.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -74,7 +74,7 @@ TEST(AnalyzerBrowser, ThresholdRegionAndSavedSettingsThroughThePage) {
   const fs::path saved = dir / ("analyzer-" + tag + ".segmenter.yaml");
   fs::remove(saved);
   testing::writeRecordingAt(
-      recording, testing::flapFrames(14.0, {{2.0, 3.5, 30.0, 2.0}, {8.0, 3.5, 15.0, 1.0}}));
+      recording, testing::flapFrames(14.0, {{2.0, 3.5, 30.0, 2.0}, {8.0, 3.5, 20.0, 1.5}}));
   LoadedRecording rec;
   ASSERT_TRUE(loadRecording(recording, rec));
 

@@ -27,7 +27,7 @@ using segment::JointPair;
 const LoadedRecording& twoFlaps() {
   static const LoadedRecording rec = [] {
     const fs::path path = testing::writeRecording(
-        "analyzer.bodydata", testing::flapFrames(14.0, {{2.0, 3.5, 30.0, 2.0}, {8.0, 3.5, 15.0, 1.0}}));
+        "analyzer.bodydata", testing::flapFrames(14.0, {{2.0, 3.5, 30.0, 2.0}, {8.0, 3.5, 20.0, 1.5}}));
     LoadedRecording r;
     EXPECT_TRUE(loadRecording(path, r));
     return r;
