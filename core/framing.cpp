@@ -61,13 +61,15 @@ FrameReader::Result FrameReader::next(bytes::ByteSpan& payload) {
     return Result::TornTail;
   }
   const std::uint32_t length = bytes::getU32LE(data_, offset_);
-  if (length > kMaxPayload) {
+  if (length > maxPayload_) {
     problem_ = "corrupt frame length " + std::to_string(length) + " at offset " + std::to_string(offset_);
     return Result::Corrupt;
   }
   if (left < kFrameOverhead + length) {
-    problem_ = "torn tail: frame of " + std::to_string(length) + " bytes at offset " +
-               std::to_string(offset_) + " has only " + std::to_string(left) + " bytes";
+    problem_ = "torn tail: the frame at offset " + std::to_string(offset_) + " needs " +
+               std::to_string(kFrameOverhead + length) + " bytes (a " + std::to_string(length) +
+               "-byte payload, its length and CRC) and the file has only " + std::to_string(left) +
+               " left";
     return Result::TornTail;
   }
   const bytes::ByteSpan body = data_.subspan(offset_ + 4, length);

@@ -40,7 +40,10 @@ using TextHeader = std::map<std::string, std::string>;
 /// (partially written) frame.
 class FrameReader {
  public:
-  explicit FrameReader(bytes::ByteSpan data) : data_(data) {}
+  /// A length above `maxPayload` is corruption (a file format whose frames
+  /// are smaller says so, bounding what a reader buffers).
+  explicit FrameReader(bytes::ByteSpan data, std::uint32_t maxPayload = kMaxPayload)
+      : data_(data), maxPayload_(maxPayload) {}
 
   enum class Result { Frame, End, TornTail, Corrupt };
 
@@ -55,6 +58,7 @@ class FrameReader {
 
  private:
   bytes::ByteSpan data_;
+  std::uint32_t maxPayload_;
   std::size_t offset_ = 0;
   std::string problem_;
 };

@@ -7,7 +7,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <system_error>
 #include <type_traits>
@@ -27,6 +29,42 @@ namespace director::text {
 
 /// The blank-separated words of one line, in order, as views into it.
 [[nodiscard]] std::vector<std::string_view> words(std::string_view line);
+
+/// Text from outside (a file, a client) made safe to print on a terminal or
+/// send back on one line: printable ASCII and well-formed UTF-8 of code
+/// points from U+00A0 up are kept; every other byte (control characters,
+/// escape sequences, DEL, C1 controls, broken UTF-8) becomes `\xNN`, and a
+/// backslash becomes `\\`. At most `maxBytes` of output (cut at a
+/// character, marked "..."); 0: no limit.
+[[nodiscard]] std::string printable(std::string_view text, std::size_t maxBytes = 0);
+
+/// Splits a byte stream (e.g. a TCP connection) into lines of at most
+/// `maxLine` bytes, not counting the "\n" or "\r\n" that ends them. What
+/// it holds is bounded: the unread lines of the last fragment fed, and a
+/// partial line of at most `maxLine` + 1 bytes; a longer one is TooLong
+/// (sticky: the rest of that line cannot be told from the next).
+class LineSplitter {
+ public:
+  enum class Step { Line, NeedMore, TooLong };
+
+  explicit LineSplitter(std::size_t maxLine) : maxLine_(maxLine) {}
+  /// Appends a fragment of any size (call next() until NeedMore between feeds).
+  void feed(std::string_view bytes);
+  /// The next whole line, without its "\n" and a "\r" before it.
+  Step next(std::string& line);
+  /// Bytes fed and not yet returned as lines.
+  [[nodiscard]] std::size_t buffered() const { return buffer_.size() - start_; }
+  [[nodiscard]] std::size_t maxLine() const { return maxLine_; }
+  /// Releases the buffer's memory (an idle connection holds none).
+  void shrink();
+
+ private:
+  std::size_t maxLine_;
+  std::string buffer_;
+  std::size_t start_ = 0;
+  std::size_t scanned_ = 0;  ///< bytes after start_ known to hold no "\n"
+  bool tooLong_ = false;
+};
 
 /// A finite decimal number that fills the whole word ("0.5", "-3", "1e-3").
 [[nodiscard]] std::optional<double> parseNumber(std::string_view word);

@@ -24,7 +24,7 @@ Status CaptureFileSink::close() {
 }
 
 std::optional<capture::Capture> readCaptureFile(const std::filesystem::path& path, Status& status) {
-  const bytes::Bytes data = readFile(path, status);
+  const bytes::Bytes data = readFile(path, status, kMaxCaptureFileBytes);
   if (!status) return std::nullopt;
   std::string error;
   auto capture = capture::decode(data, &error);

@@ -47,9 +47,14 @@ class CaptureFileSink final : public capture::Sink {
   bytes::Bytes frame_;  ///< reused for each event's frame
 };
 
+/// The largest capture file readCaptureFile() reads: it holds the whole
+/// capture in memory (about 4 bytes per byte of file once decoded).
+inline constexpr std::uint64_t kMaxCaptureFileBytes = 128U << 20;
+
 /// Reads a capture file. IoError when it cannot be read, InvalidArgument
-/// when it is not a capture (missing magic or header). A torn or damaged
-/// tail is not a failure: the capture's `problem` says where it stopped.
+/// when it is a directory, larger than kMaxCaptureFileBytes or not a
+/// capture (missing magic or header). A torn or damaged tail is not a
+/// failure: the capture's `problem` says where it stopped.
 [[nodiscard]] std::optional<capture::Capture> readCaptureFile(const std::filesystem::path& path,
                                                               Status& status);
 

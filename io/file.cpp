@@ -2,12 +2,12 @@
 #include "io/file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 
 namespace director::io {
 namespace {
@@ -16,23 +16,72 @@ Status errnoStatus(const std::string& what, const std::filesystem::path& path) {
 }
 }  // namespace
 
-bytes::Bytes readFile(const std::filesystem::path& path, Status& status) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    status = errnoStatus("cannot open", path);
+namespace {
+std::string sizeText(std::uint64_t bytes) {
+  if (bytes >= (1U << 20) && bytes % (1U << 20) == 0) return std::to_string(bytes >> 20) + " MiB";
+  if (bytes >= (1U << 10) && bytes % (1U << 10) == 0) return std::to_string(bytes >> 10) + " KiB";
+  return std::to_string(bytes) + " bytes";
+}
+}  // namespace
+
+int openForReading(const std::filesystem::path& path, std::string_view what, Status& status) {
+  const std::string name = what.empty() ? std::string() : std::string(what) + " ";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    status = errnoStatus(what.empty() ? "cannot open" : "cannot open " + std::string(what), path);
+    return -1;
+  }
+  struct stat info {};
+  if (::fstat(fd, &info) == 0 && S_ISDIR(info.st_mode)) {
+    ::close(fd);
+    status = {Errc::InvalidArgument, name + path.string() + " is a directory, not a file"};
+    return -1;
+  }
+  status = Status::ok();
+  return fd;
+}
+
+bytes::Bytes readFile(const std::filesystem::path& path, Status& status, std::uint64_t maxBytes) {
+  const int fd = openForReading(path, "", status);
+  if (fd < 0) return {};
+  const auto tooLarge = [&](const std::string& what) {
+    return Status(Errc::InvalidArgument,
+                  path.string() + what + " the " + sizeText(maxBytes) + " this file may have");
+  };
+  struct stat info {};
+  if (::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) &&
+      static_cast<std::uint64_t>(info.st_size) > maxBytes) {
+    ::close(fd);
+    status = tooLarge(" is " + std::to_string(info.st_size) + " bytes: larger than");
     return {};
   }
-  bytes::Bytes data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) {
-    status = errnoStatus("cannot read", path);
-    return {};
+  // Read to the limit and one byte beyond: a device or pipe has no size.
+  bytes::Bytes data;
+  std::array<std::uint8_t, 64 * 1024> chunk;
+  for (;;) {
+    const ssize_t n = ::read(fd, chunk.data(), chunk.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      status = errnoStatus("cannot read", path);
+      ::close(fd);
+      return {};
+    }
+    if (n == 0) break;
+    data.insert(data.end(), chunk.begin(), chunk.begin() + n);
+    if (data.size() > maxBytes) {
+      ::close(fd);
+      status = tooLarge(" holds more than");
+      return {};
+    }
   }
+  ::close(fd);
   status = Status::ok();
   return data;
 }
 
-std::string readTextFile(const std::filesystem::path& path, Status& status) {
-  const bytes::Bytes data = readFile(path, status);
+std::string readTextFile(const std::filesystem::path& path, Status& status,
+                         std::uint64_t maxBytes) {
+  const bytes::Bytes data = readFile(path, status, maxBytes);
   return {data.begin(), data.end()};
 }
 

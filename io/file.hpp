@@ -14,9 +14,28 @@
 
 namespace director::io {
 
-/// Reads a whole file. On failure returns the reason in `status`.
-[[nodiscard]] bytes::Bytes readFile(const std::filesystem::path& path, Status& status);
-[[nodiscard]] std::string readTextFile(const std::filesystem::path& path, Status& status);
+/// The most a text input file (rig, scenario, motion script, calibration,
+/// transcript, raw device script) may hold. yaml-cpp needs about 50 bytes of
+/// memory per byte of YAML, so this bounds a loader at about 200 MiB; the
+/// largest file in scenarios/ is under 4 KiB (docs/limits.md).
+inline constexpr std::uint64_t kMaxTextFileBytes = 4U << 20;
+
+/// Reads a whole file of at most `maxBytes`. On failure returns nothing and
+/// says why in `status`, naming the path: it cannot be opened (the OS's
+/// reason), it is a directory, it is larger than `maxBytes` (also for a
+/// device or pipe that never ends, e.g. /dev/zero), or reading failed.
+/// Errc::InvalidArgument for a directory or an oversized file (a wrong
+/// path given), Errc::IoError otherwise.
+[[nodiscard]] bytes::Bytes readFile(const std::filesystem::path& path, Status& status,
+                                    std::uint64_t maxBytes);
+[[nodiscard]] std::string readTextFile(const std::filesystem::path& path, Status& status,
+                                       std::uint64_t maxBytes = kMaxTextFileBytes);
+
+/// Opens `path` for reading (O_RDONLY | O_CLOEXEC) and checks that it is not
+/// a directory. The descriptor, or -1 with the reason in `status` (naming
+/// `what` and the path: "cannot open recording /tmp/x: No such file").
+[[nodiscard]] int openForReading(const std::filesystem::path& path, std::string_view what,
+                                 Status& status);
 
 /// Writes a file atomically: a temporary beside it, fsync, then rename, so
 /// a reader never sees half a file.

@@ -46,11 +46,8 @@ Status RecordingWriter::close() {
 
 std::unique_ptr<RecordingReader> RecordingReader::open(const std::filesystem::path& path,
                                                        Status& status) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    status = {Errc::IoError, "cannot open recording " + path.string() + ": " + errnoText(errno)};
-    return nullptr;
-  }
+  const int fd = io::openForReading(path, "recording", status);
+  if (fd < 0) return nullptr;
   std::unique_ptr<RecordingReader> reader(new RecordingReader(fd, path));
   bms::RecordingEntry first;
   const auto step = reader->step(first, status);

@@ -52,7 +52,7 @@ class RecordingWriter {
 class RecordingReader {
  public:
   /// Opens `path` and reads through its header. IoError if it cannot be
-  /// read, InvalidArgument if it is not a recording.
+  /// read, InvalidArgument if it is a directory or not a recording.
   static std::unique_ptr<RecordingReader> open(const std::filesystem::path& path, Status& status);
   ~RecordingReader();
   RecordingReader(const RecordingReader&) = delete;

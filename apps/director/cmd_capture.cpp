@@ -7,6 +7,7 @@
 
 #include "apps/director/commands.hpp"
 #include "core/capture/capture.hpp"
+#include "core/text.hpp"
 #include "io/capture_file.hpp"
 
 namespace director::app {
@@ -23,16 +24,21 @@ int runShow(const ShowOptions& options) {
   auto capture = io::readCaptureFile(options.path, status);
   if (!capture) {
     spdlog::error("{}", status.reason());
-    return status.code() == Errc::IoError ? kExitCheckFailed : kExitUsage;
+    return kExitUnusable;
   }
   if (options.coalesceMicroseconds > 0) {
     capture->events =
         capture::coalesce(capture->events, fromSeconds(options.coalesceMicroseconds * 1e-6));
   }
   std::cout << capture::formatCapture(*capture, !options.absolute);
+  if (capture->problem && capture->damaged) {
+    spdlog::error("{}: {} (every event before it was shown)", options.path,
+                  text::printable(*capture->problem));
+    return kExitDamaged;
+  }
   if (capture->problem) {
     spdlog::warn("{}: {} (every complete event before it was shown)", options.path,
-                 *capture->problem);
+                 text::printable(*capture->problem));
   }
   return kExitOk;
 }

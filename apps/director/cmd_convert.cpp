@@ -30,7 +30,17 @@ int runConvert(const ConvertCommand& o) {
   auto reader = server::RecordingReader::open(o.file, status);
   if (!reader) {
     spdlog::error("{}", status.reason());
-    return status.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
+    return kExitUnusable;
+  }
+  // The columns come from the first CALIBRATION (docs/bodydata-format.md:
+  // every recording starts with one); without it there is no table to write.
+  bms::RecordingEntry entry;
+  if (!reader->next(entry) || !std::holds_alternative<bms::Calibration>(entry.message)) {
+    spdlog::error(
+        "{}: the recording does not start with a CALIBRATION, so its columns are "
+        "unknown; nothing converted{}",
+        o.file, reader->problem() ? " (" + *reader->problem() + ")" : "");
+    return kExitUnusable;
   }
   std::ofstream file;
   if (!o.out.empty()) {
@@ -43,9 +53,8 @@ int runConvert(const ConvertCommand& o) {
   std::ostream& out = o.out.empty() ? std::cout : file;
   server::SampleFormatter formatter(*format, *level, false);
   bms::Differentiator differentiator;
-  bms::RecordingEntry entry;
   std::uint64_t rows = 0;
-  while (reader->next(entry)) {
+  for (bool more = true; more; more = reader->next(entry)) {
     if (const auto* c = std::get_if<bms::Calibration>(&entry.message)) {
       const auto text = formatter.calibration(*c);
       if (!text) {
@@ -71,8 +80,9 @@ int runConvert(const ConvertCommand& o) {
   spdlog::info("{} rows from {}", rows, o.file);
   if (reader->problem()) {
     if (reader->damaged()) {
-      spdlog::error("{}: {}", o.file, *reader->problem());
-      return kExitCheckFailed;
+      spdlog::error("{}: {} (the {} rows before it were converted)", o.file, *reader->problem(),
+                    rows);
+      return kExitDamaged;
     }
     spdlog::warn("{}: {}", o.file,
                  *reader->problem());  // a torn tail: every complete record was converted

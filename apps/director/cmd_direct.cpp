@@ -87,7 +87,11 @@ int runDirect(const DirectOptions& o) {
   std::vector<body::BodyFrame> frames;
   if (!o.motion.empty()) {
     const std::string text = io::readTextFile(o.motion, status);
-    if (status) frames = control::parseRecording(text, status).frames;
+    if (!status) {
+      std::cerr << "director direct: " << status.reason() << "\n";
+      return kExitUsage;
+    }
+    frames = control::parseRecording(text, status).frames;
     if (!status) {
       std::cerr << "director direct: " << o.motion << ": " << status.reason() << "\n";
       return kExitUsage;
@@ -125,7 +129,11 @@ int runDirect(const DirectOptions& o) {
   mc.attach(animator);
   if (!o.partnerMotion.empty()) {
     const std::string text = io::readTextFile(o.partnerMotion, status);
-    if (status) mc.loadMotion(control::parseRecording(text, status));
+    if (!status) {
+      std::cerr << "director direct: " << status.reason() << "\n";
+      return kExitUsage;
+    }
+    mc.loadMotion(control::parseRecording(text, status));
     if (!status) {
       std::cerr << "director direct: " << o.partnerMotion << ": " << status.reason() << "\n";
       return kExitUsage;

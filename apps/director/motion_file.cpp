@@ -17,8 +17,8 @@ bool loadMotionScript(const std::string& nameOrPath, motion::MotionScript* out, 
     Status status;
     source = io::readTextFile(nameOrPath, status);
     if (!status) {
-      spdlog::error("{}: {} (and no built-in motion has that name: {})", nameOrPath,
-                    status.reason(), motion::builtinScriptList());
+      spdlog::error("{} (and no built-in motion is called '{}': {})", status.reason(), nameOrPath,
+                    motion::builtinScriptList());
       return false;
     }
     *what = nameOrPath;

@@ -56,7 +56,7 @@ RecordingDecoder::Step RecordingDecoder::next(RecordingEntry& entry) {
     pending = pending.subspan(n);
   }
   for (;;) {
-    framing::FrameReader reader(pending);
+    framing::FrameReader reader(pending, header_ ? kMaxEntryPayload : kMaxHeaderPayload);
     bytes::ByteSpan payload;
     const auto result = reader.next(payload);
     if (result == framing::FrameReader::Result::End) {

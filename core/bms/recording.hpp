@@ -24,6 +24,11 @@ namespace director::bms {
 
 inline constexpr std::string_view kRecordingMagic = "DIRECTOR-BODYDATA 1\n";
 inline constexpr std::size_t kEntryPrefix = 8;  ///< i64 LE received instant
+/// The largest entry frame: the prefix and one BMS message (a u16 payload
+/// length). A longer frame length is damage, so a reader buffers at most this.
+inline constexpr std::uint32_t kMaxEntryPayload = kEntryPrefix + kHeaderSize + 0xFFFF;
+/// The largest header frame ("key: value" lines).
+inline constexpr std::uint32_t kMaxHeaderPayload = 64U * 1024U;
 
 /// The magic line and the header frame: the start of every recording.
 [[nodiscard]] bytes::Bytes encodeRecordingStart(const framing::TextHeader& header);

@@ -5,18 +5,71 @@
 #include <vector>
 
 #include "core/body/text.hpp"
+#include "core/text.hpp"
 
 namespace director::body::yaml {
+
+namespace {
+
+std::string position(const YAML::Mark& mark) {
+  return text::printf("line %d, column %d", mark.line + 1, mark.column + 1);
+}
+
+/// Nodes a document may have, counting each use of an alias: a file's
+/// worth at one node per two bytes. More is an alias bomb ("billion
+/// laughs") or an alias that contains itself.
+constexpr std::size_t kMaxNodes = 2'000'000;
+
+/// yaml-cpp keeps every pair of a map, a repeated key too, and lookups see
+/// the first: a repeated key is a mistake that would be ignored silently,
+/// so it is refused, naming both lines. Walks the tree without recursion.
+Status refuseRepeatedKeys(const YAML::Node& root) {
+  std::vector<YAML::Node> pending{root};
+  std::size_t visited = 0;
+  while (!pending.empty()) {
+    if (++visited > kMaxNodes) {
+      return {Errc::InvalidArgument,
+              position(root.Mark()) + ": the document expands to more than " +
+                  std::to_string(kMaxNodes) +
+                  " nodes (an alias that contains itself, or aliases of aliases)"};
+    }
+    const YAML::Node node = pending.back();
+    pending.pop_back();
+    if (node.IsSequence()) {
+      for (const auto& item : node) pending.push_back(item);
+    } else if (node.IsMap()) {
+      std::vector<std::pair<std::string, YAML::Mark>> seen;
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        if (it->first.IsScalar()) {
+          const std::string& key = it->first.Scalar();
+          for (const auto& [earlier, mark] : seen) {
+            if (earlier == key) {
+              return {Errc::InvalidArgument,
+                      position(it->first.Mark()) + ": " + ::director::text::printable(key, 80) +
+                          ": the key is repeated (first at line " + std::to_string(mark.line + 1) +
+                          "); each key may appear once"};
+            }
+          }
+          seen.emplace_back(key, it->first.Mark());
+        }
+        pending.push_back(it->second);
+      }
+    }
+  }
+  return Status::ok();
+}
+
+}  // namespace
 
 Status load(std::string_view text, YAML::Node* root) {
   try {
     *root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     // yaml-cpp throws on syntax errors; we report them as values.
-    return {Errc::InvalidArgument, text::printf("line %d, column %d: %s", e.mark.line + 1,
-                                                e.mark.column + 1, e.msg.c_str())};
+    return {Errc::InvalidArgument,
+            position(e.mark) + ": " + ::director::text::printable(e.msg, 200)};
   }
-  return Status::ok();
+  return refuseRepeatedKeys(*root);
 }
 
 bool Reader::fail(const YAML::Node& node, std::string_view field, std::string_view message) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/framing.hpp"
+#include "core/text.hpp"
 
 namespace director::capture {
 
@@ -44,12 +45,14 @@ std::optional<Capture> decode(bytes::ByteSpan data, std::string* error) {
     if (result == framing::FrameReader::Result::End) break;
     if (result != framing::FrameReader::Result::Frame) {
       capture.problem = reader.problem();
+      capture.damaged = result == framing::FrameReader::Result::Corrupt;
       break;
     }
     if (payload.size() < 10 || payload[0] > static_cast<std::uint8_t>(EventKind::Note) ||
         payload[1] > 1) {
       capture.problem = "malformed event frame at offset " +
                         std::to_string(kMagic.size() + reader.offset());
+      capture.damaged = true;
       break;
     }
     Event e;
@@ -75,22 +78,31 @@ std::string formatEvent(const Event& event, Instant origin) {
   line += "  ";
   switch (event.kind) {
     case EventKind::Bytes: line += bytes::toHex(event.data); break;
-    case EventKind::LineSettings: line += "-- line " + event.text(); break;
-    case EventKind::ModemControl: line += "-- " + event.text(); break;
-    case EventKind::Hangup: line += "-- hang-up: " + event.text(); break;
-    case EventKind::Note: line += "-- note: " + event.text(); break;
+    case EventKind::LineSettings:
+      line += "-- line " + text::printable(event.text());
+      break;
+    case EventKind::ModemControl:
+      line += "-- " + text::printable(event.text());
+      break;
+    case EventKind::Hangup:
+      line += "-- hang-up: " + text::printable(event.text());
+      break;
+    case EventKind::Note:
+      line += "-- note: " + text::printable(event.text());
+      break;
   }
   return line;
 }
 
 std::string formatCapture(const Capture& capture, bool relativeToFirst) {
-  std::string text;
-  for (const auto& [key, value] : capture.header) text += "# " + key + ": " + value + "\n";
+  std::string out;
+  for (const auto& [key, value] : capture.header)
+    out += "# " + text::printable(key) + ": " + text::printable(value) + "\n";
   const Instant origin =
       relativeToFirst && !capture.events.empty() ? capture.events.front().at : kTimeZero;
-  for (const Event& e : capture.events) text += formatEvent(e, origin) + "\n";
-  if (capture.problem) text += "# " + *capture.problem + "\n";
-  return text;
+  for (const Event& e : capture.events) out += formatEvent(e, origin) + "\n";
+  if (capture.problem) out += "# " + text::printable(*capture.problem) + "\n";
+  return out;
 }
 
 std::vector<Event> coalesce(const std::vector<Event>& events, Duration gap) {

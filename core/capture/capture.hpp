@@ -55,6 +55,9 @@ struct Capture {
   /// Set when the data ended inside a frame or a frame was damaged; every
   /// complete event before that point is in `events`.
   std::optional<std::string> problem;
+  /// The problem is damage (a bad length, CRC or event in the middle of
+  /// the data), not a torn tail (a writer stopped mid-frame).
+  bool damaged = false;
 };
 
 /// Decodes a whole capture file's contents. Fails (nullopt, with `error`)
@@ -67,6 +70,8 @@ struct Capture {
 [[nodiscard]] std::string formatEvent(const Event& event, Instant origin = kTimeZero);
 
 /// The whole capture as text: header lines prefixed with '#', then events.
+/// Text from the file (header values, notes, hang-up reasons) is printed
+/// through text::printable, so a note cannot move the terminal's cursor.
 [[nodiscard]] std::string formatCapture(const Capture& capture, bool relativeToFirst = true);
 
 /// Joins consecutive Bytes events of one direction whose instants are

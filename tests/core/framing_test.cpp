@@ -37,6 +37,28 @@ TEST(Framing, EveryTruncationPointYieldsTheCompleteFramesThenATornTail) {
   }
 }
 
+TEST(Framing, ATornTailSaysWhatTheFrameNeedsAndWhatIsLeft) {
+  Bytes data;
+  appendFrame(data, Bytes(310, 7));
+  data.resize(317);
+  FrameReader reader(data);
+  bytes::ByteSpan payload;
+  EXPECT_EQ(reader.next(payload), FrameReader::Result::TornTail);
+  EXPECT_EQ(reader.problem(),
+            "torn tail: the frame at offset 0 needs 318 bytes (a 310-byte payload, its length and "
+            "CRC) and the file has only 317 left");
+}
+
+TEST(Framing, ALengthBeyondTheFormatsLimitIsCorruption) {
+  Bytes data;
+  appendFrame(data, Bytes(100, 1));
+  FrameReader small(data, 99);
+  bytes::ByteSpan payload;
+  EXPECT_EQ(small.next(payload), FrameReader::Result::Corrupt);
+  FrameReader enough(data, 100);
+  EXPECT_EQ(enough.next(payload), FrameReader::Result::Frame);
+}
+
 TEST(Framing, DamageInTheMiddleIsCorruptNotTorn) {
   Bytes data;
   appendFrame(data, Bytes{1, 2, 3});

@@ -83,5 +83,34 @@ TEST(AppendOnlyFile, AFailedWriteIsKeptAndEveryLaterFrameIsLost) {
   EXPECT_EQ(file->close().reason(), first.reason());
 }
 
+TEST(ReadFile, ADirectoryOrAMissingFileNamesThePathAndTheReason) {
+  const fs::path dir = director::testing::tempFile("file", "a-directory");
+  fs::create_directories(dir);
+  Status status;
+  EXPECT_TRUE(readFile(dir, status, 100).empty());
+  EXPECT_EQ(status.code(), Errc::InvalidArgument);
+  EXPECT_EQ(status.reason(), dir.string() + " is a directory, not a file");
+  EXPECT_LT(openForReading(dir, "recording", status), 0);
+  EXPECT_EQ(status.reason(), "recording " + dir.string() + " is a directory, not a file");
+  const fs::path missing = dir / "missing.yaml";
+  (void)readTextFile(missing, status);
+  EXPECT_EQ(status.code(), Errc::IoError);
+  EXPECT_EQ(status.reason(), "cannot open " + missing.string() + ": No such file or directory");
+}
+
+TEST(ReadFile, AFileOverItsLimitIsRefusedAndAnEndlessOneIsReadOnlyToIt) {
+  const fs::path path = director::testing::tempFile("file", "limit.txt");
+  ASSERT_TRUE(writeTextFileAtomic(path, std::string(1000, 'x')));
+  Status status;
+  EXPECT_EQ(readFile(path, status, 1000).size(), 1000u);
+  EXPECT_TRUE(status);
+  EXPECT_TRUE(readFile(path, status, 999).empty());
+  EXPECT_EQ(status.reason(),
+            path.string() + " is 1000 bytes: larger than the 999 bytes this file may have");
+  EXPECT_TRUE(readFile("/dev/zero", status, 1 << 20).empty());
+  EXPECT_EQ(status.reason(), "/dev/zero holds more than the 1 MiB this file may have");
+  fs::remove(path);
+}
+
 }  // namespace
 }  // namespace director::io

@@ -13,6 +13,7 @@
 #include "core/bms/values.hpp"
 #include "server/recording_file.hpp"
 #include "tests/core/bms/synthetic.hpp"
+#include "tests/server/recording_support.hpp"
 #include "tests/support/temp_file.hpp"
 
 namespace director::server {
@@ -22,42 +23,12 @@ namespace fs = std::filesystem;
 using bms::testing::expectedValues;
 using bms::testing::syntheticFrame;
 
-constexpr body::PartMask kRecordingMask = body::kMaskRA | body::kMaskRH;
+using testing::calibrationMessage;
+using testing::dataMessage;
+using testing::kRecordingMask;
 
-bytes::Bytes calibrationMessage() {
-  bms::Calibration c;
-  c.config = {kRecordingMask, 100'000, bms::Mode::Stream};
-  c.limits = bms::calibrationLimits(bms::testing::testInfo().ranges, kRecordingMask);
-  return bms::encode(c);
-}
-
-bytes::Bytes dataMessage(std::uint32_t n) {
-  bms::DataRecord d;
-  d.frameSequence = n;
-  d.recordSequence = n;
-  d.mask = kRecordingMask;
-  d.modelUpdatedAt = Instant{std::chrono::milliseconds(10 * n)};
-  d.sentAt = d.modelUpdatedAt;
-  d.values = expectedValues(n, kRecordingMask);
-  return bms::encode(d);
-}
-
-/// Writes a header, the calibration and `records` DATA entries; returns the
-/// file offsets where each entry ends.
 std::vector<std::uintmax_t> writeRecordingWithOffsets(const fs::path& path, std::uint32_t records) {
-  Status status;
-  auto writer = RecordingWriter::create(path, {{"rig", "thesis"}, {"created-by", "test"}}, status);
-  EXPECT_TRUE(status) << status.toString();
-  std::vector<std::uintmax_t> ends;
-  EXPECT_TRUE(writer->append(Instant{}, calibrationMessage()));
-  ends.push_back(fs::file_size(path));
-  for (std::uint32_t n = 1; n <= records; ++n) {
-    EXPECT_TRUE(writer->append(Instant{std::chrono::milliseconds(10 * n + 1)}, dataMessage(n)));
-    ends.push_back(fs::file_size(path));
-  }
-  EXPECT_TRUE(writer->close());
-  EXPECT_EQ(writer->entries(), records + 1U);
-  return ends;
+  return testing::writeTestRecording(path, records);
 }
 
 struct Read {

@@ -13,8 +13,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
+#include <future>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace director::testing {
@@ -71,6 +75,7 @@ class DirectorProcess {
       buffer_.append(chunk, static_cast<std::size_t>(n));
     }
   }
+  [[nodiscard]] pid_t pid() const { return pid_; }
   int stop(int signal) {
     kill(pid_, signal);
     return wait();
@@ -88,5 +93,69 @@ class DirectorProcess {
   bool exited_ = false;
   std::string buffer_;
 };
+
+/// What a finished `director` run printed and how it exited.
+struct DirectorRun {
+  int exit = -1;  ///< the exit status; -1 if it did not exit (a signal)
+  std::string out;
+  std::string err;
+};
+
+/// Runs `director args...` to its end with stdout and stderr captured
+/// (through files: no pipe can fill up), killing it after `timeout`.
+inline DirectorRun runDirector(std::vector<std::string> args,
+                               std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
+  const std::string base =
+      "/tmp/director-run-" + std::to_string(getpid()) + "-" +
+      std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+  const std::string outPath = base + ".out";
+  const std::string errPath = base + ".err";
+  DirectorRun run;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!freopen(outPath.c_str(), "w", stdout) || !freopen(errPath.c_str(), "w", stderr))
+      _exit(126);
+    std::vector<char*> argv;
+    std::string bin = DIRECTOR_BINARY;
+    argv.push_back(bin.data());
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  // A thread blocks in waitpid; this one waits for it with a deadline.
+  std::promise<int> exited;
+  std::future<int> result = exited.get_future();
+  std::thread waiter([pid, &exited] {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    exited.set_value(status);
+  });
+  if (result.wait_for(timeout) != std::future_status::ready) kill(pid, SIGKILL);
+  const int status = result.get();
+  waiter.join();
+  run.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto slurp = [](const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  run.out = slurp(outPath);
+  run.err = slurp(errPath);
+  std::remove(outPath.c_str());
+  std::remove(errPath.c_str());
+  return run;
+}
+
+/// The resident set of process `pid` in bytes (VmRSS of /proc/PID/status), 0 if gone.
+inline std::size_t residentBytes(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+  }
+  return 0;
+}
 
 }  // namespace director::testing

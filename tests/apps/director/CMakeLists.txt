@@ -20,3 +20,13 @@ add_test(NAME DirectorReadCli.EyeReadsTheEmulatedTracker
           "^[0-9.]+ eye #[0-9]+ (pupil_px|LOSS-OF-TRACK)" --duration 1.5)
 set_tests_properties(DirectorReadCli.GloveReadsTheEmulatedGlove DirectorReadCli.EyeReadsTheEmulatedTracker
   PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 30)
+
+# Every command that reads a file, by the exit-status rule (README "Exit
+# status"): directories, missing, oversized and endless files, repeated YAML
+# keys, damaged recordings and captures. About 40 short director runs.
+director_add_test(cli_files
+  SOURCES cli_files_test.cpp
+  DEPENDS director::server director::io)
+add_dependencies(test_cli_files director)
+target_compile_definitions(test_cli_files PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>"
+                           DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

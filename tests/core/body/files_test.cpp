@@ -70,6 +70,38 @@ TEST(RigFile, ErrorsNameTheLineAndField) {
   EXPECT_NE(s.reason().find("line "), std::string::npos) << s.reason();
 }
 
+TEST(RigFile, ARepeatedKeyIsAnErrorNamingBothLines) {
+  Rig rig;
+  Status s = parseRig("transmitter: {full_scale_inch: 72}\nbirds: []\ntransmitter: {}\n", &rig);
+  ASSERT_FALSE(s.isOk());
+  EXPECT_EQ(s.reason(),
+            "line 3, column 1: transmitter: the key is repeated (first at line 1); each key may "
+            "appear once");
+  // Nested maps and maps inside lists too.
+  s = parseRig("birds:\n  - {unit: 1, site: neck.base, unit: 2}\n", &rig);
+  EXPECT_NE(s.reason().find("unit: the key is repeated"), std::string::npos) << s.reason();
+}
+
+TEST(RigFile, AnAliasBombIsRefusedNotExpanded) {
+  // a is ten numbers, b ten a's, ... h ten g's: 10^8 numbers once expanded.
+  std::string bomb = "a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (char c = 'b'; c <= 'h'; ++c) {
+    bomb += c;
+    bomb += ": &";
+    bomb += c;
+    bomb += " [";
+    for (int i = 0; i < 10; ++i) {
+      bomb += i > 0 ? ", *" : "*";
+      bomb += static_cast<char>(c - 1);
+    }
+    bomb += "]\n";
+  }
+  Rig rig;
+  const Status s = parseRig(bomb, &rig);
+  ASSERT_FALSE(s.isOk());
+  EXPECT_NE(s.reason().find("expands to more than"), std::string::npos) << s.reason();
+}
+
 TEST(CalibrationFile, RoundTripsLosslessly) {
   SubjectCalibration c = SubjectCalibration::nominal(defaultRig(), 181.3);
   c.subject = "A. \"Director\" Bee";
