@@ -48,6 +48,8 @@ struct DeviceLinkOptions {
   /// How often a pty device end checks whether a host has opened the slave
   /// while none is attached (a timer, not a busy loop).
   Duration attachProbe = std::chrono::milliseconds(10);
+  /// A TCP device end may listen on a non-loopback address (io::listenAddress).
+  bool allowRemote = false;
 };
 
 class DeviceLink : public link::DeviceEnd {

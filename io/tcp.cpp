@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "io/tcp.hpp"
 
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+
 #include <algorithm>
 #include <utility>
 
@@ -22,6 +25,68 @@ Status noLineSettings(const std::string& what) {
 }
 
 }  // namespace
+
+// --- listening --------------------------------------------------------------
+
+bool isLoopback(const ip::address& address) {
+  if (address.is_v4()) return address.to_v4().is_loopback();
+  const ip::address_v6 v6 = address.to_v6();
+  if (v6.is_v4_mapped()) return ip::make_address_v4(ip::v4_mapped, v6).is_loopback();
+  return v6.is_loopback();
+}
+
+std::optional<ip::address> listenAddress(const std::string& host, bool allowRemote,
+                                         std::string_view what, Status& status) {
+  boost::system::error_code error;
+  const ip::address address =
+      host == "localhost" ? ip::address(ip::address_v4::loopback()) : ip::make_address(host, error);
+  if (error) {
+    status = {Errc::InvalidArgument,
+              "'" + host +
+                  "' is not an address to listen on: use 127.0.0.1 or localhost (this machine "
+                  "only), or an IP address of this machine with --allow-remote"};
+    return std::nullopt;
+  }
+  if (!isLoopback(address) && !allowRemote) {
+    status = {Errc::InvalidArgument,
+              "'" + host + "' is not a loopback address: listening there makes " +
+                  std::string(what) +
+                  " reachable from other machines, with no authentication; pass --allow-remote "
+                  "if that is what you want (docs/limits.md, \"Exposure\")"};
+    return std::nullopt;
+  }
+  status = Status::ok();
+  return address;
+}
+
+Status listenOn(ip::tcp::acceptor& acceptor, const std::string& host, std::uint16_t port,
+                bool allowRemote, std::string_view what, int receiveBufferBytes) {
+  Status status;
+  const auto address = listenAddress(host, allowRemote, what, status);
+  if (!address) return status;
+  boost::system::error_code error;
+  const ip::tcp::endpoint endpoint(*address, port);
+  acceptor.open(endpoint.protocol(), error);
+  if (!error) acceptor.set_option(ip::tcp::acceptor::reuse_address(true), error);
+  if (!error && receiveBufferBytes > 0) {
+    acceptor.set_option(boost::asio::socket_base::receive_buffer_size(receiveBufferBytes), error);
+  }
+  if (!error) acceptor.bind(endpoint, error);
+  if (!error) acceptor.listen(boost::asio::socket_base::max_listen_connections, error);
+  if (error) {
+    boost::system::error_code ignored;
+    acceptor.close(ignored);
+    return {Errc::IoError, "cannot listen on " + endpointText(endpoint) + ": " + error.message()};
+  }
+  return Status::ok();
+}
+
+std::size_t kernelSendQueue(ip::tcp::socket& socket) {
+  int queued = 0;
+  if (!socket.is_open() || ::ioctl(socket.native_handle(), SIOCOUTQ, &queued) != 0 || queued < 0)
+    return 0;
+  return static_cast<std::size_t>(queued);
+}
 
 // --- host end -------------------------------------------------------------
 
@@ -88,24 +153,10 @@ std::unique_ptr<TcpDeviceLink> TcpDeviceLink::listen(RealtimeRunner& runner,
                                                      const link::LineSettings& settings,
                                                      const DeviceLinkOptions& options,
                                                      Status& status) {
-  boost::system::error_code error;
-  const ip::address address = ip::make_address(host.empty() ? "0.0.0.0" : host, error);
-  if (error) {
-    status = {Errc::InvalidArgument,
-              "'" + host + "' is not an IP address to listen on (use 127.0.0.1 or 0.0.0.0)"};
-    return nullptr;
-  }
   ip::tcp::acceptor acceptor(runner.context());
-  const ip::tcp::endpoint endpoint(address, port);
-  acceptor.open(endpoint.protocol(), error);
-  if (!error) acceptor.set_option(ip::tcp::acceptor::reuse_address(true), error);
-  if (!error) acceptor.bind(endpoint, error);
-  if (!error) acceptor.listen(boost::asio::socket_base::max_listen_connections, error);
-  if (error) {
-    status = {Errc::IoError, "cannot listen on " + endpointText(endpoint) + ": " + error.message()};
-    return nullptr;
-  }
-  status = Status::ok();
+  status = listenOn(acceptor, host.empty() ? "127.0.0.1" : host, port, options.allowRemote,
+                    "the emulated device (whoever connects drives it)");
+  if (!status) return nullptr;
   return std::unique_ptr<TcpDeviceLink>(
       new TcpDeviceLink(runner, settings, options, std::move(acceptor)));
 }

@@ -19,12 +19,45 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "io/device_link.hpp"
 #include "io/stream_host_end.hpp"
 
 namespace director::io {
+
+// --- listening --------------------------------------------------------------
+
+/// True for an address only this machine can reach: 127.0.0.0/8, ::1 and
+/// IPv4-mapped 127.x.
+[[nodiscard]] bool isLoopback(const boost::asio::ip::address& address);
+
+/// The address a server binds for `host`: an IP address, or "localhost"
+/// (127.0.0.1). Every listener of Director (the BMS server, the bee, the
+/// emulators' TCP links) takes its address from here, so they refuse and
+/// accept the same things (docs/limits.md, "Exposure"): a non-loopback
+/// address is refused unless `allowRemote` (the `--allow-remote` flag),
+/// since a remote client can then read or drive what `what` names.
+/// nullopt with InvalidArgument in `status` otherwise.
+[[nodiscard]] std::optional<boost::asio::ip::address> listenAddress(const std::string& host,
+                                                                    bool allowRemote,
+                                                                    std::string_view what,
+                                                                    Status& status);
+
+/// Opens, binds and listens `acceptor` on listenAddress(host) and `port`
+/// (0: any free port). `receiveBufferBytes` > 0 sets SO_RCVBUF before
+/// listen(), so every accepted connection's window is sized by it from the
+/// start. InvalidArgument for a refused address, IoError (with the OS's
+/// reason) if the port cannot be bound.
+Status listenOn(boost::asio::ip::tcp::acceptor& acceptor, const std::string& host,
+                std::uint16_t port, bool allowRemote, std::string_view what,
+                int receiveBufferBytes = 0);
+
+/// Bytes a TCP socket's kernel send queue holds (SIOCOUTQ: written by us,
+/// not yet acknowledged by the peer); 0 if the kernel does not say.
+[[nodiscard]] std::size_t kernelSendQueue(boost::asio::ip::tcp::socket& socket);
 
 class TcpHostEnd final : public detail::StreamHostEnd<boost::asio::ip::tcp::socket> {
  public:

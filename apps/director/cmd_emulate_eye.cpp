@@ -11,16 +11,17 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/motion_file.hpp"
-#include "core/motion/scripted_subject.hpp"
-#include "rig/subject_sources.hpp"
 #include "core/bytes.hpp"
+#include "core/motion/scripted_subject.hpp"
 #include "emulators/eyetracker/device.hpp"
 #include "emulators/eyetracker/raw_script.hpp"
 #include "io/file.hpp"
 #include "io/link_spec.hpp"
 #include "io/runner.hpp"
 #include "io/signals.hpp"
+#include "rig/subject_sources.hpp"
 
 namespace director::app {
 namespace {
@@ -30,6 +31,7 @@ struct EmulateEyeOptions {
   double rateHz = 60.0;
   std::uint32_t baud = 0;  ///< 0: the protocol's default
   std::string link = "pty";
+  bool allowRemote = false;
   std::string rawMotion;  ///< a raw eye script file
   std::string motion;     ///< a body motion (built-in name or file)
   ///< neither: the built-in nine-point tour
@@ -100,10 +102,10 @@ int runEmulateEye(const EmulateEyeOptions& o) {
   if (!spec) return usage("--link: " + specError);
 
   io::RealtimeRunner runner;
-  auto device = io::openDeviceLink(runner, *spec, line, status);
+  auto device = openEmulatorLink(runner, *spec, line, o.allowRemote, status);
   if (!device) {
     spdlog::error("{}", status.reason());
-    return kExitCheckFailed;
+    return openFailureExit(status);
   }
 
   const Instant origin = runner.now();
@@ -172,6 +174,7 @@ void registerEmulateEyeCommand(CLI::App& emulate, Action& action) {
   eye->add_option("--link", o->link,
                   std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
       ->capture_default_str();
+  addAllowRemoteFlag(eye, o->allowRemote);
   eye->add_option("--raw-motion", o->rawMotion,
                   "Raw eye script (docs/eyetracker.md, 'Raw motion scripts'); default: a "
                   "built-in ten-second nine-point tour with one blink");

@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/motion/scripted_subject.hpp"
 #include "emulators/flock_of_birds/flock_device.hpp"
@@ -28,6 +29,7 @@ struct FlockOptions {
   double rateHz = 100.0;
   std::string ports = "one";
   std::string link = "pty";
+  bool allowRemote = false;
   std::string addressing = "normal";
   std::string quaternion = "matrix";
   std::vector<std::string> faults;
@@ -155,10 +157,10 @@ int runEmulateFlock(const FlockOptions& o) {
     Status status;
     const io::LinkSpec s =
         specForPort(*spec, static_cast<int>(i), portUnits[i], portUnits.size() > 1);
-    auto link = io::openDeviceLink(runner, s, config.line, status);
+    auto link = openEmulatorLink(runner, s, config.line, o.allowRemote, status);
     if (!link) {
       spdlog::error("{}: {}", s.toString(), status.reason());
-      return kExitCheckFailed;
+      return openFailureExit(status);
     }
     const Status attached =
         perBird ? device.attach(portUnits[i], link->device()) : device.attach(link->device());
@@ -221,6 +223,7 @@ void registerEmulateFlockCommand(CLI::App& emulate, Action& action) {
           "--link", o->link,
           "pty, pty:LINKPATH or tcp:HOST:PORT (with several ports: LINKPATH<address>, PORT+i)")
       ->capture_default_str();
+  addAllowRemoteFlag(flock, o->allowRemote);
   flock->add_option("--addressing", o->addressing, "FBB addressing mode (§1.3)")
       ->check(CLI::IsMember({"normal", "expanded", "super-expanded"}))
       ->capture_default_str();

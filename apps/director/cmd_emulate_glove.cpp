@@ -10,9 +10,9 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/motion/scripted_subject.hpp"
-#include "rig/subject_sources.hpp"
 #include "emulators/cyberglove/device.hpp"
 #include "emulators/cyberglove/fault_plan.hpp"
 #include "emulators/cyberglove/raw_script.hpp"
@@ -20,6 +20,7 @@
 #include "io/link_spec.hpp"
 #include "io/runner.hpp"
 #include "io/signals.hpp"
+#include "rig/subject_sources.hpp"
 
 namespace director::app {
 namespace {
@@ -29,6 +30,7 @@ struct GloveOptions {
   int sensors = 18;
   std::uint32_t baud = 115200;
   std::string link = "pty";
+  bool allowRemote = false;
   std::string rawMotion;
   std::string motion;
   std::vector<std::string> faults;
@@ -85,10 +87,10 @@ int runEmulateGlove(const GloveOptions& o) {
   io::RealtimeRunner runner;
   const link::LineSettings line = link::serial8N1(o.baud);
   Status status;
-  auto deviceLink = io::openDeviceLink(runner, *spec, line, status);
+  auto deviceLink = openEmulatorLink(runner, *spec, line, o.allowRemote, status);
   if (!deviceLink) {
     spdlog::error("cannot open {}: {}", spec->toString(), status.reason());
-    return kExitCheckFailed;
+    return openFailureExit(status);
   }
   // Script time 0 is when the emulator starts serving.
   const Instant start = runner.now();
@@ -154,6 +156,7 @@ void registerEmulateGloveCommand(CLI::App& emulate, Action& action) {
       ->add_option("--link", o->link,
                    std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
       ->capture_default_str();
+  addAllowRemoteFlag(glove, o->allowRemote);
   glove->add_option("--motion", o->motion,
                     "Body motion: a built-in (`director motion list`) or a motion-script file, "
                     "through the body model's forward model");

@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/body/calibration.hpp"
 #include "io/file.hpp"
@@ -27,6 +28,7 @@ struct ServeOptions {
   std::string rig;
   bool emulate = false;
   std::string listen = "127.0.0.1:" + std::to_string(server::kDefaultPort);
+  bool allowRemote = false;
   std::string motion = "idle";
   std::string calibration;
   double statusSeconds = 1.0;
@@ -54,17 +56,9 @@ int runServe(const ServeOptions& o) {
     return kExitUsage;
   }
   if (o.emulate) rigFile.forceEmulators();
-  std::string error;
   // HOST:0 picks a free port (printed on the `listening` line).
-  const bool anyPort = o.listen.size() > 2 && o.listen.ends_with(":0");
-  auto endpoint = server::parseEndpoint(anyPort ? o.listen.substr(0, o.listen.size() - 1) + "1"
-                                                : o.listen,
-                                        &error);
-  if (endpoint && anyPort) endpoint->second = 0;
-  if (!endpoint) {
-    spdlog::error("--listen: {}", error);
-    return kExitUsage;
-  }
+  const auto endpoint = parseListenOption(o.listen);
+  if (!endpoint) return kExitUsage;
 
   motion::MotionScript script;
   std::string motionName;
@@ -105,13 +99,17 @@ int runServe(const ServeOptions& o) {
   rig::LiveRigOptions options;
   options.server.address = endpoint->first;
   options.server.port = endpoint->second;
+  options.server.allowRemote = o.allowRemote;
   options.server.maxClients = o.maxClients;
   options.seed = o.seed;
   rig::LiveRig live(runner, rigFile, subject, calibration, options);
   if (Status s = live.start(); !s) {
     spdlog::error("{}", s.reason());
-    return kExitCheckFailed;
+    return s.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
   }
+  warnIfRemote(endpoint->first, live.endpoint(),
+               "the Body Model Server: any machine that reaches it reads the body data (up to "
+               "--max-clients at once)");
   std::cout << "listening " << live.endpoint() << "\n";
   for (const rig::LiveLink& l : live.links()) {
     std::cout << "link " << l.device << " " << l.spec << " " << l.path << "\n";
@@ -188,8 +186,11 @@ void registerServeCommand(CLI::App& root, Action& action) {
   sub->add_option("--rig", o->rig, "Rig file (e.g. scenarios/rig-thesis.yaml)")->required();
   sub->add_flag("--emulate", o->emulate,
                 "Run every device on a built-in emulator (on a pty), whatever the rig file says");
-  sub->add_option("--listen", o->listen, "Address and port to serve on (loopback by default; port 0: any free port)")
+  sub->add_option("--listen", o->listen,
+                  "Address and port to serve on: loopback or localhost unless --allow-remote "
+                  "(port 0: any free port)")
       ->capture_default_str();
+  addAllowRemoteFlag(sub, o->allowRemote);
   sub->add_option("--motion", o->motion,
                   "What the emulated subject does: a built-in motion (`director motion list`) "
                   "or a motion-script file")
