@@ -27,7 +27,8 @@ std::string_view clientModeName(ClientMode mode) {
 }
 
 std::optional<std::pair<std::string, std::uint16_t>> parseEndpoint(std::string_view text,
-                                                                   std::string* error) {
+                                                                   std::string* error,
+                                                                   bool allowAnyPort) {
   auto fail = [&](std::string why) -> std::optional<std::pair<std::string, std::uint16_t>> {
     if (error) *error = std::move(why);
     return std::nullopt;
@@ -42,8 +43,10 @@ std::optional<std::pair<std::string, std::uint16_t>> parseEndpoint(std::string_v
   const std::string_view portText = text.substr(colon + 1);
   unsigned port = 0;
   const auto [end, ec] = std::from_chars(portText.data(), portText.data() + portText.size(), port);
-  if (ec != std::errc{} || end != portText.data() + portText.size() || port == 0 || port > 65535) {
-    return fail("'" + std::string(portText) + "' is not a TCP port (1-65535)");
+  if (ec != std::errc{} || end != portText.data() + portText.size() ||
+      (port == 0 && !allowAnyPort) || port > 65535) {
+    return fail("'" + std::string(portText) + "' is not a TCP port (" +
+                (allowAnyPort ? "0 for any free port, or 1-65535" : "1-65535") + ")");
   }
   return std::make_pair(host, static_cast<std::uint16_t>(port));
 }
@@ -53,18 +56,23 @@ namespace {
 /// Stream and polled modes: a TCP connection to a Body Model Server.
 class TcpClient final : public BodyModelClient {
  public:
+  static constexpr std::size_t kMaxWaitingPolls = 64;
+
   TcpClient(io::RealtimeRunner& runner, std::string host, std::uint16_t port,
-            const bms::SessionConfig& config, Handlers handlers)
+            const ClientOptions& options, Handlers handlers)
       : runner_(runner),
         host_(std::move(host)),
         port_(port),
+        options_(options),
         user_(std::move(handlers)),
-        session_(config, wrap(user_)),
+        session_(options.config, wrap(user_)),
         socket_(runner.context()),
         resolver_(runner.context()),
-        writer_(socket_, [this](const error_code& e) {
-          lost("writing to the server failed: " + e.message());
-        }) {}
+        writer_(
+            socket_,
+            [this](const error_code& e) { lost("writing to the server failed: " + e.message()); }),
+        handshakeTimer_(runner),
+        idleTimer_(runner) {}
 
   ~TcpClient() override {
     alive_.reset();
@@ -72,28 +80,42 @@ class TcpClient final : public BodyModelClient {
   }
 
   void connect() {
+    if (options_.handshakeTimeout > Duration::zero()) {
+      handshakeTimer_.armAfter(options_.handshakeTimeout, [this] {
+        const std::string limit = formatDuration(options_.handshakeTimeout);
+        session_.abort(
+            Status(Errc::Timeout,
+                   connected_ ? "no WELCOME from " + source() + " within " + limit +
+                                    " (connected, but it does not answer HELLO: is it a Body Model "
+                                    "Server?)"
+                              : "could not connect to " + source() + " within " + limit));
+      });
+    }
     resolver_.async_resolve(
         host_, std::to_string(port_),
         [this, alive = std::weak_ptr<int>(alive_)](const error_code& error,
                                                    ip::tcp::resolver::results_type results) {
           if (alive.expired() || !open_) return;
           if (error) return lost("cannot resolve " + host_ + ": " + error.message());
-          boost::asio::async_connect(
-              socket_, results, [this, alive](const error_code& e, const ip::tcp::endpoint&) {
-                if (alive.expired() || !open_) return;
-                if (e) return lost("cannot connect to " + source() + ": " + e.message());
-                onConnected();
-              });
+          endpoints_.assign(results.begin(), results.end());
+          tryConnect(0, error_code{});
         });
   }
 
   [[nodiscard]] ClientMode mode() const override {
     return session_.requested().mode == bms::Mode::Polled ? ClientMode::Polled : ClientMode::Stream;
   }
-  void poll() override { send(bms::ClientSession::poll()); }
+  void poll() override {
+    // A server that reads nothing (or a connection not up yet) makes POLLs
+    // wait here: beyond kMaxWaitingPolls of them, one more asks nothing new.
+    if (writer_.backlog() + early_.size() >= kMaxWaitingPolls * bms::kHeaderSize) return;
+    send(bms::ClientSession::poll());
+  }
   void reconfigure(const bms::SessionConfig& config) override { send(session_.configure(config)); }
   void close() override {
     open_ = false;
+    handshakeTimer_.cancel();
+    idleTimer_.cancel();
     closeSocket();
   }
   [[nodiscard]] const bms::ClientSession& session() const override { return session_; }
@@ -102,12 +124,52 @@ class TcpClient final : public BodyModelClient {
  private:
   Handlers wrap(const Handlers& user) {
     Handlers h = user;
+    h.welcome = [this](const bms::Welcome& w) {
+      handshakeTimer_.cancel();
+      if (options_.idleTimeout > Duration::zero()) armIdle();
+      if (user_.welcome) user_.welcome(w);
+    };
     h.ended = [this](const Status& status) {
       open_ = false;
+      handshakeTimer_.cancel();
+      idleTimer_.cancel();
       closeSocket();
       if (user_.ended) user_.ended(status);
     };
     return h;
+  }
+
+  /// Connects to endpoints_[i], or says why the last one failed. The
+  /// receive buffer is set on the socket before it connects, so the TCP
+  /// window is sized by it from the first byte.
+  void tryConnect(std::size_t i, const error_code& last) {
+    if (i >= endpoints_.size()) {
+      return lost("cannot connect to " + source() + ": " +
+                  (last ? last.message() : std::string("no address")));
+    }
+    error_code ignored;
+    socket_.close(ignored);
+    socket_.open(endpoints_[i].endpoint().protocol(), ignored);
+    if (options_.receiveBufferBytes > 0) {
+      socket_.set_option(boost::asio::socket_base::receive_buffer_size(options_.receiveBufferBytes),
+                         ignored);
+    }
+    socket_.async_connect(endpoints_[i].endpoint(),
+                          [this, i, alive = std::weak_ptr<int>(alive_)](const error_code& e) {
+                            if (alive.expired() || !open_) return;
+                            if (e) return tryConnect(i + 1, e);
+                            onConnected();
+                          });
+  }
+
+  /// The idle deadline moves with every read; the timer only fires at the
+  /// last one, so a read costs no re-arming.
+  void armIdle() {
+    idleTimer_.armAt(lastHeard_ + options_.idleTimeout, [this] {
+      if (runner_.now() < lastHeard_ + options_.idleTimeout) return armIdle();
+      session_.abort(Status(Errc::Timeout, "nothing from " + source() + " for " +
+                                               formatDuration(options_.idleTimeout)));
+    });
   }
 
   void onConnected() {
@@ -138,7 +200,8 @@ class TcpClient final : public BodyModelClient {
                             ? "the server closed the connection"
                             : "reading from the server failed: " + error.message());
           }
-          session_.onBytes(bytes::ByteSpan(buffer_.data(), n), runner_.now());
+          lastHeard_ = runner_.now();
+          session_.onBytes(bytes::ByteSpan(buffer_.data(), n), lastHeard_);
           if (open_) read();
         });
   }
@@ -155,11 +218,16 @@ class TcpClient final : public BodyModelClient {
   io::RealtimeRunner& runner_;
   std::string host_;
   std::uint16_t port_;
+  ClientOptions options_;
   Handlers user_;
   bms::ClientSession session_;
   ip::tcp::socket socket_;
   ip::tcp::resolver resolver_;
   io::detail::AsyncWriter<ip::tcp::socket> writer_;
+  Timer handshakeTimer_;
+  Timer idleTimer_;
+  Instant lastHeard_{};
+  std::vector<ip::tcp::resolver::results_type::value_type> endpoints_;
   std::array<std::uint8_t, 16 * 1024> buffer_{};
   bytes::Bytes early_;
   bool open_ = true;
@@ -190,6 +258,7 @@ class FileClient final : public BodyModelClient {
     playback_->setReady([this] { return !drainPosted_ && server_ && !server_->hasOutput(); });
     playback_->setEndHandler([this](const std::optional<std::string>& problem) {
       endProblem_ = problem;
+      damaged_ = playback_->damaged();
       if (server_) server_->close(bms::ErrorCode::ShuttingDown, "end of recording " + path_);
     });
     server_->onBytes(session_.hello());
@@ -216,6 +285,7 @@ class FileClient final : public BodyModelClient {
   }
   [[nodiscard]] const bms::ClientSession& session() const override { return session_; }
   [[nodiscard]] std::string source() const override { return path_; }
+  [[nodiscard]] bool sourceDamaged() const override { return damaged_; }
 
  private:
   Handlers wrap(const Handlers& user) {
@@ -262,6 +332,7 @@ class FileClient final : public BodyModelClient {
   std::unique_ptr<PlaybackSource> playback_;
   std::unique_ptr<bms::ServerSession> server_;
   std::optional<std::string> endProblem_;
+  bool damaged_ = false;
   bool drainPosted_ = false;
   bool closed_ = false;
   std::shared_ptr<int> alive_ = std::make_shared<int>(0);
@@ -285,8 +356,8 @@ std::unique_ptr<BodyModelClient> BodyModelClient::open(io::RealtimeRunner& runne
     status = {Errc::InvalidArgument, error};
     return nullptr;
   }
-  auto client = std::make_unique<TcpClient>(runner, endpoint->first, endpoint->second,
-                                            options.config, std::move(handlers));
+  auto client = std::make_unique<TcpClient>(runner, endpoint->first, endpoint->second, options,
+                                            std::move(handlers));
   client->connect();
   status = Status::ok();
   return client;

@@ -37,12 +37,24 @@ struct ClientOptions {
   /// Data-file mode: 1 as recorded, n n× faster, 0 as fast as the
   /// application takes the records.
   double fileSpeed = 1.0;
+  /// Stream and polled modes: the session ends (Errc::Timeout, `ended`) if
+  /// no WELCOME has arrived this long after open() (resolving, connecting
+  /// and the handshake together), or if nothing at all arrives from the
+  /// server for `idleTimeout` once it has welcomed us. Zero: no limit.
+  Duration handshakeTimeout = std::chrono::seconds(5);
+  Duration idleTimeout{};
+  /// SO_RCVBUF of the connection (0: the OS default, which grows with the
+  /// window). What this buffer holds a client that pauses reads stale
+  /// when it resumes; the server drops the oldest records beyond it
+  /// (docs/limits.md).
+  int receiveBufferBytes = 64 * 1024;
 };
 
 /// Splits "HOST:PORT" (the last colon; "[::1]:7700" for IPv6); nullopt with
-/// `error` set if it is not that.
+/// `error` set if it is not that. Port 0 (a listener's "any free port")
+/// only with `allowAnyPort`.
 [[nodiscard]] std::optional<std::pair<std::string, std::uint16_t>> parseEndpoint(
-    std::string_view text, std::string* error);
+    std::string_view text, std::string* error, bool allowAnyPort = false);
 
 class BodyModelClient {
  public:
@@ -70,6 +82,9 @@ class BodyModelClient {
   [[nodiscard]] virtual const bms::ClientSession& session() const = 0;
   /// "127.0.0.1:7700" or the recording's path.
   [[nodiscard]] virtual std::string source() const = 0;
+  /// Data-file mode: the recording is damaged part way and the session
+  /// ended at the damage (`ended` says where). False otherwise.
+  [[nodiscard]] virtual bool sourceDamaged() const { return false; }
 };
 
 }  // namespace director::server

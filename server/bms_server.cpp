@@ -6,6 +6,7 @@
 #include <ctime>
 
 #include "core/bms/values.hpp"
+#include "io/tcp.hpp"
 
 namespace director::server {
 
@@ -70,6 +71,9 @@ class BodyModelServer::Connection : public std::enable_shared_from_this<Connecti
   void start(std::optional<std::string> refusal) {
     session_ = std::make_unique<bms::ServerSession>(
         runner_, server_->source_, server_->config_.session, id_, [this] { kick(); });
+    session_->setAdmission([this]() -> std::optional<std::string> {
+      return server_ ? server_->admit(id_) : std::nullopt;
+    });
     if (refusal) {
       session_->close(bms::ErrorCode::ServerFull, *refusal);
       return;
@@ -92,8 +96,27 @@ class BodyModelServer::Connection : public std::enable_shared_from_this<Connecti
   }
 
   [[nodiscard]] bool idle() const { return !writing_ && (!session_ || !session_->hasOutput()); }
+  /// Has output to deliver and is not a slow reader (a write in flight for
+  /// slowReaderAfter or longer): drained() waits for it.
+  [[nodiscard]] bool holdsBack(Instant now) const {
+    if (idle()) return false;
+    return !writing_ || now < stallsAt();
+  }
+  /// When the write in flight makes this a slow reader.
+  [[nodiscard]] Instant stallsAt() const {
+    return writeStartedAt_ + server_->config_.slowReaderAfter;
+  }
+  [[nodiscard]] bool writing() const { return writing_; }
   [[nodiscard]] bool refusing() const { return refusing_; }
-  [[nodiscard]] ClientInfo info() const {
+  [[nodiscard]] bool handshaking() const {
+    return !refusing_ && open_ && session_ &&
+           session_->state() == bms::ServerSession::State::AwaitingHello;
+  }
+  [[nodiscard]] bool active() const {
+    return !refusing_ && open_ && session_ &&
+           session_->state() == bms::ServerSession::State::Active;
+  }
+  [[nodiscard]] ClientInfo info() {
     ClientInfo info;
     info.id = id_;
     info.peer = peer_;
@@ -102,12 +125,16 @@ class BodyModelServer::Connection : public std::enable_shared_from_this<Connecti
       info.config = session_->config();
       info.stats = session_->stats();
       info.queuedRecords = session_->queuedRecords();
+      info.queuedBytes = session_->queuedBytes() + inFlightBytes_;
     }
+    info.kernelBytes = io::kernelSendQueue(socket_);
     return info;
   }
 
  private:
   void read() {
+    if (reading_ || !open_) return;
+    reading_ = true;
     socket_.async_read_some(boost::asio::buffer(readBuffer_),
                             [self = shared_from_this()](const error_code& error, std::size_t n) {
                               self->onRead(error, n);
@@ -115,13 +142,29 @@ class BodyModelServer::Connection : public std::enable_shared_from_this<Connecti
   }
 
   void onRead(const error_code& error, std::size_t n) {
+    reading_ = false;
     if (!open_ || !session_) return;
     if (error) {
       finish(error == boost::asio::error::eof ? "client closed the connection"
                                               : "read failed: " + error.message());
       return;
     }
-    session_->onBytes(bytes::ByteSpan(readBuffer_.data(), n));
+    session_->feed(bytes::ByteSpan(readBuffer_.data(), n));
+    serve();
+  }
+
+  /// The client's bytes, a budget at a time: after messagesPerTurn messages
+  /// the rest waits for a posted turn, so other connections and the devices
+  /// run in between. A client whose queue is full and whose socket is busy
+  /// is not served (nor read) until a write completes.
+  void serve() {
+    serveQueued_ = false;
+    if (!open_ || !session_ || session_->closing()) return;
+    if (backpressured()) {
+      paused_ = true;
+      return;
+    }
+    const bool more = session_->serve(server_ ? server_->config_.messagesPerTurn : 1);
     if (!session_) return;  // detached meanwhile
     if (session_->stats().configurations != configurations_) {
       configurations_ = session_->stats().configurations;
@@ -129,8 +172,16 @@ class BodyModelServer::Connection : public std::enable_shared_from_this<Connecti
         server_->emit({ServerEvent::Kind::Configured, id_, peer_, describe(session_->config())});
       }
     }
-    if (!session_->closing()) read();  // § 4.4: after ERROR the server reads nothing more
+    if (session_->closing()) return;  // § 4.4: after ERROR the server reads nothing more
+    if (more) {
+      serveQueued_ = true;
+      boost::asio::post(runner_.context(), [self = shared_from_this()] { self->serve(); });
+      return;
+    }
+    read();
   }
+
+  [[nodiscard]] bool backpressured() const { return writing_ && session_->queueFull(); }
 
   /// Called by the session whenever it has output or starts closing, and
   /// after every write: keeps exactly one write in flight.
@@ -144,8 +195,13 @@ class BodyModelServer::Connection : public std::enable_shared_from_this<Connecti
     if (session_->hasOutput()) {
       inFlight_ = session_->takeOutput(runner_.now(), server_->config_.writeBatch);
       buffers_.clear();
-      for (const auto& m : inFlight_) buffers_.emplace_back(boost::asio::buffer(m));
+      inFlightBytes_ = 0;
+      for (const auto& m : inFlight_) {
+        buffers_.emplace_back(boost::asio::buffer(m));
+        inFlightBytes_ += m.size();
+      }
       writing_ = true;
+      writeStartedAt_ = runner_.now();
       boost::asio::async_write(socket_, buffers_,
                                [self = shared_from_this()](const error_code& error, std::size_t) {
                                  self->onWritten(error);
@@ -160,12 +216,17 @@ class BodyModelServer::Connection : public std::enable_shared_from_this<Connecti
   void onWritten(const error_code& error) {
     writing_ = false;
     inFlight_.clear();
+    inFlightBytes_ = 0;
     if (!open_) return;
     if (error) {
       finish("write failed: " + error.message());
       return;
     }
     kick();
+    if (paused_ && session_ && !backpressured() && !serveQueued_) {
+      paused_ = false;
+      serve();
+    }
     if (server_) server_->checkDrained();
   }
 
@@ -201,7 +262,12 @@ class BodyModelServer::Connection : public std::enable_shared_from_this<Connecti
   std::array<std::uint8_t, 4096> readBuffer_{};
   std::vector<bytes::Bytes> inFlight_;
   std::vector<boost::asio::const_buffer> buffers_;
+  std::size_t inFlightBytes_ = 0;
+  Instant writeStartedAt_{};
   bool writing_ = false;
+  bool reading_ = false;
+  bool paused_ = false;       ///< not served or read until a write completes
+  bool serveQueued_ = false;  ///< a posted serve() turn is pending
   bool open_ = true;
   std::uint64_t configurations_ = 0;
   Timer linger_;
@@ -213,8 +279,11 @@ BodyModelServer::BodyModelServer(io::RealtimeRunner& runner, bms::FrameSource& s
       source_(source),
       config_(std::move(config)),
       acceptor_(runner.context()),
-      retryAccept_(runner) {
+      retryAccept_(runner),
+      slowReaderCheck_(runner) {
   config_.writeBatch = std::max<std::size_t>(config_.writeBatch, 1);
+  config_.messagesPerTurn = std::max<std::size_t>(config_.messagesPerTurn, 1);
+  config_.maxHandshaking = std::max<std::size_t>(config_.maxHandshaking, 1);
 }
 
 BodyModelServer::~BodyModelServer() {
@@ -226,31 +295,20 @@ BodyModelServer::~BodyModelServer() {
 }
 
 Status BodyModelServer::start() {
+  if (Status s = io::listenOn(acceptor_, config_.address, config_.port, config_.allowRemote,
+                              "the Body Model Server (whoever connects reads the body data)");
+      !s)
+    return s;
   error_code error;
-  const auto address = ip::make_address(config_.address, error);
-  if (error) {
-    return {
-        Errc::InvalidArgument,
-        "'" + config_.address +
-            "' is not an IP address to listen on (use 127.0.0.1, or 0.0.0.0 for every interface)"};
-  }
-  const ip::tcp::endpoint endpoint(address, config_.port);
-  acceptor_.open(endpoint.protocol(), error);
-  if (!error) acceptor_.set_option(ip::tcp::acceptor::reuse_address(true), error);
-  if (!error) acceptor_.bind(endpoint, error);
-  if (!error) acceptor_.listen(boost::asio::socket_base::max_listen_connections, error);
-  if (error) {
-    error_code ignored;
-    acceptor_.close(ignored);
-    return {Errc::IoError, "cannot listen on " + endpointText(endpoint) + ": " + error.message()};
-  }
-  port_ = acceptor_.local_endpoint(error).port();
+  const auto local = acceptor_.local_endpoint(error);
+  port_ = local.port();
+  bound_ = endpointText(local);
   accept();
   return Status::ok();
 }
 
 std::string BodyModelServer::endpoint() const {
-  return config_.address + ":" + std::to_string(port_);
+  return bound_.empty() ? config_.address + ":" + std::to_string(port_) : bound_;
 }
 
 void BodyModelServer::accept() {
@@ -274,7 +332,8 @@ void BodyModelServer::onAccepted(ip::tcp::socket socket) {
   if (config_.sendBufferBytes > 0) {
     socket.set_option(boost::asio::socket_base::send_buffer_size(config_.sendBufferBytes), ignored);
   }
-  const std::size_t active = connections_.size() - refusing_;
+  std::size_t active = 0;
+  for (const auto& [id, connection] : connections_) active += connection->active() ? 1 : 0;
   const bool full = active >= config_.maxClients;
   if (full && refusing_ >= config_.maxClients) {
     ++totals_.refusedFull;  // a flood: no room even to say why
@@ -291,8 +350,35 @@ void BodyModelServer::onAccepted(ip::tcp::socket socket) {
                       " clients");
     return;
   }
+  makeRoomForHandshake();
   emit({ServerEvent::Kind::Connected, id, connection->info().peer, ""});
   connection->start(std::nullopt);
+}
+
+void BodyModelServer::makeRoomForHandshake() {
+  // The newest connection is in the map already (not yet started).
+  std::size_t waiting = 0;
+  std::shared_ptr<Connection> oldest;
+  for (const auto& [id, connection] : connections_) {
+    if (!connection->handshaking()) continue;
+    ++waiting;
+    if (!oldest) oldest = connection;  // the map is in id order: the first is the oldest
+  }
+  if (waiting < config_.maxHandshaking || !oldest) return;
+  ++totals_.evicted;
+  oldest->closeSession(bms::ErrorCode::HandshakeTimeout,
+                       "closed before its HELLO to make room for a newer connection: at most " +
+                           std::to_string(config_.maxHandshaking) +
+                           " connections may wait for their HELLO at once");
+}
+
+std::optional<std::string> BodyModelServer::admit(std::uint32_t id) const {
+  std::size_t active = 0;
+  for (const auto& [other, connection] : connections_) {
+    if (other != id && connection->active()) ++active;
+  }
+  if (active < config_.maxClients) return std::nullopt;
+  return "server full: it serves at most " + std::to_string(config_.maxClients) + " clients";
 }
 
 void BodyModelServer::connectionClosed(std::uint32_t id, const std::string& peer,
@@ -342,19 +428,34 @@ ServerStats BodyModelServer::stats() const {
     const auto info = connection->info();
     s.recordsMade += info.stats.recordsMade;
     s.recordsDropped += info.stats.recordsDropped;
+    s.handshaking += connection->handshaking() ? 1 : 0;
   }
   return s;
 }
 
 bool BodyModelServer::drained() const {
+  const Instant now = runner_.now();
   for (const auto& [id, connection] : connections_) {
-    if (!connection->idle()) return false;
+    if (connection->holdsBack(now)) return false;
   }
   return true;
 }
 
 void BodyModelServer::checkDrained() {
-  if (!drainedHandler_ || !drained()) return;
+  if (!drainedHandler_) return;
+  if (!drained()) {
+    // A write still in flight at slowReaderAfter makes its client a slow
+    // reader, and drained() may then be true: look again at that instant.
+    std::optional<Instant> next;
+    const Instant now = runner_.now();
+    for (const auto& [id, connection] : connections_) {
+      if (connection->writing() && connection->holdsBack(now) &&
+          (!next || connection->stallsAt() < *next))
+        next = connection->stallsAt();
+    }
+    if (next) slowReaderCheck_.armAt(*next, [this] { checkDrained(); });
+    return;
+  }
   boost::asio::post(runner_.context(), [this, alive = std::weak_ptr<int>(alive_)] {
     if (!alive.expired() && drainedHandler_) drainedHandler_();
   });

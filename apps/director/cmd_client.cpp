@@ -37,6 +37,8 @@ struct ClientCommand {
   std::string latency = "auto";
   std::string rig;
   std::string subject;
+  double handshakeTimeoutS = 5.0;
+  double idleTimeoutS = 10.0;
   bool print = true;  ///< false for `director record`
 };
 
@@ -106,6 +108,12 @@ int runClient(const ClientCommand& options) {
   clientOptions.file = options.file;
   clientOptions.config = {*mask, bms::toMilliHz(options.rateHz), *mode};
   clientOptions.fileSpeed = *speed;
+  clientOptions.handshakeTimeout = fromSeconds(options.handshakeTimeoutS);
+  // A slow stream or poll rate is no silence: three periods at least.
+  const double idleS = options.idleTimeoutS > 0 && options.rateHz > 0
+                           ? std::max(options.idleTimeoutS, 3.0 / options.rateHz)
+                           : options.idleTimeoutS;
+  clientOptions.idleTimeout = fromSeconds(idleS);
 
   std::unique_ptr<server::SessionRecorder> recorder;
   if (!options.record.empty()) {
@@ -186,7 +194,8 @@ int runClient(const ClientCommand& options) {
                                          recorder ? recorder->wrap(handlers) : handlers, status);
   if (!client) {
     spdlog::error("{}", status.reason());
-    return status.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
+    // A recording that cannot be used, or a --connect that is not HOST:PORT.
+    return dataFile || status.code() == Errc::InvalidArgument ? kExitUnusable : kExitCheckFailed;
   }
 
   boost::asio::signal_set signals(runner.context(), SIGINT, SIGTERM);
@@ -206,7 +215,11 @@ int runClient(const ClientCommand& options) {
     const auto& error = client->session().serverError();
     const bool normalEnd = (error && error->code == bms::ErrorCode::ShuttingDown) ||
                            ended->reason().rfind("end of recording", 0) == 0;
-    if (normalEnd) {
+    if (normalEnd && client->sourceDamaged()) {
+      spdlog::error("{} (every record before the damage was {})", ended->reason(),
+                    options.print ? "printed" : "recorded");
+      exit = kExitDamaged;
+    } else if (normalEnd) {
       spdlog::info("{}", ended->reason());
     } else {
       spdlog::error("{}", ended->reason());
@@ -248,6 +261,15 @@ void addSessionOptions(CLI::App* sub, const std::shared_ptr<ClientCommand>& o) {
                   "Data-file mode: read this body-data recording instead of a server");
   sub->add_option("--speed", o->speed,
                   "Data-file mode: 1 as recorded, N times faster, max as fast as possible")
+      ->capture_default_str();
+  sub->add_option("--handshake-timeout", o->handshakeTimeoutS,
+                  "Give up (exit 1) if the server has not welcomed us within S seconds (0: wait)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--idle-timeout", o->idleTimeoutS,
+                  "Give up (exit 1) if nothing arrives from the server for S seconds, or three "
+                  "record or poll periods if longer (0: never)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 }
 

@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "core/bms/values.hpp"
 #include "server/bms_client.hpp"
 #include "server/bms_server.hpp"
@@ -19,6 +20,7 @@ namespace {
 struct PlayCommand {
   std::string file;
   std::string listen = "127.0.0.1:" + std::to_string(server::kDefaultPort);
+  bool allowRemote = false;
   std::string speed = "1";
   bool loop = false;
   bool waitForClient = false;
@@ -39,32 +41,32 @@ int runPlay(const PlayCommand& o) {
       return kExitUsage;
     }
   }
-  std::string error;
-  const auto endpoint = server::parseEndpoint(o.listen, &error);
-  if (!endpoint) {
-    spdlog::error("--listen: {}", error);
-    return kExitUsage;
-  }
+  const auto endpoint = parseListenOption(o.listen);
+  if (!endpoint) return kExitUsage;
 
   io::RealtimeRunner runner;
   Status status;
   auto playback = server::PlaybackSource::open(runner, o.file, {speed, o.loop}, status);
   if (!playback) {
     spdlog::error("{}", status.reason());
-    return status.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
+    return kExitUnusable;
   }
   server::ServerConfig config;
   config.address = endpoint->first;
   config.port = endpoint->second;
+  config.allowRemote = o.allowRemote;
   config.maxClients = o.maxClients;
   config.session.maxRateMilliHz = bms::toMilliHz(o.maxRateHz);
   config.session.queueRecords = o.queue;
   server::BodyModelServer server(runner, *playback, config);
   status = server.start();
   if (!status) {
-    spdlog::error("{}", status.reason());
+    spdlog::error("--listen: {}", status.reason());
     return status.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
   }
+  warnIfRemote(config.address, server.endpoint(),
+               "the Body Model Server: any machine that reaches it reads the recording (up to "
+               "--max-clients at once)");
   bool started = false;
   server.setEventHandler([&](const server::ServerEvent& e) {
     switch (e.kind) {
@@ -129,8 +131,9 @@ int runPlay(const PlayCommand& o) {
   if (problem) {
     // A torn tail (a recorder that was stopped) is normal; damage is not.
     if (playback->damaged()) {
-      spdlog::error("{}: {}", o.file, *problem);
-      return kExitCheckFailed;
+      spdlog::error("{}: {} (the {} updates before it were played)", o.file, *problem,
+                    playback->published());
+      return kExitDamaged;
     }
     spdlog::warn("{}: {}", o.file, *problem);
   }
@@ -145,8 +148,10 @@ void registerPlayCommand(CLI::App& root, Action& action) {
       "play", "Serve a body-data recording as if it were live, on the Body Model Server protocol");
   sub->add_option("file", o->file, "The recording (docs/bodydata-format.md)")->required();
   sub->add_option("--listen", o->listen,
-                  "Address and port to serve on (loopback unless told otherwise)")
+                  "Address and port to serve on: loopback or localhost unless --allow-remote "
+                  "(port 0: any free port)")
       ->capture_default_str();
+  addAllowRemoteFlag(sub, o->allowRemote);
   sub->add_option("--speed", o->speed,
                   "1 as recorded, N times faster, or max: as fast as the clients read")
       ->capture_default_str();

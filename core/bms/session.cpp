@@ -2,6 +2,7 @@
 #include "core/bms/session.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "core/bms/values.hpp"
 
@@ -24,21 +25,30 @@ ServerSession::ServerSession(Executor& executor, FrameSource& source, SessionLim
 }
 
 void ServerSession::onBytes(bytes::ByteSpan data) {
+  feed(data);
+  serve(std::numeric_limits<std::size_t>::max());
+}
+
+void ServerSession::feed(bytes::ByteSpan data) {
   if (state_ == State::Closing) return;  // § 4.4: after ERROR the server reads nothing more
   decoder_.feed(data);
+}
+
+bool ServerSession::serve(std::size_t maxMessages) {
   ClientMessage message;
-  for (;;) {
+  for (std::size_t handled = 0; state_ != State::Closing; ++handled) {
+    if (handled == maxMessages) return decoder_.buffered() > 0;
     const auto step = decoder_.next(message);
-    if (step == ServerSideDecoder::Step::NeedMore) break;
+    if (step == ServerSideDecoder::Step::NeedMore) return false;
     if (step == ServerSideDecoder::Step::Error) {
       const DecodeError& e = *decoder_.error();
       close(e.code, e.reason + " (message at byte " + std::to_string(e.offset) + " of the stream)");
-      return;
+      return false;
     }
     ++stats_.messagesIn;
     handle(message);
-    if (state_ == State::Closing) return;
   }
+  return false;
 }
 
 void ServerSession::handle(const ClientMessage& message) {
@@ -70,6 +80,12 @@ void ServerSession::onHello(const Hello& hello) {
   if (state_ != State::AwaitingHello) {
     close(ErrorCode::Unexpected, "a second HELLO; change the configuration with CONFIGURE");
     return;
+  }
+  if (admission_) {
+    if (auto refusal = admission_()) {
+      close(ErrorCode::ServerFull, std::move(*refusal));
+      return;
+    }
   }
   if (!accept(hello.config)) return;
   helloTimer_.cancel();
@@ -140,6 +156,7 @@ void ServerSession::queueControl(bytes::Bytes message) {
               " CALIBRATIONs waiting: the client sends CONFIGUREs without reading");
     return;
   }
+  queuedBytes_ += message.size();
   queue_.push_back({std::move(message), false});
   ++queuedControl_;
 }
@@ -161,11 +178,13 @@ void ServerSession::queueRecord(const body::BodyFrame& frame, Cause cause) {
     // § 8: drop the oldest DATA record; the newest state matters most.
     const auto oldest =
         std::find_if(queue_.begin(), queue_.end(), [](const Queued& q) { return q.data; });
+    queuedBytes_ -= oldest->bytes.size();
     queue_.erase(oldest);
     --queuedData_;
     ++stats_.recordsDropped;
   }
   queue_.push_back({encode(record), true});
+  queuedBytes_ += queue_.back().bytes.size();
   ++queuedData_;
   scratch_.swap(record.values);
 }
@@ -178,6 +197,7 @@ void ServerSession::close(ErrorCode code, std::string reason) {
   pendingPolls_ = 0;
   ErrorMessage error{code, std::move(reason)};
   queue_.push_back({encode(error), false});
+  queuedBytes_ += queue_.back().bytes.size();
   ++queuedControl_;
   closeReason_ = std::move(error);
   wake_();
@@ -193,6 +213,7 @@ std::vector<bytes::Bytes> ServerSession::takeOutput(Instant sentAt, std::size_t 
     } else {
       --queuedControl_;
     }
+    queuedBytes_ -= q.bytes.size();
     out.push_back(std::move(q.bytes));
     queue_.pop_front();
   }

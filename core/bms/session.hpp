@@ -53,8 +53,20 @@ class ServerSession {
   ServerSession(const ServerSession&) = delete;
   ServerSession& operator=(const ServerSession&) = delete;
 
-  /// Bytes the client sent (any fragment).
+  /// Bytes the client sent (any fragment): feed() then serve() them all.
   void onBytes(bytes::ByteSpan data);
+  /// Bytes the client sent, kept until serve() handles them.
+  void feed(bytes::ByteSpan data);
+  /// Handles at most `maxMessages` of the messages fed so far (a server's
+  /// work budget per connection and turn, so one client cannot keep the
+  /// others and the devices waiting). True if it stopped at the budget with
+  /// more fed bytes left; false once it needs more bytes or is closing.
+  bool serve(std::size_t maxMessages);
+  /// Asked at HELLO, before anything is sent: a reason to refuse the client
+  /// with server-full (the server has its most clients), or nullopt.
+  void setAdmission(std::function<std::optional<std::string>()> admission) {
+    admission_ = std::move(admission);
+  }
   /// Ends the session: queues ERROR(code, reason) unless one is queued
   /// already, stops reading and streaming. For server-full, shutting-down.
   void close(ErrorCode code, std::string reason);
@@ -74,6 +86,10 @@ class ServerSession {
   [[nodiscard]] std::uint8_t version() const { return version_; }
   [[nodiscard]] const SessionStats& stats() const { return stats_; }
   [[nodiscard]] std::size_t queuedRecords() const { return queuedData_; }
+  /// Bytes of the queued messages (DATA and control).
+  [[nodiscard]] std::size_t queuedBytes() const { return queuedBytes_; }
+  /// The DATA queue is at its limit: the next record drops the oldest.
+  [[nodiscard]] bool queueFull() const { return queuedData_ >= limits_.queueRecords; }
 
  private:
   struct Queued {
@@ -96,6 +112,7 @@ class ServerSession {
   SessionLimits limits_;
   std::uint32_t id_;
   std::function<void()> wake_;
+  std::function<std::optional<std::string>()> admission_;
 
   State state_ = State::AwaitingHello;
   ServerSideDecoder decoder_;
@@ -110,6 +127,7 @@ class ServerSession {
   std::deque<Queued> queue_;
   std::size_t queuedData_ = 0;
   std::size_t queuedControl_ = 0;
+  std::size_t queuedBytes_ = 0;
   std::optional<ErrorMessage> closeReason_;
   SessionStats stats_;
   std::vector<std::int16_t> scratch_;

@@ -4,10 +4,12 @@ director_add_test(rig
 target_compile_definitions(test_rig PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Ring 4: `director serve --emulate` as a user runs it, read by `director client`.
+# serve_abuse_test.cpp: the same server under floods and churn (about 8 s and 5 s).
 director_add_test(rig_realtime
-  SOURCES serve_cli_test.cpp
-  DEPENDS director::rig nlohmann_json::nlohmann_json
-  LABELS realtime)
+  SOURCES serve_cli_test.cpp serve_abuse_test.cpp
+  DEPENDS director::rig director::server nlohmann_json::nlohmann_json
+  LABELS realtime
+  RATE_CASES ServeAbuse.DevicesAndAStreamClientKeepTheirRatesUnderFloodsAndChurn)
 add_dependencies(test_rig_realtime director)
 target_compile_definitions(test_rig_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>"
                            DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

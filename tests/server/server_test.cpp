@@ -15,6 +15,7 @@
 #include "server/playback.hpp"
 #include "server/recorder.hpp"
 #include "tests/core/bms/synthetic.hpp"
+#include "tests/support/bms_abuse.hpp"
 #include "tests/support/temp_file.hpp"
 
 namespace director::server {
@@ -123,15 +124,26 @@ struct RawClient {
 
 constexpr body::PartMask kArmsAndTorso = body::kMaskLA | body::kMaskRA | body::kMaskTOR;
 
-TEST(Server, BindsToLoopbackAndRefusesANonAddress) {
+TEST(Server, BindsToLoopbackAndRefusesANonAddressOrARemoteOneUnlessAllowed) {
   Live live;
   EXPECT_EQ(live.server->endpoint().rfind("127.0.0.1:", 0), 0U) << live.server->endpoint();
   bms::FrameHub hub;
-  ServerConfig config;
-  config.address = "localhost-ish";
-  BodyModelServer bad(live.runner, hub, config);
-  const Status s = bad.start();
-  EXPECT_EQ(s.code(), Errc::InvalidArgument);
+  const auto startOn = [&](const std::string& address, bool allowRemote) {
+    ServerConfig config;
+    config.address = address;
+    config.port = 0;
+    config.allowRemote = allowRemote;
+    auto server = std::make_unique<BodyModelServer>(live.runner, hub, config);
+    return std::make_pair(server->start(), std::move(server));
+  };
+  EXPECT_EQ(startOn("localhost-ish", false).first.code(), Errc::InvalidArgument);
+  const auto [local, localServer] = startOn("localhost", false);
+  EXPECT_TRUE(local) << local.toString();
+  EXPECT_EQ(localServer->endpoint().rfind("127.0.0.1:", 0), 0U) << localServer->endpoint();
+  const auto [remote, unused] = startOn("0.0.0.0", false);
+  EXPECT_EQ(remote.code(), Errc::InvalidArgument);
+  EXPECT_NE(remote.reason().find("--allow-remote"), std::string::npos) << remote.reason();
+  EXPECT_TRUE(startOn("0.0.0.0", true).first);
 }
 
 TEST(Server, StreamClientGetsTimestampedRecordsAtItsRate) {
@@ -398,6 +410,227 @@ TEST(Server, ClientsComeAndGoWhileTheServerKeepsServingWithBoundedMemory) {
   if (heapAfterWarmUp > 0) {
     EXPECT_LT(heapInUse(), heapAfterWarmUp + 256 * 1024);
   }
+}
+
+// Sockets that connect and never say HELLO (a port scanner, a stuck
+// client) fill only the handshake budget, oldest out first: a real client
+// that says HELLO at once is always served.
+TEST(Server, SilentSocketsCannotKeepARealClientOut) {
+  ServerConfig config;
+  config.maxClients = 4;
+  config.maxHandshaking = 4;
+  Live live(config);
+  std::vector<std::unique_ptr<RawClient>> silent;
+  for (int i = 0; i < 40; ++i) {
+    silent.push_back(std::make_unique<RawClient>(live));
+    silent.back()->startReading();
+  }
+  ASSERT_TRUE(live.waitFor([&] { return live.server->stats().evicted >= 36; }));
+  Recorded real(live, {body::kMaskLA, 10'000, bms::Mode::Stream});
+  ASSERT_TRUE(live.waitFor([&] { return real.welcome.has_value() || real.ended.has_value(); }, 2s));
+  EXPECT_TRUE(real.welcome) << (real.ended ? real.ended->reason() : "");
+  EXPECT_LE(live.server->stats().handshaking, 4U);
+  ASSERT_TRUE(live.waitFor([&] { return silent.front()->closed; }));
+  const auto errors = silent.front()->all<bms::ErrorMessage>();
+  ASSERT_EQ(errors.size(), 1U);
+  EXPECT_EQ(errors[0].code, bms::ErrorCode::HandshakeTimeout);
+  EXPECT_NE(errors[0].reason.find("to make room"), std::string::npos) << errors[0].reason;
+  // Past HELLO the client limit still holds: five sessions for four places.
+  std::vector<std::unique_ptr<Recorded>> more;
+  for (int i = 0; i < 4; ++i)
+    more.push_back(std::make_unique<Recorded>(
+        live, bms::SessionConfig{body::kMaskLA, 10'000, bms::Mode::Stream}));
+  ASSERT_TRUE(live.waitFor([&] {
+    int settled = 0;
+    for (const auto& c : more) settled += (c->welcome || c->ended) ? 1 : 0;
+    return settled == 4;
+  }));
+  int full = 0;
+  for (const auto& c : more) {
+    if (c->ended && c->ended->reason().find("server-full") != std::string::npos) ++full;
+  }
+  EXPECT_EQ(full, 1);
+}
+
+// A reader that pauses for seconds is not handed the backlog of those
+// seconds when it resumes: the server keeps little in the kernel (SO_SNDBUF),
+// drops the oldest records beyond its queue, and the client sees gaps,
+// then records of now.
+TEST(Server, AReaderThatResumesGetsFreshRecordsAfterCountedGaps) {
+  Live live;
+  RawClient slow(live, 16 * 1024);
+  slow.send(bms::encode(bms::Hello{1, {body::kMaskAll, 100'000, bms::Mode::Stream}}));
+  live.startModel(100);
+  ASSERT_TRUE(live.waitFor([&] { return live.sequence >= 500; }, 20s));  // 5 s unread
+  std::vector<std::pair<bms::DataRecord, Instant>> got;                  ///< with when it was read
+  slow.startReading();
+  ASSERT_TRUE(live.waitFor(
+      [&] {
+        const auto data = slow.all<bms::DataRecord>();
+        if (data.size() > got.size()) {
+          for (std::size_t i = got.size(); i < data.size(); ++i)
+            got.emplace_back(data[i], live.runner.now());
+        }
+        return !got.empty() && got.back().second - got.back().first.modelUpdatedAt < 50ms;
+      },
+      10s));
+  // What the kernel held when the client stopped reading comes first (those
+  // bytes cannot be taken back): about (32 KiB + 32 KiB) / 302 B records.
+  // Then one gap, the records the queue dropped, and then the queue's 32
+  // newest records, less than half a second old.
+  std::size_t gapAt = 0;
+  std::uint64_t gaps = got.front().first.recordSequence - 1;
+  for (std::size_t i = 1; i < got.size(); ++i) {
+    const std::uint64_t gap = got[i].first.recordSequence - got[i - 1].first.recordSequence - 1;
+    if (gap > 0 && gapAt == 0) gapAt = i;
+    gaps += gap;
+  }
+  ASSERT_GT(gapAt, 0U) << "no record was dropped";
+  EXPECT_LT(gapAt, 250U) << "records the kernel held";
+  const Duration afterGap = got[gapAt].second - got[gapAt].first.modelUpdatedAt;
+  EXPECT_LT(afterGap, 1s) << "the first record after the gap was " << toSeconds(afterGap)
+                          << " s old";
+  EXPECT_LT(got.size() - gapAt, 100U);
+  EXPECT_GT(gaps, 200U);  // the 5 s it did not read, less what it was given
+  std::printf("resumed reader: %zu records the kernel held, then a gap of %llu, then fresh\n",
+              gapAt, static_cast<unsigned long long>(gaps));
+}
+
+// Eight clients flooding POLLs (four read the answers, four never read) and
+// a hundred that connect and drop do not starve the model's timer or a
+// steady 100 Hz stream client: every connection gets a budget per turn.
+TEST(Server, FloodsAndChurnDoNotStarveTheModelOrAStreamClient) {
+  Live live;
+  Recorded steady(live, {body::kMaskAll, 100'000, bms::Mode::Stream});
+  ASSERT_TRUE(live.waitFor([&] { return steady.welcome.has_value(); }));
+  live.startModel(100);
+  testing::Abuse abuse(live.server->port());
+  for (int i = 0; i < 8; ++i) abuse.flood(i % 2 == 0);
+  abuse.churn(33);
+  const Instant start = live.runner.now();
+  const std::uint64_t firstSequence = live.sequence;
+  live.runner.runUntil([] { return false; }, 3s);
+  const Duration elapsed = live.runner.now() - start;
+  abuse.stop();
+  const double expected = toSeconds(elapsed) * 100;
+  // The model's 100 Hz timer kept its rate...
+  EXPECT_GE(static_cast<double>(live.sequence - firstSequence), 0.95 * expected);
+  // ...and so did the stream client, with no record dropped and no backlog.
+  std::vector<Duration> latency;
+  for (const auto& s : steady.samples) {
+    if (s.record.modelUpdatedAt >= start) latency.push_back(s.receivedAt - s.record.modelUpdatedAt);
+  }
+  EXPECT_GE(static_cast<double>(latency.size()), 0.95 * expected) << "of " << expected;
+  EXPECT_EQ(steady.client->session().stats().recordsMissed, 0U);
+  std::sort(latency.begin(), latency.end());
+  ASSERT_FALSE(latency.empty());
+  EXPECT_LT(latency[latency.size() * 99 / 100], 50ms);
+  EXPECT_FALSE(steady.ended);
+  EXPECT_GT(abuse.counts.pollsSent.load(), 10'000U);
+  EXPECT_GE(abuse.counts.connections.load(), 80U);
+}
+
+// `director play --speed max` paces itself by drained(): a client that does
+// not read is a slow reader after slowReaderAfter and no longer holds the
+// others back; it gets the newest records when it reads.
+TEST(Server, AsFastAsPossibleIsNotHeldBackByAClientThatDoesNotRead) {
+  const auto path = testing::tempFile("server", "max.bodydata");
+  {
+    Status status;
+    auto writer =
+        RecordingWriter::create(path, {{"rig", "thesis"}, {"model-rate-mhz", "100000"}}, status);
+    ASSERT_TRUE(writer) << status.toString();
+    bms::Calibration c;
+    c.config = {body::kMaskAll, 100'000, bms::Mode::Stream};
+    c.limits = bms::calibrationLimits(testInfo().ranges, body::kMaskAll);
+    ASSERT_TRUE(writer->append(Instant{}, bms::encode(c)));
+    for (std::uint32_t n = 1; n <= 3000; ++n) {
+      const auto frame = syntheticFrame(n, Instant{std::chrono::milliseconds(10 * n)});
+      bms::DataRecord d;
+      d.frameSequence = n;
+      d.recordSequence = n;
+      d.mask = body::kMaskAll;
+      d.modelUpdatedAt = frame.updatedAt;
+      bms::quantizeFrame(frame, body::kMaskAll, d.values);
+      ASSERT_TRUE(writer->append(frame.updatedAt, bms::encode(d)));
+    }
+    ASSERT_TRUE(writer->close());
+  }
+  io::RealtimeRunner runner;
+  Status status;
+  auto playback = PlaybackSource::open(runner, path, {0.0, false}, status);
+  ASSERT_TRUE(playback) << status.toString();
+  ServerConfig config;
+  config.port = 0;
+  BodyModelServer server(runner, *playback, config);
+  ASSERT_TRUE(server.start());
+  playback->setReady([&] { return server.drained(); });  // as cmd_play.cpp
+  server.setDrainedHandler([&] { playback->resume(); });
+  bool over = false;
+  playback->setEndHandler([&](const std::optional<std::string>&) { over = true; });
+
+  ip::tcp::socket idle(runner.context());
+  idle.open(ip::tcp::v4());
+  idle.set_option(boost::asio::socket_base::receive_buffer_size(4096));
+  idle.connect({ip::make_address("127.0.0.1"), server.port()});
+  boost::asio::write(idle, boost::asio::buffer(bms::encode(
+                               bms::Hello{1, {body::kMaskAll, 1'000'000, bms::Mode::Stream}})));
+  Recorded reader(runner, Recorded::options("127.0.0.1:" + std::to_string(server.port()),
+                                            {body::kMaskAll, 1'000'000, bms::Mode::Stream}));
+  ASSERT_TRUE(runner.runUntil([&] { return server.stats().clients == 2 && reader.welcome; }, 5s));
+  const Instant start = runner.now();
+  playback->start();
+  ASSERT_TRUE(runner.runUntil([&] { return over; }, 30s))
+      << "played " << playback->published() << " of 3000";
+  EXPECT_EQ(playback->published(), 3000U);
+  ASSERT_TRUE(runner.runUntil([&] { return reader.samples.size() == 3000; }, 5s));
+  EXPECT_EQ(reader.client->session().stats().recordsMissed, 0U);
+  EXPECT_LT(runner.now() - start, 20s);
+  const auto info = server.clients();
+  std::uint64_t dropped = 0;
+  for (const auto& c : info) dropped += c.stats.recordsDropped;
+  EXPECT_GT(dropped, 2000U);  // the idle one's, oldest first
+}
+
+// `director client` and every library user: a server that accepts and
+// never answers, or goes quiet, ends the session with a reason.
+TEST(Server, AClientGivesUpOnAServerThatNeverWelcomesOrGoesQuiet) {
+  io::RealtimeRunner runner;
+  ip::tcp::acceptor mute(runner.context(), {ip::make_address("127.0.0.1"), 0});
+  std::vector<ip::tcp::socket> accepted;
+  std::function<void()> acceptMore = [&] {
+    mute.async_accept([&](const boost::system::error_code& e, ip::tcp::socket s) {
+      if (e) return;
+      accepted.push_back(std::move(s));  // never read, never written
+      acceptMore();
+    });
+  };
+  acceptMore();
+  ClientOptions options;
+  options.connect = "127.0.0.1:" + std::to_string(mute.local_endpoint().port());
+  options.handshakeTimeout = 300ms;
+  std::optional<Status> ended;
+  Status status;
+  auto client = BodyModelClient::open(runner, options,
+                                      {{}, {}, {}, [&](const Status& s) { ended = s; }}, status);
+  ASSERT_TRUE(status);
+  const Instant start = runner.now();
+  ASSERT_TRUE(runner.runUntil([&] { return ended.has_value(); }, 5s));
+  EXPECT_EQ(ended->code(), Errc::Timeout);
+  EXPECT_NE(ended->reason().find("no WELCOME"), std::string::npos) << ended->reason();
+  EXPECT_LT(runner.now() - start, 2s);
+
+  // A real server whose model never publishes: WELCOME and CALIBRATION,
+  // then nothing.
+  Live live;
+  ClientOptions quiet =
+      Recorded::options(live.endpoint(), {body::kMaskLA, 50'000, bms::Mode::Stream});
+  quiet.idleTimeout = 300ms;
+  Recorded c(live.runner, quiet);
+  ASSERT_TRUE(live.waitFor([&] { return c.ended.has_value(); }));
+  EXPECT_TRUE(c.welcome);
+  EXPECT_EQ(c.ended->code(), Errc::Timeout);
+  EXPECT_NE(c.ended->reason().find("nothing from"), std::string::npos) << c.ended->reason();
 }
 
 TEST(Server, ShutdownTellsEveryClientWhy) {

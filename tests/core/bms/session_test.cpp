@@ -420,5 +420,39 @@ TEST(Session, DestroyingASessionUnsubscribesIt) {
   EXPECT_EQ(h.hub.published(), 12U);
 }
 
+// A server's work budget per turn: serve() handles at most that many
+// messages and keeps the rest for the next turn, so a client sending
+// thousands of POLLs in one read costs one budget per turn.
+TEST(Session, ServeHandlesAtMostItsBudgetAndKeepsTheRest) {
+  Harness h;
+  h.connect({body::kMaskEYE, 0, Mode::Polled});
+  h.startModel();
+  h.run(20ms);
+  bytes::Bytes polls;
+  for (int i = 0; i < 50; ++i) {
+    const auto one = encode(Poll{});
+    polls.insert(polls.end(), one.begin(), one.end());
+  }
+  const auto before = h.server->stats().messagesIn;
+  h.server->feed(polls);
+  EXPECT_TRUE(h.server->serve(16));
+  EXPECT_EQ(h.server->stats().messagesIn, before + 16);
+  EXPECT_TRUE(h.server->serve(16));
+  EXPECT_TRUE(h.server->serve(16));
+  EXPECT_FALSE(h.server->serve(16));  // the last two, then it needs more
+  EXPECT_EQ(h.server->stats().messagesIn, before + 50);
+  EXPECT_FALSE(h.server->serve(16));
+}
+
+TEST(Session, AdmissionAtHelloRefusesWithServerFullBeforeAnythingIsSent) {
+  Harness h;
+  h.server->setAdmission([] { return std::optional<std::string>("server full: at most 0"); });
+  h.connect({body::kMaskLA, 50'000, Mode::Stream});
+  ASSERT_TRUE(h.ended);
+  EXPECT_FALSE(h.welcome);
+  EXPECT_NE(h.ended->reason().find("server-full"), std::string::npos) << h.ended->reason();
+  EXPECT_TRUE(h.server->closing());
+}
+
 }  // namespace
 }  // namespace director::bms
