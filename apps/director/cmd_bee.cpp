@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 // `director bee --listen HOST:PORT`: the animated bee, taking its command
 // language (docs/bee-protocol.md) over TCP until SIGINT/SIGTERM.
-#include <charconv>
 #include <iostream>
 #include <memory>
 
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "io/runner.hpp"
 #include "io/signals.hpp"
 #include "server/bee/bee_server.hpp"
@@ -17,27 +17,29 @@ namespace {
 
 struct BeeOptions {
   std::string listen = "127.0.0.1:4100";
+  bool allowRemote = false;
+  std::size_t maxClients = 32;
 };
 
 int runBee(const BeeOptions& options) {
-  const auto colon = options.listen.rfind(':');
-  std::uint16_t port = 0;
-  const std::string host = colon == std::string::npos ? "" : options.listen.substr(0, colon);
-  const std::string portText = colon == std::string::npos ? "" : options.listen.substr(colon + 1);
-  const auto r = std::from_chars(portText.data(), portText.data() + portText.size(), port);
-  if (host.empty() || r.ec != std::errc{} || r.ptr != portText.data() + portText.size()) {
-    std::cerr << "director bee: --listen wants HOST:PORT (e.g. 127.0.0.1:4100, port 0 for any)\n";
-    return kExitUsage;
-  }
+  const auto endpoint = parseListenOption(options.listen);
+  if (!endpoint) return kExitUsage;
+  beeserver::BeeServerConfig config;
+  config.host = endpoint->first;
+  config.port = endpoint->second;
+  config.allowRemote = options.allowRemote;
+  config.maxClients = options.maxClients;
   io::RealtimeRunner runner;
   beeserver::BeeService service(runner);
   Status status;
-  auto server = beeserver::BeeServer::listen(runner, service, host, port, status);
+  auto server = beeserver::BeeServer::listen(runner, service, config, status);
   if (!server) {
-    std::cerr << "director bee: " << status.reason() << "\n";
+    spdlog::error("--listen: {}", status.reason());
     return status.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
   }
   service.start(runner.now());
+  warnIfRemote(config.host, server->address(),
+               "the bee: any machine that reaches it can command it and read its frames");
   std::cout << "listening " << server->address() << std::endl;
   spdlog::info("bee: serving the bee command language on {} (60 Hz animation)", server->address());
   const int rc = io::runUntilSignal(runner);
@@ -55,7 +57,14 @@ void registerBeeCommand(CLI::App& root, Action& action) {
       "Run the animated bee (thesis 4.2.2) and serve its command language over TCP: one command "
       "per line (fly, bounce, control, flap, hold, puff, turn, shake, stop, quit, data, frames), "
       "each answered 'ok' or 'error <reason>' (docs/bee-protocol.md)");
-  bee->add_option("--listen", options->listen, "HOST:PORT to listen on (port 0: any free port)")
+  bee->add_option("--listen", options->listen,
+                  "HOST:PORT to listen on: loopback or localhost unless --allow-remote (port 0: "
+                  "any free port)")
+      ->capture_default_str();
+  addAllowRemoteFlag(bee, options->allowRemote);
+  bee->add_option("--max-clients", options->maxClients,
+                  "Clients served at once (beyond them: 'error server full')")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   onChosen(bee, action, [options] { return runBee(*options); });
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // director: the one program. Subcommands are registered from their own files
 // (commands.hpp); this file parses, sets up logging and runs the choice.
+#include <malloc.h>
+
 #include <cstdlib>
 #include <exception>
 #include <iostream>
@@ -14,6 +16,12 @@
 
 int main(int argc, char** argv) {
   using namespace director::app;
+  // Buffers of 256 KiB and more (a bee client's long line, a capture read
+  // whole) are mapped on their own and go back to the system when freed.
+  // Without a fixed threshold glibc raises it to the size of the first
+  // such buffer freed, and later ones stay in the heap after their client
+  // has gone (docs/limits.md, "Memory returns when clients leave").
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   CLI::App app{
       "Director: emulators, drivers and test bench for the Flock of Birds, CyberGlove and eye "
       "tracker rig of Bers (1995).",

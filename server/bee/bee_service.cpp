@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "server/bee/bee_service.hpp"
 
+#include "core/text.hpp"
+
 namespace director::beeserver {
 
 BeeService::BeeService(Executor& executor, creatures::BeeConfig config)
@@ -26,7 +28,9 @@ std::optional<std::string> BeeService::handle(std::string_view line, ClientState
   const auto fail = [&](const Status& s) {
     ++client.errors;
     ++rejected_;
-    return "error " + s.reason();
+    // Reasons quote the client's words: made printable and cut short, so a
+    // line of binary is neither echoed raw nor amplified.
+    return "error " + text::printable(s.reason(), kMaxReason);
   };
   if (!parsed.status) return fail(parsed.status);
   const auto& cmd = *parsed.command;

@@ -5,10 +5,11 @@
 ///        with no sockets, so they are tested without a network.
 ///
 /// Each line a client sends gets exactly one reply line: "ok" or
-/// "error <reason>". Nothing else is sent unless the client asked for
-/// frames ("frames on"): then every animation frame follows as one JSON
-/// line until "frames off". "quit" stops the bee, is answered "ok", and
-/// ends that client's connection (the service goes on for others).
+/// "error <reason>" (at most kMaxReason bytes of printable text: what the
+/// reason quotes of the line has its control bytes escaped as \xNN). Nothing else is sent unless
+/// the client asked for frames ("frames on"): then every animation frame follows as one JSON line
+/// until "frames off". "quit" stops the bee, is answered "ok", and ends that client's connection
+/// (the service goes on for others).
 #pragma once
 
 #include <cstdint>
@@ -22,6 +23,9 @@
 #include "core/executor.hpp"
 
 namespace director::beeserver {
+
+/// The longest reason an error reply carries (printable text, cut with "...").
+inline constexpr std::size_t kMaxReason = 300;
 
 struct ClientState {
   bool frames = false;   ///< wants every animation frame

@@ -5,3 +5,10 @@ director_add_test(bee_server
   SOURCES bee_server_test.cpp
   DEPENDS director::bee_server director::io nlohmann_json::nlohmann_json
   LABELS realtime)
+# `director bee` under abuse, its memory measured from /proc (about 10 s).
+director_add_test(bee_memory
+  SOURCES bee_memory_test.cpp
+  DEPENDS director::core
+  LABELS realtime)
+add_dependencies(test_bee_memory director)
+target_compile_definitions(test_bee_memory PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>")

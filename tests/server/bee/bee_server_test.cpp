@@ -16,12 +16,18 @@ using boost::asio::ip::tcp;
 using namespace std::chrono_literals;
 
 struct Client {
-  explicit Client(io::RealtimeRunner& runner, std::uint16_t port)
+  /// Connected; reading at once unless `reading` is false (then read()).
+  explicit Client(io::RealtimeRunner& runner, std::uint16_t port, bool reading = true,
+                  int sendBuffer = 0, int receiveBuffer = 0)
       : runner_(runner), socket(runner.context()) {
     boost::system::error_code error;
+    socket.open(tcp::v4());
+    if (sendBuffer > 0) socket.set_option(boost::asio::socket_base::send_buffer_size(sendBuffer));
+    if (receiveBuffer > 0)
+      socket.set_option(boost::asio::socket_base::receive_buffer_size(receiveBuffer));
     socket.connect(tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port), error);
     EXPECT_FALSE(error) << error.message();
-    read();
+    if (reading) read();
   }
   void send(const std::string& text) {
     auto buf = std::make_shared<std::string>(text);
@@ -61,9 +67,10 @@ struct Served {
   io::RealtimeRunner runner;
   BeeService service{runner};
   std::unique_ptr<BeeServer> server;
-  Served() {
+  explicit Served(BeeServerConfig config = {}) {
     Status status;
-    server = BeeServer::listen(runner, service, "127.0.0.1", 0, status);
+    config.port = 0;
+    server = BeeServer::listen(runner, service, config, status);
     EXPECT_TRUE(status) << status.toString();
     service.start(runner.now());
   }
@@ -143,12 +150,173 @@ TEST(BeeServer, AnOverlongLineIsRefusedAndItsConnectionClosed) {
   ASSERT_TRUE(s.runner.runUntil([&] { return c.closed; }, 5s));
 }
 
+TEST(BeeServer, ALineOfExactlyTheLimitIsAcceptedAndOneByteMoreIsNot) {
+  Served s;
+  Client c(s.runner, s.server->port());
+  // "stop" and blanks up to exactly kMaxLine bytes before the newline.
+  c.send("stop" + std::string(kMaxLine - 4, ' ') + "\n");
+  EXPECT_EQ(c.line(), "ok");
+  c.send("stop" + std::string(kMaxLine - 4, ' ') + "\r\n");  // CR LF: the CR is not counted
+  EXPECT_EQ(c.line(), "ok");
+  c.send("stop" + std::string(kMaxLine - 3, ' ') + "\n");
+  const auto l = c.line();
+  ASSERT_TRUE(l);
+  EXPECT_EQ(*l, "error line too long (more than 1048576 bytes)");
+  ASSERT_TRUE(s.runner.runUntil([&] { return c.closed; }, 5s));
+}
+
+TEST(BeeServer, BinaryInALineIsEscapedInTheReplyAndAReplyIsShort) {
+  Served s;
+  Client c(s.runner, s.server->port());
+  c.send(std::string("\x1b[2Jfly\x00\x07\xff 1\n", 13));
+  auto l = c.line();
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->rfind("error unknown command '\\x1B[2Jfly\\x00\\x07\\xFF'", 0), 0u) << *l;
+  for (const char ch : *l) EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << static_cast<int>(ch);
+  c.send(std::string(100'000, '\x01') + "\n");
+  l = c.line();
+  ASSERT_TRUE(l);
+  EXPECT_LE(l->size(), std::string("error ").size() + kMaxReason);
+  EXPECT_EQ(l->substr(l->size() - 3), "...");
+}
+
+// A client that writes commands and never reads: the server keeps every
+// reply, stops reading it once its replies back up (so the client's own
+// writes stall), and catches up when it reads: nothing is lost.
+TEST(BeeServer, AClientThatWritesWithoutReadingIsHeldBackAndLosesNoReply) {
+  Served s;
+  constexpr std::size_t kLines = 300'000;  // 600 KB in, about 20 MB of replies
+  Client c(s.runner, s.server->port(), false, 16 * 1024);
+  const std::string burst = [] {
+    std::string b;
+    for (std::size_t i = 0; i < kLines; ++i) b += "x\n";
+    return b;
+  }();
+  bool written = false;
+  boost::asio::async_write(c.socket, boost::asio::buffer(burst),
+                           [&](const boost::system::error_code& e, std::size_t) {
+                             EXPECT_FALSE(e) << e.message();
+                             written = true;
+                           });
+  s.runner.runUntil([] { return false; }, 500ms);
+  EXPECT_FALSE(written) << "the server read 600 KB from a client that reads nothing";
+  c.read();
+  ASSERT_TRUE(s.runner.runUntil([&] { return c.lines.size() >= kLines || c.closed; }, 60s))
+      << c.lines.size();
+  EXPECT_TRUE(written);
+  EXPECT_EQ(c.lines.size(), kLines);
+  EXPECT_EQ(c.lines.front().rfind("error unknown command 'x'", 0), 0u) << c.lines.front();
+  EXPECT_EQ(c.lines.back(), c.lines.front());
+  EXPECT_FALSE(c.closed);
+}
+
+TEST(BeeServer, SilentConnectionsCannotKeepAClientOut) {
+  BeeServerConfig config;
+  config.maxNewcomers = 4;
+  Served s(config);
+  std::vector<std::unique_ptr<Client>> silent;
+  for (int i = 0; i < 40; ++i)
+    silent.push_back(std::make_unique<Client>(s.runner, s.server->port()));
+  Client real(s.runner, s.server->port());
+  real.send("stop\n");
+  EXPECT_EQ(real.line(), "ok");
+  EXPECT_GE(s.server->stats().evicted, 36u);
+  EXPECT_LE(s.server->stats().newcomers, 4u);
+  // Each evicted one was told why.
+  ASSERT_TRUE(s.runner.runUntil([&] { return silent.front()->closed; }, 5s));
+  ASSERT_FALSE(silent.front()->lines.empty());
+  EXPECT_EQ(silent.front()->lines.front().rfind("error closed before its first line", 0), 0u)
+      << silent.front()->lines.front();
+}
+
+TEST(BeeServer, ANewcomerThatSendsNoWholeLineIsClosedAfterTheTimeout) {
+  BeeServerConfig config;
+  config.firstLineTimeout = 200ms;
+  Served s(config);
+  Client half(s.runner, s.server->port());
+  half.send("fly 30 0.5");  // no newline
+  ASSERT_TRUE(s.runner.runUntil([&] { return half.closed; }, 5s));
+  ASSERT_EQ(half.lines.size(), 1u);
+  EXPECT_EQ(half.lines.front(),
+            "error no whole line within " + formatDuration(200ms) + " of connecting");
+}
+
+TEST(BeeServer, BeyondItsClientsTheServerSaysItIsFull) {
+  BeeServerConfig config;
+  config.maxClients = 2;
+  Served s(config);
+  Client a(s.runner, s.server->port());
+  Client b(s.runner, s.server->port());
+  a.send("stop\n");
+  b.send("stop\n");
+  EXPECT_EQ(a.line(), "ok");
+  EXPECT_EQ(b.line(), "ok");
+  Client c(s.runner, s.server->port());
+  c.send("stop\n");
+  EXPECT_EQ(c.line(), "error server full: it serves at most 2 clients");
+  ASSERT_TRUE(s.runner.runUntil([&] { return c.closed; }, 5s));
+  a.send("quit\n");
+  EXPECT_EQ(a.line(), "ok");
+  ASSERT_TRUE(s.runner.runUntil([&] { return a.closed; }, 5s));
+  Client d(s.runner, s.server->port());
+  d.send("stop\n");
+  EXPECT_EQ(d.line(), "ok");
+}
+
+// Frames to a client that stops reading are bounded by bytes (what the
+// server and the kernel hold) and the oldest are replaced: when it reads
+// again it is soon shown the bee as it is now.
+TEST(BeeServer, AClientThatStopsReadingFramesGetsFreshOnesWhenItResumes) {
+  Served s;
+  // A small receive buffer: what the client's own kernel holds is its own
+  // backlog, which no server can take back (docs/limits.md).
+  Client viewer(s.runner, s.server->port(), false, 0, 4096);
+  viewer.send("frames on\n");
+  s.runner.runUntil([] { return false; }, 2s);  // 120 frames, more than 64 KiB of them
+  EXPECT_GT(s.server->framesDropped(), 0u);
+  viewer.read();
+  ASSERT_EQ(viewer.line(), "ok");
+  // What waited (at most the budget) is read at once; then frames are live:
+  // a frame of the current cycle (give or take the line's delay) comes
+  // after no more than what 64 KiB and the kernel's buffers hold.
+  std::uint64_t lastCycle = 0;
+  std::size_t stale = 0;
+  for (;;) {
+    const auto l = viewer.line();
+    ASSERT_TRUE(l);
+    const auto cycle = nlohmann::json::parse(*l)["cycle"].get<std::uint64_t>();
+    EXPECT_GT(cycle, lastCycle);
+    lastCycle = cycle;
+    const auto now = static_cast<std::uint64_t>(s.service.animator().cycles());
+    if (now - cycle <= 3) break;
+    ++stale;
+    ASSERT_LT(stale, 100u) << "still " << now - cycle << " cycles behind";
+  }
+  // At most 64 KiB waiting at the server (its kernel's share counted) and
+  // the client's own 8 KiB receive buffer, of frames of about 1.1 KiB.
+  EXPECT_LT(stale, 80u);
+}
+
 TEST(BeeServer, RefusesABadAddress) {
   io::RealtimeRunner runner;
   BeeService service(runner);
   Status status;
-  EXPECT_EQ(BeeServer::listen(runner, service, "not-an-ip", 0, status), nullptr);
+  BeeServerConfig config;
+  config.port = 0;
+  config.host = "not-an-ip";
+  EXPECT_EQ(BeeServer::listen(runner, service, config, status), nullptr);
   EXPECT_EQ(status.code(), Errc::InvalidArgument);
+  config.host = "0.0.0.0";  // every interface: only when asked for
+  EXPECT_EQ(BeeServer::listen(runner, service, config, status), nullptr);
+  EXPECT_EQ(status.code(), Errc::InvalidArgument);
+  EXPECT_NE(status.reason().find("--allow-remote"), std::string::npos) << status.reason();
+  config.allowRemote = true;
+  EXPECT_NE(BeeServer::listen(runner, service, config, status), nullptr) << status.toString();
+  config.host = "localhost";
+  config.allowRemote = false;
+  const auto local = BeeServer::listen(runner, service, config, status);
+  ASSERT_NE(local, nullptr) << status.toString();
+  EXPECT_EQ(local->address().rfind("127.0.0.1:", 0), 0u) << local->address();
 }
 
 }  // namespace
