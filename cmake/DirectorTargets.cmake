@@ -12,6 +12,9 @@ include_guard(GLOBAL)
 
 option(DIRECTOR_WERROR "Treat compiler warnings as errors" ON)
 option(DIRECTOR_PCH "Precompile the headers every test program parses (gtest, gmock, std)" ON)
+# The fuzz preset (clang, libFuzzer): tests/fuzz builds one program per
+# fuzz target instead of the replay test.
+option(DIRECTOR_FUZZ "Build the libFuzzer targets of tests/fuzz (the fuzz preset, clang)" OFF)
 option(DIRECTOR_UNITY
   "Compile each library's, test program's and the director program's sources in a few translation units (headers parsed once per unit)" ON)
 
@@ -27,7 +30,7 @@ function(director_unity target batch)
     # In a unity file every .cpp is an included file, so GCC takes a class
     # with a member of a file-local type for one defined in a header
     # (-Wsubobject-linkage). Here it is defined in a .cpp, which is fine.
-    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
   endif()
 endfunction()
 

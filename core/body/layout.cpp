@@ -52,7 +52,7 @@ constexpr auto kLeftArm = armLayout(true);
 constexpr auto kRightArm = armLayout(false);
 constexpr auto kLeftHand = handLayout(true);
 constexpr auto kRightHand = handLayout(false);
-constexpr std::array<Field, 5> kEye = {pos(Point::EyeCenter, 0), pos(Point::EyeCenter, 1), pos(Point::EyeCenter, 2),
+constexpr std::array<Field, 5> kEyeFields = {pos(Point::EyeCenter, 0), pos(Point::EyeCenter, 1), pos(Point::EyeCenter, 2),
                                        ang(Dof::EyeElevation), ang(Dof::EyeAzimuth)};
 constexpr std::array<Field, 12> kHead = {
     pos(Point::HeadCrown, 0), pos(Point::HeadCrown, 1), pos(Point::HeadCrown, 2),
@@ -83,7 +83,7 @@ std::span<const Field> partLayout(Part part) {
     case Part::LeftHand: return kLeftHand;
     case Part::RightArm: return kRightArm;
     case Part::RightHand: return kRightHand;
-    case Part::Eye: return kEye;
+    case Part::Eye: return kEyeFields;
     case Part::Head: return kHead;
     case Part::Torso: return kTorso;
   }

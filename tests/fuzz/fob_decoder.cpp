@@ -1,24 +1,24 @@
 // SPDX-License-Identifier: MIT
-// libFuzzer target for the Flock of Birds host decoder and the device-side
-// command parser (built only with clang: cmake -DCMAKE_CXX_COMPILER=clang++).
-// The first input byte picks the expected record set and the fragmenting;
-// the rest is the byte stream. Invariant: every byte is a record, a reply,
+// The Flock of Birds host decoder and the device-side command parser. The
+// first byte picks the expected record shape and the fragmenting; the rest
+// is the byte stream. Invariant: every byte is a record, a reply,
 // discarded, or held in one partial record.
-#include <cstddef>
-#include <cstdint>
-#include <cstdlib>
+#include <algorithm>
 
 #include "drivers/flock_of_birds/codec.hpp"
+#include "tests/fuzz/fuzz_target.hpp"
 
-using namespace director;
-using namespace director::fob;
+// A namespace per target: the replay test builds them all in one unit.
+namespace director::fuzz::fob_decoder_target {
+using namespace ::director::fob;
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+DIRECTOR_FUZZ_TARGET(fob_decoder) {
   if (size < 2) return 0;
   const std::uint8_t control = data[0];
   bytes::ByteSpan stream(data + 1, size - 1);
   const Format format = recordLayouts()[control % recordLayouts().size()].format;
-  const RecordShape shape{format, (control & 0x08) != 0, (control & 0x10) != 0, (control & 0x20) != 0};
+  const RecordShape shape{format, (control & 0x08) != 0, (control & 0x10) != 0,
+                          (control & 0x20) != 0};
   RecordDecoder decoder;
   decoder.setExpected({{shape, 2}, {shape, 3}});
   const std::size_t chunk = 1 + (control >> 6) * 7;
@@ -33,12 +33,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   decoder.cancelReply();
   const DecoderCounters& c = decoder.counters();
-  if (accounted + c.bytesDiscarded > c.bytesIn || accounted + c.bytesDiscarded + kMaxRecordBytes < c.bytesIn) {
-    std::abort();
-  }
+  DIRECTOR_FUZZ_CHECK(accounted + c.bytesDiscarded <= c.bytesIn);
+  DIRECTOR_FUZZ_CHECK(accounted + c.bytesDiscarded + kMaxRecordBytes >= c.bytesIn);
   CommandParser parser(static_cast<AddressingMode>(control % 2));
   for (const auto& item : parser.feed(stream)) {
-    if (item.command.length > item.command.data.size()) std::abort();
+    DIRECTOR_FUZZ_CHECK(item.command.length <= item.command.data.size());
   }
   return 0;
 }
+
+}  // namespace director::fuzz::fob_decoder_target

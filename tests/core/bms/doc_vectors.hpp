@@ -15,9 +15,9 @@
 
 namespace director::bms::testing {
 
-/// name → bytes of every vector in `docs/<file>`.
-inline std::map<std::string, bytes::Bytes> docVectors(const std::string& file) {
-  const std::string path = std::string(DIRECTOR_SOURCE_DIR) + "/docs/" + file;
+/// name → bytes of every vector in the document at `path`.
+inline std::map<std::string, bytes::Bytes> docVectorsAt(const std::string& path) {
+  const std::string file = path;
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open " + path);
   std::stringstream text;
@@ -40,5 +40,12 @@ inline std::map<std::string, bytes::Bytes> docVectors(const std::string& file) {
   }
   return vectors;
 }
+
+#ifdef DIRECTOR_SOURCE_DIR
+/// name → bytes of every vector in `docs/<file>`.
+inline std::map<std::string, bytes::Bytes> docVectors(const std::string& file) {
+  return docVectorsAt(std::string(DIRECTOR_SOURCE_DIR) + "/docs/" + file);
+}
+#endif
 
 }  // namespace director::bms::testing
