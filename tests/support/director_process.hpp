@@ -66,7 +66,8 @@ class DirectorProcess {
       }
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
           deadline - std::chrono::steady_clock::now());
-      if (left.count() <= 0) return std::nullopt;
+      if (left.count() < 0) return std::nullopt;
+      // With less than a millisecond left, one look at what has arrived.
       pollfd p{out_, POLLIN, 0};
       if (poll(&p, 1, static_cast<int>(left.count())) <= 0) return std::nullopt;
       char chunk[4096];
