@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director eye read`: run the eye-tracker driver session (docs/eyetracker.md)
-// against a real tracker (serial port, USB-serial adapter) or an emulator
-// (pty, TCP) and print its samples, events and a summary. For bringing up
-// the tracker by hand; `director serve` runs it with the rest of the rig.
+/// @file
+/// @brief `director eye read`: the eye-tracker driver session
+///        (docs/eyetracker.md) against a real tracker or an emulator,
+///        printing its samples, events and a summary. For bringing up the
+///        tracker by hand; `director serve` runs it with the rest of the rig.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -13,7 +14,6 @@
 #include "apps/director/host_link.hpp"
 #include "drivers/eyetracker/session.hpp"
 #include "io/link_spec.hpp"
-#include "io/signals.hpp"
 
 namespace director::app {
 namespace {
@@ -46,7 +46,7 @@ std::string sampleLine(const eye::EyeSample& s) {
 }
 
 int runEyeRead(const EyeReadOptions& o) {
-  eye::EyeSessionConfig config;
+  eye::SessionConfig config;
   const auto protocol = eye::parseEyeProtocol(o.protocol);
   const auto commands = eye::parseIscanCommandBytes(o.commands);
   if (!protocol || !commands) {
@@ -65,7 +65,7 @@ int runEyeRead(const EyeReadOptions& o) {
   config.layout = *layout;
   if (o.baud != 0) config.line = link::serial8N1(o.baud);
   config.watchdogTimeout = fromSeconds(o.watchdogSeconds);
-  if (Status st = eye::EyeSession::validate(config); !st) {
+  if (Status st = eye::Session::validate(config); !st) {
     spdlog::error("{}", st.reason());
     return kExitUsage;
   }
@@ -76,45 +76,21 @@ int runEyeRead(const EyeReadOptions& o) {
                                     config.line.value_or(eye::defaultLineSettings(*protocol)), rc);
   if (!host) return rc;
 
-  eye::EyeSession session(runner, *host, config);
+  eye::Session session(runner, *host, config);
   std::uint64_t samples = 0;
   session.onSample([&](const eye::EyeSample& s) {
     ++samples;
     if (!o.output.quiet && s.index % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const eye::EyeEvent& e) {
-    using Kind = eye::EyeEventKind;
-    const bool bad = e.kind == Kind::LockLost || e.kind == Kind::TrackLost ||
-                     e.kind == Kind::WatchdogFired || e.kind == Kind::FramesMissed ||
-                     e.kind == Kind::FrameDiscontinuity || e.kind == Kind::LayoutMismatch ||
-                     e.kind == Kind::LinkWarning || e.kind == Kind::HungUp;
-    const std::string text = fmt::format("eye: {}{}{}", eye::eyeEventKindName(e.kind),
-                                         e.detail.empty() ? "" : ": ", e.detail);
-    if (bad) {
-      spdlog::warn("{}", text);
-    } else {
-      spdlog::info("{}", text);
-    }
-  });
-  if (Status st = session.start(); !st) {
-    spdlog::error("eye: {}", st.reason());
+  const ReadRun run = runForRead(runner, session, o.output, "eye: ", 50ms);  // the stop byte
+  if (!run.started) {
+    spdlog::error("eye: {}", run.started.reason());
     return kExitCheckFailed;
   }
-  Timer end(runner);
-  if (o.output.durationSeconds > 0)
-    end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
-  io::runUntilSignal(runner);
-  (void)session.stop();
-  runner.runUntil([] { return false; }, 50ms);  // let the stop byte go out
-  std::cout.flush();
-
-  const eye::EyeSessionCounters c = session.counters();
-  spdlog::info(
-      "eye: {} samples ({} loss of track, {} track losses); decoder: {} bytes, {} records, {} "
-      "discarded, {} resyncs; {} watchdog fires, {} frames missed",
-      samples, c.lossOfTrackSamples, c.trackLosses, c.decoder.bytesFed, c.decoder.records,
-      c.decoder.bytesDiscarded, c.decoder.resyncs, c.watchdogFires, c.framesMissed);
+  const eye::ProtocolCounters c = session.protocolCounters();
+  spdlog::info("eye: {}; {} loss-of-track samples, {} track losses, {} frames missed",
+               countersText(c), c.lossOfTrackSamples, c.trackLosses, c.framesMissed);
   return samples > 0 ? kExitOk : kExitCheckFailed;
 }
 

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `director glove read`: run the CyberGlove driver session (docs/cyberglove.md)
-// against a real glove (serial port, USB-serial adapter) or an emulator
-// (pty, TCP) and print its identification, samples, events and a summary.
-// For bringing up one glove by hand; `director serve` runs both.
+/// @file
+/// @brief `director glove read`: the CyberGlove driver session
+///        (docs/cyberglove.md) against a real glove or an emulator, printing
+///        its identification, samples, events and a summary. For bringing
+///        up one glove by hand; `director serve` runs both.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -13,7 +14,6 @@
 #include "apps/director/host_link.hpp"
 #include "drivers/cyberglove/session.hpp"
 #include "io/link_spec.hpp"
-#include "io/signals.hpp"
 
 namespace director::app {
 namespace {
@@ -63,54 +63,24 @@ int runGloveRead(const GloveReadOptions& o) {
   auto host = openHostLinkOrExplain(runner, o.link, config.line, rc);
   if (!host) return rc;
 
-  glove::GloveSession session(runner, *host, config);
-  std::uint64_t samples = 0;
-  bool ranOnce = false;
+  glove::Session session(runner, *host, config);
   session.onSample([&](const glove::Sample& s) {
-    ++samples;
     if (!o.output.quiet && s.sequence % static_cast<std::uint64_t>(o.output.every) == 0)
       std::cout << sampleLine(s) << "\n";
   });
-  session.onEvent([&](const glove::SessionEvent& e) {
-    using Kind = glove::SessionEvent::Kind;
-    ranOnce |= e.state == glove::SessionState::Streaming || e.state == glove::SessionState::Polling;
-    if (e.kind == Kind::StateChanged) {
-      spdlog::debug("{}: state {}", config.name, glove::sessionStateName(e.state));
-      return;
-    }
-    const bool bad = e.kind == Kind::GloveUnplugged || e.kind == Kind::SamplingTooFast ||
-                     e.kind == Kind::SyncTooFast || e.kind == Kind::ReplyTimeout ||
-                     e.kind == Kind::CommandRejected || e.kind == Kind::WatchdogExpired ||
-                     e.kind == Kind::HandMismatch || e.kind == Kind::AttemptFailed ||
-                     e.kind == Kind::LinkHungUp || e.kind == Kind::DeviceReset ||
-                     e.kind == Kind::RateAboveAchievable;
-    const std::string text = fmt::format("{}: {}{}{}", config.name, glove::sessionEventName(e.kind),
-                                         e.detail.empty() ? "" : ": ", e.detail);
-    if (bad) {
-      spdlog::warn("{}", text);
-    } else {
-      spdlog::info("{}", text);
-    }
-  });
-  session.start();
-  Timer end(runner);
-  if (o.output.durationSeconds > 0)
-    end.armAfter(fromSeconds(o.output.durationSeconds), [&] { runner.stop(); });
-  io::runUntilSignal(runner);
-  session.stop();
   // Let Ctrl-C go out and `03 00` come back (§10 step 8) before closing.
-  runner.runUntil([&] { return session.state() != glove::SessionState::Stopping; }, 300ms);
-  std::cout.flush();
-
-  const glove::SessionCounters& c = session.counters();
-  const auto& d = session.decoderCounters();
-  spdlog::info(
-      "{}: {} samples ({} with error flags); decoder: {} bytes, {} discarded, {} resyncs; {} "
-      "initialisation attempts ({} failed), {} re-initialisations, {} watchdog expiries, {} reply "
-      "timeouts",
-      config.name, samples, c.samplesWithErrors, d.bytesIn, d.bytesDiscarded, d.resyncs, c.attempts,
-      c.attemptsFailed, c.reinitialisations, c.watchdogExpiries, c.replyTimeouts);
-  return ranOnce ? kExitOk : kExitCheckFailed;
+  const ReadRun run = runForRead(runner, session, o.output, config.name + ": ", 300ms, [&] {
+    return session.protocolState() != glove::SessionState::Stopping;
+  });
+  if (!run.started) {
+    spdlog::error("{}: {}", config.name, run.started.reason());
+    return kExitCheckFailed;
+  }
+  const glove::ProtocolCounters c = session.protocolCounters();
+  spdlog::info("{}: {}; {} with error flags; {} initialisation attempts ({} failed), {} reply timeouts",
+               config.name, countersText(c), c.samplesWithErrors, c.attempts, c.attemptsFailed,
+               c.replyTimeouts);
+  return run.reachedRunning ? kExitOk : kExitCheckFailed;
 }
 
 }  // namespace

@@ -4,20 +4,20 @@
 // rig (docs/rig.md). Prints `listening HOST:PORT` and `link <device> <spec>
 // <path>` per link, then a status line per device every second; logs device
 // events; stops cleanly on SIGINT/SIGTERM.
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
-#include <boost/asio/signal_set.hpp>
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/event_log.hpp"
 #include "apps/director/listen.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/body/calibration.hpp"
 #include "io/file.hpp"
+#include "io/signals.hpp"
 #include "rig/live/live_rig.hpp"
 #include "server/bms_client.hpp"
 
@@ -37,10 +37,12 @@ struct ServeOptions {
 };
 
 std::string statusLine(const rig::DeviceStatus& s) {
+  const device::Counters& c = s.counters;
   return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
-                     "lost {}",
+                     "lost {}, watchdog {}",
                      s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
-                     s.records, s.resyncs, s.discardedBytes, s.resets, s.lost);
+                     c.records, c.resyncs, c.bytesDiscarded, c.reinitialisations, c.recordsLost,
+                     c.watchdogExpiries);
 }
 
 int runServe(const ServeOptions& o) {
@@ -117,24 +119,8 @@ int runServe(const ServeOptions& o) {
   std::cout.flush();
   spdlog::info("rig '{}': model at {} Hz; calibration: {}; emulated motion: {}", rigFile.name,
                rigFile.modelUpdateHz, calibrationName, anyEmulated ? motionName : "none");
-  live.layer().onDeviceEvent([](const rig::DeviceEvent& e) {
-    const std::string line = fmt::format("{} {}: {}", rig::deviceName(e.device),
-                                         rig::deviceEventKindName(e.kind), e.text);
-    switch (e.kind) {
-      case rig::DeviceEvent::Kind::Error:
-      case rig::DeviceEvent::Kind::Watchdog:
-      case rig::DeviceEvent::Kind::Stale:
-        spdlog::warn("{}", line);
-        break;
-      case rig::DeviceEvent::Kind::Warning:
-      case rig::DeviceEvent::Kind::Reset:
-      case rig::DeviceEvent::Kind::Fresh:
-        spdlog::info("{}", line);
-        break;
-      default:
-        spdlog::debug("{}", line);
-        break;
-    }
+  live.layer().onDeviceEvent([](const device::Event& e) {
+    logEvent(e, fmt::format("{} {}", e.device, e.describe()));
   });
   if (live.server()) {
     live.server()->setEventHandler([](const server::ServerEvent& e) {
@@ -154,15 +140,10 @@ int runServe(const ServeOptions& o) {
                           std::cout.flush();
                         });
   }
-  bool stopping = false;
-  boost::asio::signal_set signals(runner.context(), SIGINT, SIGTERM);
-  signals.async_wait([&](const boost::system::error_code& e, int number) {
-    if (e || stopping) return;
-    stopping = true;
-    const char* name = number == SIGINT ? "SIGINT" : "SIGTERM";
+  io::StopSignals signals(runner, [&](std::string_view name) {
     spdlog::info("{}: stopping", name);
     statusTimer.stop();
-    live.stop(std::string("server stopping (") + name + ")", [&] { runner.stop(); });
+    live.stop("server stopping (" + std::string(name) + ")", [&] { runner.stop(); });
   });
   runner.run();
   for (const rig::DeviceStatus& s : live.layer().status()) spdlog::info("{}", statusLine(s));
