@@ -24,7 +24,6 @@
 #include "io/link_spec.hpp"
 #include "io/runner.hpp"
 #include "io/signals.hpp"
-#include "rig/subject_sources.hpp"
 
 namespace director::app {
 namespace {
