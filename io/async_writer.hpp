@@ -4,6 +4,7 @@
 ///        never blocking the caller. Used by every OS link.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -22,11 +23,19 @@ class AsyncWriter {
   AsyncWriter(Stream& stream, ErrorHandler onError)
       : stream_(stream), onError_(std::move(onError)) {}
 
-  /// Queues bytes behind anything not yet written.
-  void send(std::span<const std::uint8_t> bytes) {
-    queued_.insert(queued_.end(), bytes.begin(), bytes.end());
+  /// Queues bytes behind anything not yet written. Beyond `limit` bytes
+  /// waiting (setLimit) the rest is not queued: returns how many were
+  /// left out.
+  std::size_t send(std::span<const std::uint8_t> bytes) {
+    const std::size_t waiting = backlog();
+    const std::size_t room = waiting >= limit_ ? 0 : limit_ - waiting;
+    const std::size_t taken = std::min(room, bytes.size());
+    queued_.insert(queued_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(taken));
     if (!busy_) start();
+    return bytes.size() - taken;
   }
+  /// The most bytes waiting at once (default: no limit).
+  void setLimit(std::size_t bytes) { limit_ = bytes; }
   /// Bytes accepted but not yet taken by the OS.
   [[nodiscard]] std::size_t backlog() const { return queued_.size() + inFlight_.size(); }
   /// Forgets queued bytes (the peer went away); returns how many.
@@ -62,6 +71,7 @@ class AsyncWriter {
   ErrorHandler onError_;
   std::vector<std::uint8_t> queued_;
   std::vector<std::uint8_t> inFlight_;
+  std::size_t limit_ = static_cast<std::size_t>(-1);
   bool busy_ = false;
   std::shared_ptr<int> alive_ = std::make_shared<int>(0);
 };

@@ -99,6 +99,19 @@ void DeviceLink::fromHost(std::span<const std::uint8_t> bytes) {
   toDevice_.send(bytes);
 }
 
+void DeviceLink::whenHostMaySend(std::function<void()> readMore) {
+  if (toDevice_.backlog() < options_.hostTransmitBuffer) {
+    readMore();
+    return;
+  }
+  // Only for the host that is attached now: one that left and a new one
+  // that came meanwhile are read by their own loop.
+  toDevice_.whenBacklogAtMost(options_.hostTransmitBuffer / 2,
+                              [this, attach = attachCount_, readMore = std::move(readMore)] {
+                                if (attached_ && attachCount_ == attach) readMore();
+                              });
+}
+
 void DeviceLink::deliverToDevice(std::span<const std::uint8_t> bytes, Instant at,
                                  std::uint64_t framingErrors) {
   counters_.framingErrors += framingErrors;

@@ -18,7 +18,8 @@
 /// Host presence: while no host is attached (nobody has the pty slave open,
 /// no TCP client), bytes the device writes are discarded and counted in
 /// `bytesDiscardedNoPeer`, like a UART transmitting into an unplugged
-/// cable. When the attached host goes away the device end reports a Hangup,
+/// cable; so are bytes beyond `hostReceiveBuffer` that an attached host
+/// does not read (its UART would overrun). When the attached host goes away the device end reports a Hangup,
 /// unless `waitForReconnect` is set: then it keeps serving and resumes when
 /// the next host arrives.
 #pragma once
@@ -42,9 +43,23 @@ struct DeviceLinkOptions {
   /// Keep serving after the host disconnects (emulators that run until
   /// SIGINT); otherwise the first disconnect is a Hangup and the end closes.
   bool waitForReconnect = true;
-  /// The device's receive FIFO while setReceiving(false); beyond it bytes
-  /// are dropped and counted.
-  std::size_t receiveBuffer = 64;
+  /// The device's UART receive FIFO (a 16550A's 16 bytes), which holds
+  /// what arrives while the device does not read (setReceiving(false));
+  /// beyond it bytes are overrun: lost and counted in
+  /// EndCounters::bytesDroppedOverflow, as on SimWire.
+  std::size_t receiveBuffer = 16;
+  /// What the host may have written that the line has not yet carried: its
+  /// serial driver's transmit buffer (Linux: 4 KiB, UART_XMIT_SIZE). A pty
+  /// or a socket takes a host's writes at memory speed; beyond this the
+  /// link stops reading them until the line (paced at the baud) has carried
+  /// half, so the host's write waits as it would on a real port and the
+  /// emulator holds at most this much.
+  std::size_t hostTransmitBuffer = 4096;
+  /// What the device has sent that an attached host has not read, beyond
+  /// what the kernel's pty or socket buffers hold: a host that stops
+  /// reading loses the rest (counted in bytesDiscardedNoPeer), as its
+  /// UART would, and the emulator holds no more than this.
+  std::size_t hostReceiveBuffer = 64 * 1024;
   /// How often a pty device end checks whether a host has opened the slave
   /// while none is attached (a timer, not a busy loop).
   Duration attachProbe = std::chrono::milliseconds(10);
@@ -63,6 +78,9 @@ class DeviceLink : public link::DeviceEnd {
   [[nodiscard]] virtual std::string path() const = 0;
   /// True while a host is connected.
   [[nodiscard]] bool hostAttached() const { return attached_; }
+  /// Bytes read from the host that the line has not yet carried to the
+  /// device (at most about DeviceLinkOptions::hostTransmitBuffer).
+  [[nodiscard]] std::size_t hostBacklog() const { return toDevice_.backlog(); }
   /// Hosts that have attached so far.
   [[nodiscard]] std::uint64_t attachCount() const { return attachCount_; }
 
@@ -102,6 +120,10 @@ class DeviceLink : public link::DeviceEnd {
 
   /// Bytes the OS has just read from the host (timed from now()).
   void fromHost(std::span<const std::uint8_t> bytes);
+  /// Calls `readMore` at once if the host's transmit buffer has room for
+  /// another read, else once the line has carried half of it (the OS
+  /// links call this instead of reading again at once).
+  void whenHostMaySend(std::function<void()> readMore);
   /// A host connected (opened the slave, was accepted).
   void hostArrived();
   /// The host went away. With waitForReconnect the end stays open;
@@ -112,6 +134,8 @@ class DeviceLink : public link::DeviceEnd {
   /// Re-reads the host's settings and re-arms garbling if they changed.
   void refreshLineModel();
   [[nodiscard]] const DeviceLinkOptions& options() const { return options_; }
+  /// Bytes the OS link could not hand the host (it does not read).
+  void countUnread(std::size_t bytes) { counters_.bytesDiscardedNoPeer += bytes; }
   [[nodiscard]] RealtimeRunner& runner() { return runner_; }
   void markClosed() {
     open_ = false;

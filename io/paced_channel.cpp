@@ -83,9 +83,19 @@ std::size_t PacedChannel::send(std::span<const std::uint8_t> bytes) {
   return lost;
 }
 
+void PacedChannel::whenBacklogAtMost(std::size_t lowWater, std::function<void()> handler) {
+  if (inFlight_.size() <= lowWater) {
+    if (handler) handler();
+    return;
+  }
+  lowWater_ = lowWater;
+  drained_ = std::move(handler);
+}
+
 std::size_t PacedChannel::reset() {
   const std::size_t lost = inFlight_.size();
   inFlight_.clear();
+  if (drained_) std::exchange(drained_, {})();  // nothing waits any more
   if (garbler_) garbler_.emplace(tx_, rx_);
   timer_.cancel();
   hangupTimer_.cancel();
@@ -128,12 +138,13 @@ void PacedChannel::pump() {
   } else {
     timer_.cancel();
   }
-  // Last: the handler may call back into the owner (and send more).
+  // Last: the handlers may call back into the owner (and send more).
   if (!batch_.empty()) {
     const std::vector<std::uint8_t> due = std::move(batch_);
     batch_ = {};
     deliver_(due, lastAt, framingErrors);
   }
+  if (drained_ && inFlight_.size() <= lowWater_) std::exchange(drained_, {})();
 }
 
 }  // namespace director::io::detail

@@ -51,6 +51,10 @@ class PacedChannel {
 
   /// When the last byte sent so far is completely on the line.
   [[nodiscard]] Instant idleAt() const { return txFreeAt_; }
+  /// Bytes sent that have not yet been delivered (on the line or before it).
+  [[nodiscard]] std::size_t backlog() const { return inFlight_.size(); }
+  /// Calls `handler` (once) when the backlog has come down to `lowWater`.
+  void whenBacklogAtMost(std::size_t lowWater, std::function<void()> handler);
   /// Delivers every byte whose instant has come (before a hang-up: bytes
   /// that finish arriving at that very instant still arrive).
   void deliverDue() { pump(); }
@@ -85,6 +89,8 @@ class PacedChannel {
   std::int64_t burstCount_ = 0;
   std::uint64_t nextWriteId_ = 1;
   std::deque<Arrival> inFlight_;
+  std::size_t lowWater_ = 0;
+  std::function<void()> drained_;
   Timer timer_;
   Timer hangupTimer_;
   std::vector<std::uint8_t> batch_;

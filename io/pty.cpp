@@ -78,6 +78,7 @@ PtyDeviceLink::PtyDeviceLink(RealtimeRunner& runner, const link::LineSettings& s
         // A failed write means the host left; the read side reports it.
       }) {
   lastHostSettings_ = settings;
+  writer_.setLimit(options.hostReceiveBuffer);
   probe();
 }
 
@@ -124,7 +125,11 @@ void PtyDeviceLink::startRead() {
         if (alive.expired() || error == boost::asio::error::operation_aborted || fd_ < 0) return;
         if (n > 0) fromHost(std::span<const std::uint8_t>(readBuffer_.data(), n));
         if (!error) {
-          if (isOpen()) startRead();
+          if (isOpen()) {
+            whenHostMaySend([this, alive] {
+              if (!alive.expired() && fd_ >= 0 && isOpen()) startRead();
+            });
+          }
           return;
         }
         if (error == boost::asio::error::eof || error.value() == EIO) {
@@ -143,7 +148,7 @@ void PtyDeviceLink::startRead() {
 }
 
 void PtyDeviceLink::sendToHost(std::span<const std::uint8_t> bytes) {
-  if (fd_ >= 0) writer_.send(bytes);
+  if (fd_ >= 0) countUnread(writer_.send(bytes));
 }
 
 void PtyDeviceLink::closeTransport() {

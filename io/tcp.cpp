@@ -169,6 +169,7 @@ TcpDeviceLink::TcpDeviceLink(RealtimeRunner& runner, const link::LineSettings& s
       writer_(socket_, [](const boost::system::error_code&) {
         // A failed write means the host left; the read side reports it.
       }) {
+  writer_.setLimit(options.hostReceiveBuffer);
   const ip::tcp::endpoint local = acceptor_.local_endpoint();
   host_ = local.address().to_string();
   port_ = local.port();
@@ -209,7 +210,9 @@ void TcpDeviceLink::startRead() {
         if (alive.expired() || error == boost::asio::error::operation_aborted) return;
         if (n > 0) fromHost(std::span<const std::uint8_t>(readBuffer_.data(), n));
         if (!error) {
-          startRead();
+          whenHostMaySend([this, alive] {
+            if (!alive.expired() && socket_.is_open()) startRead();
+          });
           return;
         }
         const std::string reason =
@@ -231,7 +234,7 @@ void TcpDeviceLink::dropConnection() {
 }
 
 void TcpDeviceLink::sendToHost(std::span<const std::uint8_t> bytes) {
-  if (socket_.is_open()) writer_.send(bytes);
+  if (socket_.is_open()) countUnread(writer_.send(bytes));
 }
 
 void TcpDeviceLink::closeTransport() {

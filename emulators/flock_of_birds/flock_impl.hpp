@@ -125,6 +125,9 @@ struct Port {
   std::deque<OutItem> queue;
   Timer txTimer;
   bool xoff = false;
+  /// Overruns and framing errors the port's UART has counted so far
+  /// (link::EndCounters), so each new one raises §7 error 11 once.
+  std::uint64_t uartErrorsSeen = 0;
   bool dtr = true;  ///< §1.1: pulled up, so an unconnected pin means "go"
   bool rtsHeld = false;
   /// With modem lines the device hands the link one byte at a time, each

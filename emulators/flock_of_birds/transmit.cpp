@@ -44,6 +44,16 @@ void FlockDevice::Impl::pump(Port& p) {
 // --- input ---
 void FlockDevice::Impl::onBytes(Port& p, std::span<const std::uint8_t> data) {
   counters.bytesReceived += data.size();
+  // §7 error 11, "RS-232 receive overrun or framing error" (WARNING1): the
+  // UART's receive FIFO overran while the bird did not read, or a
+  // character arrived with a bad stop bit (the host at another baud).
+  const link::EndCounters uart = p.end->counters();
+  const std::uint64_t uartErrors = uart.bytesDroppedOverflow + uart.framingErrors;
+  if (uartErrors > p.uartErrorsSeen) {
+    p.uartErrorsSeen = uartErrors;
+    Unit& owner = *units[static_cast<std::size_t>(p.owner)];
+    if (owner.up() && !silent()) raise(owner, error::kRs232Overrun);
+  }
   for (std::size_t i = 0; i < data.size(); ++i) {
     Unit& owner = *units[static_cast<std::size_t>(p.owner)];
     if (!owner.up() || silent() || ex.now() < busyUntil) {

@@ -265,6 +265,50 @@ TEST_F(PtyTest, ReceiveBufferHoldsWhileNotReceivingAndDropsOverflow) {
   EXPECT_EQ(atDevice.bytes, std::vector<std::uint8_t>(sent.begin(), sent.begin() + 16));
 }
 
+// A host writing to an emulator's pty as fast as the kernel takes it (a pty
+// ignores the baud): the emulator holds at most the host's transmit buffer
+// (4 KiB) and one read, stops reading the pty beyond it, so the host's
+// writes wait as on a real 9600-baud port; what arrives is what was
+// written, in order, at the line's pace.
+TEST_F(PtyTest, AHostWritingFasterThanTheLineIsHeldBackNotBuffered) {
+  const auto settings = link::serial8N1(9600);
+  auto pty = openPty(settings);
+  const int fd = ::open(pty->path().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  termios t{};
+  ASSERT_EQ(::tcgetattr(fd, &t), 0);
+  ::cfmakeraw(&t);
+  ::cfsetispeed(&t, B9600);
+  ::cfsetospeed(&t, B9600);
+  ASSERT_EQ(::tcsetattr(fd, TCSANOW, &t), 0);
+  ASSERT_TRUE(runner.runUntil([&] { return pty->hostAttached(); }, 2s));
+  Collected atDevice;
+  collect(pty->device(), atDevice);
+  const auto data = everyByteValue(4 << 20);
+  std::size_t written = 0;
+  std::size_t mostHeld = 0;
+  PeriodicTimer writer(runner);
+  writer.startHz(runner.now(), 200, [&](std::int64_t, Instant) {
+    for (;;) {
+      const ssize_t n = ::write(fd, data.data() + written, data.size() - written);
+      if (n <= 0) break;
+      written += static_cast<std::size_t>(n);
+    }
+    mostHeld = std::max(mostHeld, pty->hostBacklog());
+  });
+  runner.runUntil([] { return false; }, 1500ms);
+  writer.stop();
+  // What the kernel's pty buffers take (tens of KiB), the 4 KiB transmit
+  // buffer, one 4 KiB read and 1.5 s of a 960-byte-a-second line.
+  EXPECT_LT(written, 160'000u) << "the emulator kept reading a host faster than its line";
+  EXPECT_LE(mostHeld, 4096u + 4096u);
+  EXPECT_GT(atDevice.bytes.size(), 900u);   // the line kept carrying meanwhile
+  EXPECT_LT(atDevice.bytes.size(), 1700u);  // at its pace: 1.5 s of 960 bytes a second
+  EXPECT_TRUE(std::equal(atDevice.bytes.begin(), atDevice.bytes.end(), data.begin()));
+  EXPECT_EQ(pty->counters().bytesDroppedOverflow, 0u);
+  ::close(fd);
+}
+
 TEST_F(PtyTest, WireFaultsApplyOverThePty) {
   const auto settings = link::serial8N1(4000000);
   auto pty = openPty(settings);

@@ -237,6 +237,25 @@ TEST(FobDevice, ExpandedErrorCodeDrainsTheQueue) {
   EXPECT_EQ(hexOf(rig.examine(param::kExpandedErrorCode)), "00 00");
 }
 
+// §7 error 11: a host at another baud makes framing errors at the bird's
+// UART, which the bird reports as "RS-232 receive overrun or framing error".
+TEST(FobDevice, FramingErrorsAtItsUartRaiseErrorEleven) {
+  Rig rig(FlockConfig::standalone());
+  rig.powerOn();
+  const link::LineSettings right = rig.device.config().line;
+  ASSERT_TRUE(rig.wire.host().setLineSettings(link::serial8N1(right.baud / 12)).isOk());
+  rig.exchange(hex("4F 0A 4F 0A"));
+  ASSERT_GT(rig.wire.device().counters().framingErrors, 0u);
+  ASSERT_TRUE(rig.wire.host().setLineSettings(right).isOk());
+  std::vector<std::string> codes;
+  for (int i = 0; i < 8; ++i) {
+    const std::string code = hexOf(rig.examine(param::kExpandedErrorCode));
+    if (code == "00 00") break;
+    codes.push_back(code.substr(0, 2));
+  }
+  EXPECT_NE(std::find(codes.begin(), codes.end(), "0B"), codes.end()) << ::testing::PrintToString(codes);
+}
+
 TEST(FobDevice, StandaloneRefusesFbbCommands) {
   Rig rig(FlockConfig::standalone());
   rig.powerOn();
