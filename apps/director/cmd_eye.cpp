@@ -91,7 +91,7 @@ int runEyeRead(const EyeReadOptions& o) {
   const eye::ProtocolCounters c = session.protocolCounters();
   spdlog::info("eye: {}; {} loss-of-track samples, {} track losses, {} frames missed",
                countersText(c), c.lossOfTrackSamples, c.trackLosses, c.framesMissed);
-  return samples > 0 ? kExitOk : kExitCheckFailed;
+  return readExitStatus(run, samples > 0, "eye: ");
 }
 
 }  // namespace

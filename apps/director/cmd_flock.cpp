@@ -116,7 +116,7 @@ int runRead(const ReadOptions& o) {
   const ProtocolCounters c = session.protocolCounters();
   spdlog::info("{}; {} initialisations, {} device errors", countersText(c), c.initialisations,
                c.deviceErrors);
-  return run.reachedRunning ? kExitOk : kExitCheckFailed;
+  return readExitStatus(run, run.reachedRunning, "");
 }
 
 }  // namespace

@@ -80,7 +80,7 @@ int runGloveRead(const GloveReadOptions& o) {
   spdlog::info("{}: {}; {} with error flags; {} initialisation attempts ({} failed), {} reply timeouts",
                config.name, countersText(c), c.samplesWithErrors, c.attempts, c.attemptsFailed,
                c.replyTimeouts);
-  return run.reachedRunning ? kExitOk : kExitCheckFailed;
+  return readExitStatus(run, run.reachedRunning, config.name + ": ");
 }
 
 }  // namespace

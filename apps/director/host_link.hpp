@@ -9,6 +9,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <spdlog/spdlog.h>
@@ -65,6 +66,10 @@ inline void addReadOutputOptions(CLI::App& read, ReadOutputOptions& o) {
 struct ReadRun {
   Status started;               ///< start()'s answer: nothing ran when it refused
   bool reachedRunning = false;  ///< the session was running (device::State) at least once
+  /// Why the run ended before the user stopped it: the session failed
+  /// (device::State::Failed: the link hung up or failed, or the device was
+  /// refused), with the event that said why. Empty after a healthy run.
+  std::optional<std::string> failure;
 };
 
 /// The run every `read` shares: the session's events logged at the
@@ -75,9 +80,16 @@ inline ReadRun runForRead(io::RealtimeRunner& runner, device::Session& session,
                           const ReadOutputOptions& o, const std::string& prefix, Duration settle,
                           const std::function<bool()>& settled = {}) {
   ReadRun run;
+  std::string lastProblem;
   session.onEvent([&](const device::Event& e) {
     run.reachedRunning = run.reachedRunning || session.state() == device::State::Running;
     logEvent(e, prefix + e.describe());
+    if (e.severity >= device::Severity::Warning) lastProblem = e.describe();
+    // A failed session stays failed until started again: the read is over.
+    if (session.state() == device::State::Failed && !run.failure) {
+      run.failure = lastProblem.empty() ? e.describe() : lastProblem;
+      runner.stop();
+    }
   });
   run.started = session.start();
   if (!run.started) return run;
@@ -89,6 +101,18 @@ inline ReadRun runForRead(io::RealtimeRunner& runner, device::Session& session,
   runner.runUntil(settled ? settled : std::function<bool()>([] { return false; }), settle);
   std::cout.flush();
   return run;
+}
+
+/// How a `read` exits: 1 with the reason when the session failed (a link
+/// that hung up or failed, a refused device) even at the end of
+/// --duration, else 0 when `healthy` (it ran), else 1.
+[[nodiscard]] inline int readExitStatus(const ReadRun& run, bool healthy,
+                                        const std::string& prefix) {
+  if (run.failure) {
+    spdlog::error("{}the read failed: {}", prefix, *run.failure);
+    return kExitCheckFailed;
+  }
+  return healthy ? kExitOk : kExitCheckFailed;
 }
 
 /// The shared counters in the words of a summary line.

@@ -165,7 +165,7 @@ std::vector<GloveStep> Session::identifyPlan() {
       return true;
     });
     v.optional = true;  // ?V is LIKELY only (§3.5)
-    v.onReply = [this, inner = std::move(v.onReply)](const Reply& r) {
+    v.onReply = [inner = std::move(v.onReply)](const Reply& r) {
       if (!r.ok()) return true;  // an old firmware without ?V: carry on
       return inner(r);
     };

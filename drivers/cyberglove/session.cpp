@@ -115,7 +115,8 @@ Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
     pollTimeout_.cancel();
     program_.abort();
     emit(EventCode::LinkHungUp, h.reason);
-    setState(SessionState::Idle);
+    // The vocabulary's Failed (core/device/vocabulary.hpp): the link went away.
+    setState(SessionState::Failed);
   });
 }
 

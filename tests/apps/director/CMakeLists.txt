@@ -18,7 +18,20 @@ add_test(NAME DirectorReadCli.GloveReadsTheEmulatedGlove
 add_test(NAME DirectorReadCli.EyeReadsTheEmulatedTracker
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_read_cli_test.sh $<TARGET_FILE:director> eye
           "^[0-9.]+ eye #[0-9]+ (pupil_px|LOSS-OF-TRACK)" --duration 1.5)
+# The same when the link goes away mid-read: exit 1 with the reason, at once.
+add_test(NAME DirectorReadCli.FlockReadEndsWithTheReasonWhenTheLinkHangsUp
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_hangup_cli_test.sh $<TARGET_FILE:director> flock
+          "^[0-9.]+ bird ")
+add_test(NAME DirectorReadCli.GloveReadEndsWithTheReasonWhenTheLinkHangsUp
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_hangup_cli_test.sh $<TARGET_FILE:director> glove
+          "^[0-9.]+ glove right #" --hand right)
+add_test(NAME DirectorReadCli.EyeReadEndsWithTheReasonWhenTheLinkHangsUp
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_hangup_cli_test.sh $<TARGET_FILE:director> eye
+          "^[0-9.]+ eye #")
 set_tests_properties(DirectorReadCli.GloveReadsTheEmulatedGlove DirectorReadCli.EyeReadsTheEmulatedTracker
+  DirectorReadCli.FlockReadEndsWithTheReasonWhenTheLinkHangsUp
+  DirectorReadCli.GloveReadEndsWithTheReasonWhenTheLinkHangsUp
+  DirectorReadCli.EyeReadEndsWithTheReasonWhenTheLinkHangsUp
   PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 30)
 
 # Every command that reads a file, by the exit-status rule (README "Exit

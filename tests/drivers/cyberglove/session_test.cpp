@@ -531,9 +531,10 @@ TEST_F(GloveFaultTest, HangUpIsReported) {
   right->wire->hangUp("cable pulled");
   sched.runFor(100ms);
   EXPECT_EQ(right->count(Kind::LinkHungUp), 1u);
-  EXPECT_EQ(right->session->protocolState(), SessionState::Idle);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Failed);
+  EXPECT_EQ(right->session->state(), device::State::Failed);  // as every device says it
   sched.runFor(2s);  // and nothing more happens
-  EXPECT_EQ(right->session->protocolState(), SessionState::Idle);
+  EXPECT_EQ(right->session->protocolState(), SessionState::Failed);
 }
 
 // --- start-up conditions ----------------------------------------------------------------------
