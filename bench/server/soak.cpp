@@ -1,23 +1,23 @@
 // SPDX-License-Identifier: MIT
-// The soak (issue 21): `director serve --emulate` on a rig, for minutes,
-// while clients join and leave, flood POLLs, connect and say nothing, and
-// stall, and one steady 100 Hz stream client measures what a user gets.
-// Every second it samples the server's resident set, the steady client's
-// rate, misses and latency, and every device's rate, resets and losses
-// from the server's status lines; at the end, a summary.
-//
-//   bench_soak [--seconds S] [--rig FILE] [--csv FILE] [--quiet]
-//
-// Not in CI. The 10-minute figure of docs/performance.md ("Soak") is
-//   build/bin/bench_soak --seconds 600 --csv build/soak.csv
-// on a quiet machine (load below 1).
-//
-// The abuse, every 60 s (a 30 s cycle when --seconds is below 120):
-//   always   10 clients a second that connect and drop (most say HELLO,
-//            a quarter say nothing, a tenth stop mid-HELLO), and two stream
-//            clients at 100 Hz that read for 2 s and stall for 3 s
-//   0-10 s   8 POLL floods (4 read the answers, 4 never read)
-//   20-30 s  40 sockets that connect and never send a byte
+/// @file
+/// @brief The soak (issue 21): `director serve --emulate` on a rig, for minutes, while clients join
+///        and leave, flood POLLs, connect and say nothing, and stall, and one steady 100 Hz stream
+///        client measures what a user gets. Every second it samples the server's resident set, the
+///        steady client's rate, misses and latency, and every device's rate, resets and losses from
+///        the server's status lines; at the end, a summary.
+///
+///   bench_soak [--seconds S] [--rig FILE] [--csv FILE] [--quiet]
+///
+/// Not in CI. The 10-minute figure of docs/performance.md ("Soak") is
+///   build/bin/bench_soak --seconds 600 --csv build/soak.csv
+/// on a quiet machine (load below 1).
+///
+/// The abuse, every 60 s (a 30 s cycle when --seconds is below 120):
+///   always   10 clients a second that connect and drop (most say HELLO,
+///            a quarter say nothing, a tenth stop mid-HELLO), and two stream
+///            clients at 100 Hz that read for 2 s and stall for 3 s
+///   0-10 s   8 POLL floods (4 read the answers, 4 never read)
+///   20-30 s  40 sockets that connect and never send a byte
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

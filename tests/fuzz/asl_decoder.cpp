@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The ASL host decoder. An option byte picks the confirmation rule and the
-// fragmenting; the rest is the stream. Invariants: the books balance
-// (every byte fed is in a record, discarded or pending); a record survives
-// a re-encoding.
+/// @file
+/// @brief The ASL host decoder. An option byte picks the confirmation rule and the fragmenting; the
+///        rest is the stream. Invariants: the books balance (every byte fed is in a record,
+///        discarded or pending); a record survives a re-encoding.
 #include <algorithm>
 #include <vector>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// The bee's line protocol as the TCP server runs it: the line splitter
-// (the 1 MiB limit, CR LF) and the service answering each line, the bee
-// animating in virtual time (a millisecond per line, one 60 Hz cycle per
-// 17 lines, and a few cycles at the end: enough to run every program the
-// lines start, few enough to keep the target fast). Invariants: every line
-// gets at most one reply, a reply is one line of printable text within its
-// length limit, and a line longer than the limit is refused for good.
+/// @file
+/// @brief The bee's line protocol as the TCP server runs it: the line splitter (the 1 MiB limit, CR
+///        LF) and the service answering each line, the bee animating in virtual time (a millisecond
+///        per line, one 60 Hz cycle per 17 lines, and a few cycles at the end: enough to run every
+///        program the lines start, few enough to keep the target fast). Invariants: every line gets
+///        at most one reply, a reply is one line of printable text within its length limit, and a
+///        line longer than the limit is refused for good.
 #include <algorithm>
 
 #include "core/scheduler.hpp"

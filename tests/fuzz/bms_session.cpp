@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// The server side of one BMS connection (bms::ServerSession) in virtual
-// time, driven by a hostile client: the input is split into steps, each
-// step either client bytes (any fragment, served under a small budget),
-// a model update, a stretch of time, or the transport taking output.
-// Invariants: the queue stays within its bounds however the client
-// behaves; after ERROR nothing more is accepted; everything that leaves is
-// a well-formed server message.
+/// @file
+/// @brief The server side of one BMS connection (bms::ServerSession) in virtual time, driven by a
+///        hostile client: the input is split into steps, each step either client bytes (any
+///        fragment, served under a small budget), a model update, a stretch of time, or the
+///        transport taking output. Invariants: the queue stays within its bounds however the client
+///        behaves; after ERROR nothing more is accepted; everything that leaves is a well-formed
+///        server message.
 #include <algorithm>
 
 #include "core/bms/frame_source.hpp"

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The BMS wire decoders, both directions, and the client's protocol checks
-// (bms::ClientSession) fed a hostile server's bytes. The first byte picks
-// the fragmenting. Invariants: a decoded message re-encodes to the very
-// bytes it came from (one layout table both ways); the decoder holds at
-// most one partial message; the client session ends on a violation and
-// never takes records it was not promised.
+/// @file
+/// @brief The BMS wire decoders, both directions, and the client's protocol checks
+///        (bms::ClientSession) fed a hostile server's bytes. The first byte picks the fragmenting.
+///        Invariants: a decoded message re-encodes to the very bytes it came from (one layout table
+///        both ways); the decoder holds at most one partial message; the client session ends on a
+///        violation and never takes records it was not promised.
 #include <algorithm>
 
 #include "core/bms/client_session.hpp"

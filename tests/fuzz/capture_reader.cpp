@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Capture files (docs/capture-format.md) as `director capture show` reads
-// them: decode, coalesce, format. Invariants: a decoded capture re-encodes
-// to the bytes it was read from, up to where it stopped; the text printed
-// holds no control byte but its newlines.
+/// @file
+/// @brief Capture files (docs/capture-format.md) as `director capture show` reads them: decode,
+///        coalesce, format. Invariants: a decoded capture re-encodes to the bytes it was read from,
+///        up to where it stopped; the text printed holds no control byte but its newlines.
 #include <algorithm>
 
 #include "core/capture/capture.hpp"

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The Flock of Birds host decoder and the device-side command parser. The
-// first byte picks the expected record shape and the fragmenting; the rest
-// is the byte stream. Invariant: every byte is a record, a reply,
-// discarded, or held in one partial record.
+/// @file
+/// @brief libFuzzer target for the Flock of Birds host decoder and the device-side command parser.
+///        The first input byte picks the expected record shape and the fragmenting; the rest is
+///        the byte stream. Invariant: every byte is a record, a reply, discarded, or held in one
+///        partial record.
 #include <algorithm>
 
 #include "drivers/flock_of_birds/codec.hpp"

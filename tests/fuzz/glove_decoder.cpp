@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The CyberGlove host decoder under every expectation and record format,
-// and the device-side command decoder. Option bytes pick the format, the
-// expectation and the fragmenting; the rest is the stream. Invariants:
-// every byte is in a frame, discarded or held (boundedly); a record never
-// carries a zero sensor byte (§4.1: zero is the frame delimiter).
+/// @file
+/// @brief The CyberGlove host decoder under every expectation and record format, and the
+///        device-side command decoder. Option bytes pick the format, the expectation and the
+///        fragmenting; the rest is the stream. Invariants: every byte is in a frame, discarded or
+///        held (boundedly); a record never carries a zero sensor byte (§4.1: zero is the frame
+///        delimiter).
 #include <algorithm>
 
 #include "drivers/cyberglove/codec.hpp"

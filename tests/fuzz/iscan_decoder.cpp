@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The ISCAN host decoder. Option bytes pick the channel layout, the
-// confirmation rule and the fragmenting; the rest is the stream.
-// Invariants: the books balance (every byte fed is in a record, discarded
-// or pending); no word is one the device cannot send (a high byte of 0x44,
-// §2.7).
+/// @file
+/// @brief The ISCAN host decoder. Option bytes pick the channel layout, the confirmation rule and
+///        the fragmenting; the rest is the stream. Invariants: the books balance (every byte fed is
+///        in a record, discarded or pending); no word is one the device cannot send (a high byte of
+///        0x44, §2.7).
 #include <algorithm>
 #include <vector>
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Motion scripts (core/motion/script, docs/motion-scripts.md) as `--motion FILE` reads them.
-// Invariants: the loader returns a value or an error that says why, never
-// throws and never hangs (alias bombs and repeated keys included).
+/// @file
+/// @brief Motion scripts (core/motion/script, docs/motion-scripts.md) as `--motion FILE` reads
+///        them. Invariants: the loader returns a value or an error that says why, never throws and
+///        never hangs (alias bombs and repeated keys included).
 #include <cmath>
 #include <string_view>
 

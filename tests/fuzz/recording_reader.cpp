@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Body-data recordings (docs/bodydata-format.md) read the way
-// RecordingReader reads a file, in fragments. The first byte picks the
-// fragment size. Invariants: what the decoder buffers stays within one
-// entry and one fragment; every entry read re-encodes to the same frame;
-// it ends once, cleanly, torn or damaged.
+/// @file
+/// @brief Body-data recordings (docs/bodydata-format.md) read the way RecordingReader reads a file,
+///        in fragments. The first byte picks the fragment size. Invariants: what the decoder
+///        buffers stays within one entry and one fragment; every entry read re-encodes to the same
+///        frame; it ends once, cleanly, torn or damaged.
 #include <algorithm>
 
 #include "core/bms/recording.hpp"

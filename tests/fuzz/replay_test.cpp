@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Every fuzz target, in every CI build (GCC, and GCC with ASan and UBSan):
-// its seeds (seeds.hpp), every input in tests/fuzz/regressions/<target>/
-// (each one a crash or hang the fuzzer found, kept so it stays fixed) and
-// a few thousand mutations of the seeds, seeded so a failure replays. The
-// long coverage-guided runs are the `fuzz` preset's (`make fuzz`).
+/// @file
+/// @brief Every fuzz target, in every CI build (GCC, and GCC with ASan and UBSan): its seeds
+///        (seeds.hpp), every input in tests/fuzz/regressions/<target>/ (each one a crash or hang
+///        the fuzzer found, kept so it stays fixed) and a few thousand mutations of the seeds,
+///        seeded so a failure replays. The long coverage-guided runs are the `fuzz` preset's (`make
+///        fuzz`).
 #include <gtest/gtest.h>
 
 #include <filesystem>

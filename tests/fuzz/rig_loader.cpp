@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Rig files (rig/rig_file, docs/rig.md) as `director serve --rig` reads them.
-// Invariants: the loader returns a value or an error that says why, never
-// throws and never hangs (alias bombs and repeated keys included).
+/// @file
+/// @brief Rig files (rig/rig_file, docs/rig.md) as `director serve --rig` reads them. Invariants:
+///        the loader returns a value or an error that says why, never throws and never hangs (alias
+///        bombs and repeated keys included).
 #include <string_view>
 
 #include "rig/rig_file.hpp"

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Scenario files (scenario/scenario_file, docs/scenarios.md) as `director bench` reads them.
-// Invariants: the loader returns a value or an error that says why, never
-// throws and never hangs (alias bombs and repeated keys included).
+/// @file
+/// @brief Scenario files (scenario/scenario_file, docs/scenarios.md) as `director bench` reads
+///        them. Invariants: the loader returns a value or an error that says why, never throws and
+///        never hangs (alias bombs and repeated keys included).
 #include <string_view>
 
 #include "scenario/scenario_file.hpp"

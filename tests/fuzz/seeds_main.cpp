@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// fuzz_seeds ROOT OUT: writes each fuzz target's seed corpus (seeds.hpp),
-// taken from the repository at ROOT, to OUT/<target>/seed-NNN, for
-// libFuzzer (`make fuzz`).
+/// @file
+/// @brief fuzz_seeds ROOT OUT: writes each fuzz target's seed corpus (seeds.hpp), taken from the
+///        repository at ROOT, to OUT/<target>/seed-NNN, for libFuzzer (`make fuzz`).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Ring 4 under abuse: `director serve --rig scenarios/rig-thesis.yaml
-// --emulate` as a child process (every device emulated on a pty, in the
-// server's own process and thread), a steady 100 Hz stream client, and
-// meanwhile eight clients flooding POLLs (four never read what comes back)
-// and a hundred clients that connect and drop. Every device keeps its rate
-// (the server's own status lines) and the steady client misses nothing.
+/// @file
+/// @brief Ring 4 under abuse: `director serve --rig scenarios/rig-thesis.yaml --emulate` as a child
+///        process (every device emulated on a pty, in the server's own process and thread), a
+///        steady 100 Hz stream client, and meanwhile eight clients flooding POLLs (four never read
+///        what comes back) and a hundred clients that connect and drop. Every device keeps its rate
+///        (the server's own status lines) and the steady client misses nothing.
 #include <gtest/gtest.h>
 #include <signal.h>
 

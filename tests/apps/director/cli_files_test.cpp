@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Every command that reads a file, as a careless user runs it: a directory
-// or a missing file names the path and the reason; an oversized or endless
-// file is refused with its limit; a repeated YAML key names the file and
-// both lines; damaged recordings and captures end every reader by one rule
-// (0 read to the end, 1 damaged part way and said so, 2 unusable), and
-// text from a capture cannot drive the terminal.
+/// @file
+/// @brief Every command that reads a file, as a careless user runs it: a directory or a missing
+///        file names the path and the reason; an oversized or endless file is refused with its
+///        limit; a repeated YAML key names the file and both lines; damaged recordings and captures
+///        end every reader by one rule (0 read to the end, 1 damaged part way and said so, 2
+///        unusable), and text from a capture cannot drive the terminal.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// `director bee` under abuse, measured from outside as a user would see it
-// (its resident set in /proc): a client that writes commands and never
-// reads, a hundred clients that ask for frames and never read, hundreds of
-// connections holding half a 1 MiB line, and clients holding half a line
-// after a good one. Memory stays within the documented bounds
-// (docs/limits.md) and returns to where it was once they leave.
+/// @file
+/// @brief `director bee` under abuse, measured from outside as a user would see it (its resident
+///        set in /proc): a client that writes commands and never reads, a hundred clients that ask
+///        for frames and never read, hundreds of connections holding half a 1 MiB line, and clients
+///        holding half a line after a good one. Memory stays within the documented bounds
+///        (docs/limits.md) and returns to where it was once they leave.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
