@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <iostream>
 
@@ -22,6 +23,7 @@ namespace {
 using test::collect;
 using test::Collected;
 using test::everyByteValue;
+using test::floodFor;
 
 DeviceLinkOptions noReconnect() {
   DeviceLinkOptions o;
@@ -38,6 +40,19 @@ class PtyTest : public ::testing::Test {
     auto pty = PtyDeviceLink::open(runner, s, symlink, o, status);
     EXPECT_TRUE(status) << status.toString();
     return pty;
+  }
+  /// The slave opened as a bare host would (non-blocking, raw, at the
+  /// settings the link gave it), without a host end: -1 if it cannot be.
+  static int openBareHost(const PtyDeviceLink& pty) {
+    const int fd = ::open(pty.path().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return -1;
+    termios t{};
+    if (::tcgetattr(fd, &t) == 0) {
+      ::cfmakeraw(&t);
+      if (::tcsetattr(fd, TCSANOW, &t) == 0) return fd;
+    }
+    ::close(fd);
+    return -1;
   }
   std::unique_ptr<SerialPortHostEnd> openHost(const std::string& path,
                                               const link::LineSettings& s) {
@@ -274,31 +289,13 @@ TEST_F(PtyTest, ReceiveBufferHoldsWhileNotReceivingAndDropsOverflow) {
 TEST_F(PtyTest, AHostWritingFasterThanTheLineIsHeldBackNotBuffered) {
   const auto settings = link::serial8N1(9600);
   auto pty = openPty(settings);
-  const int fd = ::open(pty->path().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  const int fd = openBareHost(*pty);
   ASSERT_GE(fd, 0);
-  termios t{};
-  ASSERT_EQ(::tcgetattr(fd, &t), 0);
-  ::cfmakeraw(&t);
-  ::cfsetispeed(&t, B9600);
-  ::cfsetospeed(&t, B9600);
-  ASSERT_EQ(::tcsetattr(fd, TCSANOW, &t), 0);
   ASSERT_TRUE(runner.runUntil([&] { return pty->hostAttached(); }, 2s));
   Collected atDevice;
   collect(pty->device(), atDevice);
   const auto data = everyByteValue(4 << 20);
-  std::size_t written = 0;
-  std::size_t mostHeld = 0;
-  PeriodicTimer writer(runner);
-  writer.startHz(runner.now(), 200, [&](std::int64_t, Instant) {
-    for (;;) {
-      const ssize_t n = ::write(fd, data.data() + written, data.size() - written);
-      if (n <= 0) break;
-      written += static_cast<std::size_t>(n);
-    }
-    mostHeld = std::max(mostHeld, pty->hostBacklog());
-  });
-  runner.runUntil([] { return false; }, 1500ms);
-  writer.stop();
+  const auto [written, mostHeld] = floodFor(runner, fd, data, *pty, 1500ms);
   // What the kernel's pty buffers take (tens of KiB), the 4 KiB transmit
   // buffer, one 4 KiB read and 1.5 s of a 960-byte-a-second line.
   EXPECT_LT(written, 160'000u) << "the emulator kept reading a host faster than its line";
@@ -307,6 +304,38 @@ TEST_F(PtyTest, AHostWritingFasterThanTheLineIsHeldBackNotBuffered) {
   EXPECT_LT(atDevice.bytes.size(), 1700u);  // at its pace: 1.5 s of 960 bytes a second
   EXPECT_TRUE(std::equal(atDevice.bytes.begin(), atDevice.bytes.end(), data.begin()));
   EXPECT_EQ(pty->counters().bytesDroppedOverflow, 0u);
+  ::close(fd);
+}
+
+// A host that opens the pty and never reads: the kernel's pty buffers fill,
+// then the device end holds at most hostReceiveBuffer (64 KiB) and loses
+// the rest, counted, as the host's UART would overrun; what the host reads
+// when it does is the start of what was sent, in order.
+TEST_F(PtyTest, AHostThatDoesNotReadLosesWhatIsBeyondItsReceiveBuffer) {
+  const auto settings = link::serial8N1(4000000);
+  auto pty = openPty(settings);
+  const int fd = openBareHost(*pty);
+  ASSERT_GE(fd, 0);
+  ASSERT_TRUE(runner.runUntil([&] { return pty->hostAttached(); }, 2s));
+  constexpr std::size_t kSent = 256 * 1024;
+  const auto data = everyByteValue(kSent);
+  pty->device().write(data);
+  ASSERT_TRUE(runner.runUntil(
+      [&] { return pty->stats(link::Direction::DeviceToHost).bytesDelivered == kSent; }, 5s));
+  const std::uint64_t lost = pty->counters().bytesDiscardedNoPeer;
+  EXPECT_LE(lost, kSent - 64 * 1024) << "lost before the receive buffer was full";
+  EXPECT_GE(lost, 64 * 1024u) << "the kernel cannot hold " << kSent - lost - 64 * 1024;
+  std::vector<std::uint8_t> got;
+  std::array<std::uint8_t, 4096> chunk{};
+  runner.runUntil(
+      [&] {
+        for (ssize_t n; (n = ::read(fd, chunk.data(), chunk.size())) > 0;)
+          got.insert(got.end(), chunk.begin(), chunk.begin() + n);
+        return got.size() >= kSent - lost;
+      },
+      3s);
+  EXPECT_EQ(got.size(), kSent - lost);
+  EXPECT_TRUE(std::equal(got.begin(), got.end(), data.begin()));
   ::close(fd);
 }
 

@@ -3,7 +3,12 @@
 /// @brief Ring 3: the raw TCP device end (server) and host end (client) on loopback.
 #include "io/tcp.hpp"
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <algorithm>
 
 #include "io/link_spec.hpp"
 #include "tests/io/io_test_support.hpp"
@@ -14,6 +19,7 @@ namespace {
 using test::collect;
 using test::Collected;
 using test::everyByteValue;
+using test::floodFor;
 
 class TcpTest : public ::testing::Test {
  protected:
@@ -56,6 +62,39 @@ TEST_F(TcpTest, RoundTripIsIntactAndPaced) {
   EXPECT_EQ(atDevice.bytes, up);
   // 2000 characters at 115200 8N1 take 173.6 ms on the line.
   EXPECT_GE(atHost.at.back(), settings.charactersEnd(start, 2000));
+}
+
+// A host writing to an emulator's socket as fast as the kernel takes it:
+// the device end holds at most the host's transmit buffer (4 KiB) and one
+// read, and reads again only as the line carries the bytes, so what the
+// device gets is what was written, in order, at the line's pace (the rest
+// waits in the kernel's socket buffers, or in the host's write).
+TEST_F(TcpTest, AHostWritingFasterThanTheLineIsHeldBackNotBuffered) {
+  const auto settings = link::serial8N1(115200);
+  auto server = listen(settings, false);
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  address.sin_port = htons(server->port());
+  ::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);  // EINPROGRESS
+  ASSERT_TRUE(runner.runUntil([&] { return server->hostAttached(); }, 2s));
+  Collected atDevice;
+  collect(server->device(), atDevice);
+  const auto data = everyByteValue(32 << 20);
+  const Instant start = runner.now();
+  const auto [written, mostHeld] = floodFor(runner, fd, data, *server, 1s);
+  const double seconds = toSeconds(runner.now() - start);
+  EXPECT_LE(mostHeld, 4096u + 4096u);
+  // The line kept carrying, at its pace (11 520 bytes a second), resuming
+  // the reads as it went (more than the first 8 KiB arrived).
+  EXPECT_GT(static_cast<double>(atDevice.bytes.size()), 0.8 * 11520 * seconds);
+  EXPECT_LT(static_cast<double>(atDevice.bytes.size()), 1.1 * 11520 * seconds + 64);
+  EXPECT_GT(written, atDevice.bytes.size() + 4096) << "the host was never ahead of the line";
+  EXPECT_TRUE(std::equal(atDevice.bytes.begin(), atDevice.bytes.end(), data.begin()));
+  EXPECT_EQ(server->counters().bytesDroppedOverflow, 0u);
+  ::close(fd);
 }
 
 TEST_F(TcpTest, NoLineSettingsOrModemLinesOverRawTcp) {
