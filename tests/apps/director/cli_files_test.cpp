@@ -4,9 +4,15 @@
 ///        file names the path and the reason; an oversized or endless file is refused with its
 ///        limit; a repeated YAML key names the file and both lines; damaged recordings and captures
 ///        end every reader by one rule (0 read to the end, 1 damaged part way and said so, 2
-///        unusable), and text from a capture cannot drive the terminal.
+///        unusable), and text from a capture cannot drive the terminal. Also `director client`
+///        against a server that accepts and never answers: exit 1 with the reason.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -241,6 +247,30 @@ TEST(CliFiles, CaptureShowEscapesTextAndExitsByTheRule) {
   writeText(scratch("garbage.capture"), "not a capture");
   run = runDirector({"capture", "show", scratch("garbage.capture").string()});
   EXPECT_EQ(run.exit, 2) << run.err;
+}
+
+// A listener that never accepts: the kernel completes the TCP handshake
+// (the backlog), so the client connects and then hears nothing at all.
+TEST(CliExits, ClientGivesUpOnAServerThatNeverAnswers) {
+  const int mute = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(mute, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(::bind(mute, reinterpret_cast<sockaddr*>(&address), length), 0);
+  ASSERT_EQ(::listen(mute, 4), 0);
+  ASSERT_EQ(::getsockname(mute, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  const std::string server = "127.0.0.1:" + std::to_string(ntohs(address.sin_port));
+  const auto started = std::chrono::steady_clock::now();
+  const DirectorRun run = runDirector({"client", "--connect", server, "--handshake-timeout", "0.5"},
+                                      std::chrono::seconds(10));
+  const auto took = std::chrono::steady_clock::now() - started;
+  ::close(mute);
+  EXPECT_EQ(run.exit, 1) << run.err;
+  EXPECT_TRUE(contains(run.err, "no WELCOME from " + server)) << run.err;
+  EXPECT_EQ(run.out, "");
+  EXPECT_LT(took, std::chrono::seconds(5));
 }
 
 }  // namespace
