@@ -45,11 +45,12 @@ struct ServeStatus {
 };
 
 /// "status flock: running, 100.0 Hz, records 1234, resyncs 0, discarded 0,
-/// resets 0, lost 0" (apps/director/cmd_serve.cpp); nullopt for other lines.
+/// resets 0, lost 0, watchdog 0" (apps/director/cmd_serve.cpp; fields after
+/// `lost` are not read); nullopt for other lines.
 inline std::optional<ServeStatus> parseServeStatus(const std::string& line) {
   static const std::regex pattern(
       R"(status ([a-z-]+): [^,]*, ([0-9.]+) Hz, records (\d+), resyncs (\d+), discarded \d+, )"
-      R"(resets (\d+), lost (\d+))");
+      R"(resets (\d+), lost (\d+)(, .*)?)");
   std::smatch m;
   if (!std::regex_match(line, m, pattern)) return std::nullopt;
   return ServeStatus{m[1],
