@@ -11,15 +11,15 @@ set(fuzz_targets
   bms_wire bms_session recording_reader capture_reader bee_line
   rig_loader scenario_loader motion_loader)
 
-# The loaders' own files, not their libraries: director::rig and
-# director::scenario would bring the whole rig (io, Asio, the server) into
-# the clang build for two parsers.
+# The scenario loader's own file, not its library: director::scenario would
+# bring io, Asio and the server into the clang build for one parser. The
+# rig is sans-I/O and the scenario file takes its fault kinds from the rig's
+# device adapters (rig::deviceFaultKinds), so director::rig comes whole.
 set(fuzz_loader_sources
-  ${PROJECT_SOURCE_DIR}/rig/rig_file.cpp
   ${PROJECT_SOURCE_DIR}/scenario/scenario_file.cpp)
 set(fuzz_loader_depends
-  director::body director::motion director::link director::segment director::controller
-  director::fob_driver director::glove_driver director::eye_driver yaml-cpp)
+  director::rig director::body director::motion director::link director::segment
+  director::controller director::fob_driver director::glove_driver director::eye_driver yaml-cpp)
 set(fuzz_depends
   director::fob_driver director::glove_driver director::eye_driver director::bms
   director::capture director::creatures director::motion)
