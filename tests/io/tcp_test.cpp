@@ -82,7 +82,7 @@ TEST_F(TcpTest, AHostWritingFasterThanTheLineIsHeldBackNotBuffered) {
   ASSERT_TRUE(runner.runUntil([&] { return server->hostAttached(); }, 2s));
   Collected atDevice;
   collect(server->device(), atDevice);
-  const auto data = everyByteValue(32 << 20);
+  const auto data = everyByteValue(8 << 20);  // far ahead of an 11.5 KB/s line
   const Instant start = runner.now();
   const auto [written, mostHeld] = floodFor(runner, fd, data, *server, 1s);
   const double seconds = toSeconds(runner.now() - start);
