@@ -21,6 +21,8 @@ find_package(spdlog REQUIRED)                # logging at the program edge
 find_package(nlohmann_json 3.10 REQUIRED)    # reports, json client output
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MATLAB v5 export (libmatio-dev)
 
 enable_testing()
 include(GoogleTest)
@@ -31,9 +33,11 @@ add_subdirectory(core)
 add_subdirectory(drivers)
 add_subdirectory(emulators)
 add_subdirectory(io)
+add_subdirectory(speech)
 add_subdirectory(server)
 add_subdirectory(rig)
 add_subdirectory(scenario)
+add_subdirectory(web)
 add_subdirectory(apps/director)
 # Benchmarks report speed (docs/performance.md); the sanitizer preset leaves
 # them out, since instrumented figures mean nothing.

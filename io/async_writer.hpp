@@ -34,6 +34,12 @@ class AsyncWriter {
     if (!busy_) start();
     return bytes.size() - taken;
   }
+  /// Queues all of `bytes` if they fit within the limit, else none (a
+  /// protocol's stream must not be cut inside a message). False if not.
+  bool sendWhole(std::span<const std::uint8_t> bytes) {
+    if (bytes.size() > limit_ || backlog() > limit_ - bytes.size()) return false;
+    return send(bytes) == 0;
+  }
   /// The most bytes waiting at once (default: no limit).
   void setLimit(std::size_t bytes) { limit_ = bytes; }
   /// Bytes accepted but not yet taken by the OS.

@@ -115,6 +115,10 @@ class DeviceLink : public link::DeviceEnd {
 
   /// Hands bytes the device has put on the line to the OS.
   virtual void sendToHost(std::span<const std::uint8_t> bytes) = 0;
+  /// Characters toward the host that a UART at the host's settings received
+  /// garbled (a baud or framing mismatch); a link that can report line
+  /// errors to the host (RFC 2217's NOTIFY-LINESTATE) does.
+  virtual void garbledTowardHost(std::uint64_t characters) { (void)characters; }
   /// Closes the OS side because a hang-up fault fired.
   virtual void closeTransport() = 0;
 
@@ -133,9 +137,15 @@ class DeviceLink : public link::DeviceEnd {
   void finalHangup(const std::string& reason);
   /// Re-reads the host's settings and re-arms garbling if they changed.
   void refreshLineModel();
+  /// Drops the host's bytes still on their way to the device (a purge of
+  /// the server's transmit buffer); returns how many.
+  std::size_t purgeTowardDevice() { return toDevice_.reset(); }
+  /// The device's bytes that never reached the host, counted as discarded:
+  /// the OS link could not hand them to a host that does not read (beyond
+  /// hostReceiveBuffer), or the host threw them away unsent (a purge of the
+  /// server's receive buffer).
+  void countDiscarded(std::size_t bytes) { counters_.bytesDiscardedNoPeer += bytes; }
   [[nodiscard]] const DeviceLinkOptions& options() const { return options_; }
-  /// Bytes the OS link could not hand the host (it does not read).
-  void countUnread(std::size_t bytes) { counters_.bytesDiscardedNoPeer += bytes; }
   [[nodiscard]] RealtimeRunner& runner() { return runner_; }
   void markClosed() {
     open_ = false;

@@ -20,6 +20,12 @@ namespace director::io {
 /// largest file in scenarios/ is under 4 KiB (docs/limits.md).
 inline constexpr std::uint64_t kMaxTextFileBytes = 4U << 20;
 
+/// The most a body-data recording read whole may hold (docs/bodydata-format.md;
+/// motion from a recording, `convert --format bvh`): 128 MiB, hours of
+/// every part at 100 Hz. Readers that stream a recording (play, convert to
+/// CSV) have no such limit.
+inline constexpr std::uint64_t kMaxRecordingFileBytes = 128U << 20;
+
 /// Reads a whole file of at most `maxBytes`. On failure returns nothing and
 /// says why in `status`, naming the path: it cannot be opened (the OS's
 /// reason), it is a directory, it is larger than `maxBytes` (also for a

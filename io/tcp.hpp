@@ -59,6 +59,17 @@ Status listenOn(boost::asio::ip::tcp::acceptor& acceptor, const std::string& hos
 /// not yet acknowledged by the peer); 0 if the kernel does not say.
 [[nodiscard]] std::size_t kernelSendQueue(boost::asio::ip::tcp::socket& socket);
 
+// --- connecting -------------------------------------------------------------
+
+namespace detail {
+/// Resolves host and connects `socket` (blocking), with TCP_NODELAY so
+/// small records are not held back. `where` names the peer in reasons.
+Status connectTcp(RealtimeRunner& runner, boost::asio::ip::tcp::socket& socket,
+                  const std::string& host, std::uint16_t port);
+/// "host:port", an IPv6 host in brackets.
+[[nodiscard]] std::string hostPortText(const std::string& host, std::uint16_t port);
+}  // namespace detail
+
 class TcpHostEnd final : public detail::StreamHostEnd<boost::asio::ip::tcp::socket> {
  public:
   /// Connects to host:port (blocking until connected or refused). `settings`
@@ -88,7 +99,9 @@ class TcpHostEnd final : public detail::StreamHostEnd<boost::asio::ip::tcp::sock
   link::LineSettings settings_;
 };
 
-class TcpDeviceLink final : public DeviceLink {
+/// An emulator's TCP server. RFC 2217's server (io/rfc2217.hpp) is this
+/// server with a protocol on the connection: the hooks below.
+class TcpDeviceLink : public DeviceLink {
  public:
   /// Listens on host:port (port 0: any free port; path() tells which).
   static std::unique_ptr<TcpDeviceLink> listen(RealtimeRunner& runner, const std::string& host,
@@ -108,12 +121,39 @@ class TcpDeviceLink final : public DeviceLink {
   }
   void close() override;
 
- private:
+ protected:
   TcpDeviceLink(RealtimeRunner& runner, const link::LineSettings& settings,
                 const DeviceLinkOptions& options, boost::asio::ip::tcp::acceptor acceptor);
-  void sendToHost(std::span<const std::uint8_t> bytes) override;
-  void closeTransport() override;
+  /// Binds and listens on host:port by listenOn() (an empty host is
+  /// 127.0.0.1; a non-loopback one needs options.allowRemote); nullopt with
+  /// the reason in `status` on failure.
+  static std::optional<boost::asio::ip::tcp::acceptor> bindAcceptor(
+      RealtimeRunner& runner, const std::string& host, std::uint16_t port,
+      const DeviceLinkOptions& options, Status& status);
+  /// Starts accepting; a subclass calls it once constructed.
   void accept();
+
+  /// A host connected (before hostArrived()).
+  virtual void connectionOpened() {}
+  /// Bytes read from the connection; raw TCP hands them to the device.
+  virtual void connectionBytes(std::span<const std::uint8_t> bytes) { fromHost(bytes); }
+  /// The host went away (after hostLeft()).
+  virtual void connectionClosed() {}
+  /// Writes bytes to the connection as they are, all or none: none while
+  /// the host leaves more than DeviceLinkOptions::hostReceiveBuffer unread
+  /// (a Telnet stream cut inside a command would lose its framing). False
+  /// if they were not queued.
+  bool sendRaw(std::span<const std::uint8_t> bytes);
+  /// Forgets what waits to be written to the connection; returns how many.
+  std::size_t discardUnsent() { return writer_.discard(); }
+  [[nodiscard]] const std::string& peer() const { return peer_; }
+
+  /// Raw TCP: what fits within hostReceiveBuffer is queued, the rest of a
+  /// host that does not read is counted as discarded.
+  void sendToHost(std::span<const std::uint8_t> bytes) override;
+
+ private:
+  void closeTransport() override;
   void startRead();
   void dropConnection();
 

@@ -49,8 +49,16 @@ DirectorWiring::DirectorWiring(Executor& executor, const LoadedScenario& l, Inst
     }
     r.utterances.push_back({toSeconds(u.start - origin), toSeconds(u.end - origin), u.text()});
   }
-  speech = std::make_unique<control::TranscriptPlayer>(
-      executor, std::move(words), fromSeconds(l.scenario.recognitionLatencySeconds));
+  if (l.scenario.heard.empty()) {
+    speech = std::make_unique<control::TranscriptPlayer>(
+        executor, std::move(words), fromSeconds(l.scenario.recognitionLatencySeconds));
+  } else {
+    // Recognised audio: the same words, each at the instant it was heard.
+    std::vector<control::TimedUtterance> heard;
+    for (std::size_t i = 0; i < words.size(); ++i)
+      heard.push_back({words[i], origin + (l.scenario.heard[i].deliverAt - kTimeZero)});
+    speech = std::make_unique<control::TranscriptPlayer>(executor, std::move(heard));
+  }
   mc.listen(*speech);
   speech->start();
   animator.start(executor, executor.now());

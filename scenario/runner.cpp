@@ -9,6 +9,8 @@
 #include <ctime>
 #include <memory>
 #include <sys/resource.h>
+#include <unistd.h>
+#include <utility>
 
 #include "core/device/fault_schedule.hpp"
 #include "core/motion/scripted_subject.hpp"
@@ -23,11 +25,14 @@
 namespace director::scenario {
 namespace {
 
-double cpuSeconds() {
+// This process's user and system CPU seconds so far (all its threads).
+std::pair<double, double> cpuSeconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
+  auto s = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) / 1e6;
+  };
+  return {s(u.ru_utime), s(u.ru_stime)};
 }
 
 std::string utcNow() {
@@ -69,14 +74,6 @@ std::string deviceOfTarget(const rig::DeviceLayer& layer, const std::string& tar
   return target;
 }
 
-// Every device of the layer delivering, and a frame published.
-bool streaming(rig::DeviceLayer& layer) {
-  if (!layer.frames().latest()) return false;
-  for (const auto& st : layer.status())
-    if (st.stale) return false;
-  return true;
-}
-
 std::vector<std::uint64_t> emittedSoFar(rig::RigFacade& rig) {
   std::vector<std::uint64_t> out;
   for (const auto& a : rig.layer().adapters()) out.push_back(rig.emulators().recordsSent(a->name()));
@@ -109,7 +106,7 @@ Status run(rig::RigFacade& rig, motion::ScriptedSubject& subject, bool scripted,
   // Scenario time 0: every device of the rig delivering and a frame out
   // (not SimRig::runUntilStreaming, which also waits for a frame with no
   // stale part: never, on a partial rig).
-  if (!rig.runUntil([&] { return streaming(rig.layer()); }, streamingLimit)) {
+  if (!rig.runUntil([&] { return rig.layer().streaming(); }, streamingLimit)) {
     r.notes.push_back("not every device was streaming after " +
                       std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
                                          streamingLimit).count()) +
@@ -124,7 +121,7 @@ Status run(rig::RigFacade& rig, motion::ScriptedSubject& subject, bool scripted,
   handlers.sample = [&](const bms::BodySample& s) { obs.onClientSample(s, director.mc); };
   Status cs;
   auto client = rig.connect(
-      bms::SessionConfig{body::kMaskAll, bms::toMilliHz(l.rig.modelUpdateHz), bms::Mode::Stream},
+      bms::SessionConfig{body::kMaskAll, bms::toMilliHz(l.rig.everyFrameClientHz()), bms::Mode::Stream},
       handlers, cs);
   if (!client) return {cs.code(), "BMS client: " + cs.reason()};
 
@@ -203,6 +200,9 @@ Status runLive(const LoadedScenario& l, const RunOptions& o, RunResult& r) {
   rig::LiveRigOptions lo;
   lo.server.port = 0;
   lo.seed = r.seed;
+  lo.onLinkWarning = [&r](const std::string& device, const std::string& warning) {
+    r.notes.push_back("link " + device + ": " + warning);
+  };
   rig::LiveRig live(runner, l.rig, subject, l.calibration, lo);
   return run(live, subject, o.mode != RunMode::AgainstRig, std::chrono::seconds(20), l, o, r);
 }
@@ -213,11 +213,20 @@ Status runScenario(const LoadedScenario& l, const RunOptions& o, RunResult* out)
   RunResult r;
   header(l, o, r);
   const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = cpuSeconds();
+  const auto [user0, system0] = cpuSeconds();
   const Status s = o.mode == RunMode::Virtual ? runVirtual(l, o, r) : runLive(l, o, r);
   if (!s) return s;
   r.wall.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  r.wall.cpuSeconds = cpuSeconds() - cpu0;
+  const auto [user1, system1] = cpuSeconds();
+  ProcessCpu self;
+  self.name = "director bench (emulators, drivers, model, server, client)";
+  self.pid = static_cast<int>(getpid());
+  self.userSeconds = user1 - user0;
+  self.systemSeconds = system1 - system0;
+  self.percentOfOneCore =
+      r.wall.seconds > 0 ? (self.userSeconds + self.systemSeconds) / r.wall.seconds * 100.0 : 0.0;
+  r.wall.cpuSeconds = self.userSeconds + self.systemSeconds;
+  r.wall.processes = {self};
   r.wall.scenarioSecondsPerCpuSecond =
       r.wall.cpuSeconds > 0 ? r.durationSeconds / r.wall.cpuSeconds : 0.0;
   JudgeOptions jo;

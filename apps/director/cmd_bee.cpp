@@ -20,6 +20,7 @@ struct BeeOptions {
   std::string listen = "127.0.0.1:4100";
   bool allowRemote = false;
   std::size_t maxClients = 32;
+  bool logCommands = false;
 };
 
 int runBee(const BeeOptions& options) {
@@ -37,6 +38,11 @@ int runBee(const BeeOptions& options) {
   if (!server) {
     spdlog::error("--listen: {}", status.reason());
     return status.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
+  }
+  if (options.logCommands) {
+    service.setCommandLog([](std::string_view line, std::string_view reply) {
+      std::cout << "command " << line << " -> " << reply << std::endl;
+    });
   }
   service.start(runner.now());
   warnIfRemote(config.host, server->address(),
@@ -67,6 +73,9 @@ void registerBeeCommand(CLI::App& root, Action& action) {
                   "Clients served at once (beyond them: 'error server full')")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  bee->add_flag("--log-commands", options->logCommands,
+                "Print every command line received and its reply on stdout: `command LINE -> "
+                "REPLY`");
   onChosen(bee, action, [options] { return runBee(*options); });
 }
 

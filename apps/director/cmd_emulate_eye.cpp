@@ -182,14 +182,15 @@ void registerEmulateEyeCommand(CLI::App& emulate, Action& action) {
       ->capture_default_str();
   eye->add_option("--baud", o->baud, "Line speed (8N1); default 115200 (iscan) or 57600 (asl)");
   eye->add_option("--link", o->link,
-                  std::string("Where to serve: ") + std::string(io::kLinkSpecHelp))
+                  std::string("Where to serve: ") + std::string(io::kDeviceLinkSpecHelp))
       ->capture_default_str();
   addAllowRemoteFlag(eye, o->allowRemote);
   eye->add_option("--raw-motion", o->rawMotion,
                   "Raw eye script (docs/eyetracker.md, 'Raw motion scripts'); default: a "
                   "built-in ten-second nine-point tour with one blink");
   eye->add_option("--motion", o->motion,
-                  "Body motion: a built-in (`director motion list`) or a motion-script file; "
+                  "Body motion: a built-in (`director motion list`), a motion-script file or a "
+                  "body-data recording; "
                   "the eye angles through the nominal nine-point calibration");
   eye->add_option("--channels", o->channels,
                   "ISCAN channels in DQW order: pupil_h, pupil_v, cr_h, cr_v, pupil_diameter, "

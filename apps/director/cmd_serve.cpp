@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT] [--motion NAME|FILE]
-///        [--calibration FILE]`: the Body Model Server on a rig (docs/rig.md). Prints `listening
-///        HOST:PORT` and `link <device> <spec> <path>` per link, then a status line per device
-///        every second; logs device events; stops cleanly on SIGINT/SIGTERM.
-#include <filesystem>
+/// @brief `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT] [--allow-remote]
+///        [--motion NAME|FILE] [--calibration FILE]`: the Body Model Server on a rig
+///        (docs/rig.md). Prints `listening HOST:PORT` and `link <device> <spec> <path>` per link,
+///        then a status line per device every second; logs device events; stops cleanly on
+///        SIGINT/SIGTERM.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -14,9 +14,7 @@
 #include "apps/director/commands.hpp"
 #include "apps/director/event_log.hpp"
 #include "apps/director/listen.hpp"
-#include "apps/director/motion_file.hpp"
-#include "core/body/calibration.hpp"
-#include "io/file.hpp"
+#include "apps/director/rig_setup.hpp"
 #include "io/signals.hpp"
 #include "rig/live/live_rig.hpp"
 #include "server/bms_client.hpp"
@@ -36,75 +34,29 @@ struct ServeOptions {
   std::uint64_t seed = 1;
 };
 
-std::string statusLine(const rig::DeviceStatus& s) {
-  const device::Counters& c = s.counters;
-  return fmt::format("status {}: {}{}, {:.1f} Hz, records {}, resyncs {}, discarded {}, resets {}, "
-                     "lost {}, watchdog {}",
-                     s.name, s.state.empty() ? "-" : s.state, s.stale ? " (stale)" : "", s.rateHz,
-                     c.records, c.resyncs, c.bytesDiscarded, c.reinitialisations, c.recordsLost,
-                     c.watchdogExpiries);
-}
-
 int runServe(const ServeOptions& o) {
-  Status status;
-  const std::string text = io::readTextFile(o.rig, status);
-  if (!status) {
-    spdlog::error("--rig: {}", status.reason());
-    return kExitUsage;
-  }
-  rig::RigFile rigFile;
-  if (Status s = rig::parseRigFile(text, o.rig, &rigFile); !s) {
-    spdlog::error("{}", s.reason());
-    return kExitUsage;
-  }
-  if (o.emulate) rigFile.forceEmulators();
+  RigSetup setup;
+  if (!prepareRig({o.rig, o.emulate, o.motion, o.calibration}, &setup)) return kExitUsage;
   // HOST:0 picks a free port (printed on the `listening` line).
   const auto endpoint = parseListenOption(o.listen);
   if (!endpoint) return kExitUsage;
-
-  motion::MotionScript script;
-  std::string motionName;
-  if (!loadMotionScript(o.motion, &script, &motionName)) return kExitUsage;
-  const motion::ScriptedSubject subject = motion::ScriptedSubject::nominal(rigFile.body, script);
-
-  // The calibration the body model uses: --calibration, else the rig
-  // file's, else (emulated devices) the emulated subject's own, else the
-  // rig's nominal subject.
-  bool anyEmulated = false;
-  for (const auto& [device, link] : rigFile.links()) anyEmulated = anyEmulated || rig::isEmulator(link);
-  std::string calibrationPath = o.calibration;
-  if (calibrationPath.empty() && rigFile.calibrationFile) {
-    const std::filesystem::path p(*rigFile.calibrationFile);
-    calibrationPath =
-        p.is_absolute() ? p.string() : (std::filesystem::path(o.rig).parent_path() / p).string();
-  }
-  body::SubjectCalibration calibration =
-      anyEmulated ? subject.model().subject() : body::SubjectCalibration::nominal(rigFile.body);
-  std::string calibrationName = anyEmulated ? "the emulated subject's" : "nominal";
-  if (!calibrationPath.empty()) {
-    const std::string c = io::readTextFile(calibrationPath, status);
-    if (!status) {
-      spdlog::error("calibration: {}", status.reason());
-      return kExitUsage;
-    }
-    body::SubjectCalibration parsed;
-    if (Status s = body::parseCalibration(c, body::SubjectCalibration::nominal(rigFile.body), &parsed);
-        !s) {
-      spdlog::error("{}: {}", calibrationPath, s.reason());
-      return kExitUsage;
-    }
-    calibration = parsed;
-    calibrationName = calibrationPath;
-  }
+  const rig::RigFile& rigFile = setup.rigFile;
+  motion::ScriptedSubject& subject = *setup.subject;
 
   io::RealtimeRunner runner;
+  // The script's time 0 is now, so `start: 5` in a motion script is 5 s
+  // after the server starts (not 5 s after the machine booted).
+  subject.setStart(runner.now());
   rig::LiveRigOptions options;
   options.server.address = endpoint->first;
   options.server.port = endpoint->second;
   options.server.allowRemote = o.allowRemote;
   options.server.maxClients = o.maxClients;
   options.seed = o.seed;
-  rig::LiveRig live(runner, rigFile, subject, calibration, options);
+  options.onLinkWarning = [](const std::string& device, const std::string& warning) {
+    spdlog::warn("{}: {}", device, warning);
+  };
+  rig::LiveRig live(runner, rigFile, subject, setup.calibration, options);
   if (Status s = live.start(); !s) {
     spdlog::error("{}", s.reason());
     return s.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
@@ -117,8 +69,9 @@ int runServe(const ServeOptions& o) {
     std::cout << "link " << l.device << " " << l.spec << " " << l.path << "\n";
   }
   std::cout.flush();
-  spdlog::info("rig '{}': model at {} Hz; calibration: {}; emulated motion: {}", rigFile.name,
-               rigFile.modelUpdateHz, calibrationName, anyEmulated ? motionName : "none");
+  spdlog::info("rig '{}': model updates {}; calibration: {}; emulated motion: {}", rigFile.name,
+               modelUpdateText(rigFile), setup.calibrationName,
+               setup.anyEmulated ? setup.motionName : "none");
   live.layer().onDeviceEvent([](const device::Event& e) {
     logEvent(e, fmt::format("{} {}", e.device, e.describe()));
   });
@@ -136,7 +89,7 @@ int runServe(const ServeOptions& o) {
     statusTimer.startHz(runner.now() + fromSeconds(o.statusSeconds), 1.0 / o.statusSeconds,
                         [&](std::int64_t, Instant) {
                           for (const rig::DeviceStatus& s : live.layer().status())
-                            std::cout << statusLine(s) << "\n";
+                            std::cout << deviceStatusLine(s) << "\n";
                           std::cout.flush();
                         });
   }
@@ -146,7 +99,7 @@ int runServe(const ServeOptions& o) {
     live.stop("server stopping (" + std::string(name) + ")", [&] { runner.stop(); });
   });
   runner.run();
-  for (const rig::DeviceStatus& s : live.layer().status()) spdlog::info("{}", statusLine(s));
+  for (const rig::DeviceStatus& s : live.layer().status()) spdlog::info("{}", deviceStatusLine(s));
   if (live.server()) {
     const auto stats = live.server()->stats();
     spdlog::info("served {} clients; {} records sent, {} dropped for slow readers",
@@ -173,8 +126,8 @@ void registerServeCommand(CLI::App& root, Action& action) {
       ->capture_default_str();
   addAllowRemoteFlag(sub, o->allowRemote);
   sub->add_option("--motion", o->motion,
-                  "What the emulated subject does: a built-in motion (`director motion list`) "
-                  "or a motion-script file")
+                  "What the emulated subject does: a built-in motion (`director motion list`), "
+                  "a motion-script file or a body-data recording (`director record`)")
       ->capture_default_str();
   sub->add_option("--calibration", o->calibration,
                   "Subject calibration file (overrides the rig file's `calibration:`)");

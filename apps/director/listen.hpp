@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// @brief The `--listen HOST:PORT` and `--allow-remote` of every command
-///        that listens (serve, play, bee, emulate ... --link tcp:), told
-///        the same way everywhere (docs/limits.md, "Exposure").
+///        that listens (serve, live, view, play, bee, emulate ... --link
+///        tcp:|rfc2217-server:), told the same way everywhere (docs/limits.md,
+///        "Exposure").
 #pragma once
 
 #include <memory>
@@ -50,9 +51,9 @@ inline void warnIfRemote(const std::string& host, const std::string& bound,
       bound, reachable);
 }
 
-/// An emulator's device link (`director emulate ... --link`): a TCP link
-/// listens only on loopback unless `allowRemote`, and warns when it does
-/// not. nullptr with the reason in `status` (InvalidArgument: refused).
+/// An emulator's device link (`director emulate ... --link`): a TCP or
+/// RFC 2217 server link listens only on loopback unless `allowRemote`, and
+/// warns when it does not. nullptr with the reason in `status` (InvalidArgument: refused).
 inline std::unique_ptr<io::DeviceLink> openEmulatorLink(io::RealtimeRunner& runner,
                                                         const io::LinkSpec& spec,
                                                         const link::LineSettings& line,
@@ -60,7 +61,8 @@ inline std::unique_ptr<io::DeviceLink> openEmulatorLink(io::RealtimeRunner& runn
   io::DeviceLinkOptions options;
   options.allowRemote = allowRemote;
   auto link = io::openDeviceLink(runner, spec, line, status, options);
-  if (link && spec.kind == io::LinkSpec::Kind::Tcp) {
+  if (link && (spec.kind == io::LinkSpec::Kind::Tcp ||
+               spec.kind == io::LinkSpec::Kind::Rfc2217Server)) {
     warnIfRemote(spec.host, link->path(),
                  "the emulated device: any machine that reaches it can drive it (one host at a "
                  "time)");

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   registerBodyCommand(app, action);
   registerBeeCommand(app, action);
   registerDirectCommand(app, action);
+  registerListenCommand(app, action);
   registerFlockCommand(app, action);
   registerGloveCommand(app, action);
   registerEyeCommand(app, action);
@@ -50,8 +51,11 @@ int main(int argc, char** argv) {
   registerRecordCommand(app, action);
   registerPlayCommand(app, action);
   registerConvertCommand(app, action);
+  registerCalibrateCommand(app, action);
   registerServeCommand(app, action);
   registerBenchCommand(app, action);
+  registerViewCommand(app, action);
+  registerLiveCommand(app, action);
 
   try {
     app.parse(argc, argv);

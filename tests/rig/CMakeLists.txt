@@ -1,6 +1,7 @@
 director_add_test(rig
-  SOURCES rig_file_test.cpp sim_rig_test.cpp calibration_test.cpp
-  DEPENDS director::rig)
+  SOURCES rig_file_test.cpp sim_rig_test.cpp calibration_test.cpp recorded_motion_test.cpp
+          calibration_session_test.cpp features_test.cpp
+  DEPENDS director::rig director::controller)
 target_compile_definitions(test_rig PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Ring 4: `director serve --emulate` as a user runs it, read by `director client`.
@@ -13,3 +14,9 @@ director_add_test(rig_realtime
 add_dependencies(test_rig_realtime director)
 target_compile_definitions(test_rig_realtime PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>"
                            DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Ring 3: the live rig end to end over ptys (an adapter unplugged and back).
+director_add_test(rig_live_realtime
+  SOURCES live_reconnect_test.cpp
+  DEPENDS director::rig_live director::glove_emulator
+  LABELS realtime)

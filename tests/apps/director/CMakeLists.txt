@@ -43,3 +43,45 @@ director_add_test(cli_files
 add_dependencies(test_cli_files director)
 target_compile_definitions(test_cli_files PRIVATE DIRECTOR_BINARY="$<TARGET_FILE:director>"
                            DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Devices on another machine (docs/rig.md): the drivers and the bench reach
+# emulated devices through ser2net (installed by ci/setup) and RFC 2217;
+# the Flock through ser2net's own RFC 2217 client to `emulate flock --link
+# rfc2217-server`, so its reset by RTS crosses the network.
+add_test(NAME Ser2net.DriversReadThroughSer2net
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ser2net_test.sh $<TARGET_FILE:director> drivers
+          ${CMAKE_CURRENT_BINARY_DIR}/ser2net-drivers)
+add_test(NAME Ser2net.BenchAgainstARigBehindSer2net
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ser2net_test.sh $<TARGET_FILE:director> bench
+          ${CMAKE_CURRENT_BINARY_DIR}/ser2net-bench ${PROJECT_SOURCE_DIR}/tests/scenario/data/against-rig.yaml)
+set_tests_properties(Ser2net.DriversReadThroughSer2net Ser2net.BenchAgainstARigBehindSer2net
+  PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 60)
+
+# `director calibrate body --emulate --virtual`: the scripted subject performs the poses.
+add_test(NAME DirectorCalibrateCli.BodyOfAnEmulatedPerson
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli_test.sh $<TARGET_FILE:director>
+          ${PROJECT_SOURCE_DIR}/scenarios/rig-thesis.yaml)
+set_tests_properties(DirectorCalibrateCli.BodyOfAnEmulatedPerson PROPERTIES LABELS scenario TIMEOUT 60)
+
+# `director listen --audio FILE` (JSON lines and text) and `--mic` through an
+# ALSA PCM defined in a test-local configuration (the file plugin reading
+# the test's audio), on speech espeak-ng and sox make in the test.
+add_test(NAME DirectorListenCli.AudioFileAndAlsaMicrophone
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/listen_cli_test.sh $<TARGET_FILE:director>)
+set_tests_properties(DirectorListenCli.AudioFileAndAlsaMicrophone PROPERTIES LABELS speech TIMEOUT 180)
+
+# `director live` as a user runs it (ring 4, real time): the thesis 1.3
+# interaction to a `director bee` process (a rate case: ~35 s of wall clock
+# whose checks are the interaction's timing, left out of the sanitizer
+# preset, which runs the same wiring in the sub-second stdin case), and lines
+# typed on standard input.
+director_add_test(director_live
+  SOURCES live_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json
+  LABELS realtime
+  RATE_CASES "DirectorLive.Thesis13*"
+  TIMEOUT 150)
+target_include_directories(test_director_live PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(test_director_live director)
+target_compile_definitions(test_director_live PRIVATE
+  DIRECTOR_BINARY="$<TARGET_FILE:director>"
+  DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
