@@ -63,6 +63,8 @@ inline Flood floodFor(RealtimeRunner& runner, int fd, std::span<const std::uint8
   });
   runner.runUntil([] { return false; }, length);
   return flood;
+}
+
 /// Runs `done` every 5 ms on `runner` (a timer, no sleeping) until it is
 /// true or `timeout` passes: for conditions no handler of this runner
 /// changes (state on another thread or in another process).
