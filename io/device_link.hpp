@@ -18,7 +18,8 @@
 /// Host presence: while no host is attached (nobody has the pty slave open,
 /// no TCP client), bytes the device writes are discarded and counted in
 /// `bytesDiscardedNoPeer`, like a UART transmitting into an unplugged
-/// cable. When the attached host goes away the device end reports a Hangup,
+/// cable; so are bytes beyond `hostReceiveBuffer` that an attached host
+/// does not read (its UART would overrun). When the attached host goes away the device end reports a Hangup,
 /// unless `waitForReconnect` is set: then it keeps serving and resumes when
 /// the next host arrives.
 #pragma once
@@ -42,12 +43,28 @@ struct DeviceLinkOptions {
   /// Keep serving after the host disconnects (emulators that run until
   /// SIGINT); otherwise the first disconnect is a Hangup and the end closes.
   bool waitForReconnect = true;
-  /// The device's receive FIFO while setReceiving(false); beyond it bytes
-  /// are dropped and counted.
-  std::size_t receiveBuffer = 64;
+  /// The device's UART receive FIFO (a 16550A's 16 bytes), which holds
+  /// what arrives while the device does not read (setReceiving(false));
+  /// beyond it bytes are overrun: lost and counted in
+  /// EndCounters::bytesDroppedOverflow, as on SimWire.
+  std::size_t receiveBuffer = 16;
+  /// What the host may have written that the line has not yet carried: its
+  /// serial driver's transmit buffer (Linux: 4 KiB, UART_XMIT_SIZE). A pty
+  /// or a socket takes a host's writes at memory speed; beyond this the
+  /// link stops reading them until the line (paced at the baud) has carried
+  /// half, so the host's write waits as it would on a real port and the
+  /// emulator holds at most this much.
+  std::size_t hostTransmitBuffer = 4096;
+  /// What the device has sent that an attached host has not read, beyond
+  /// what the kernel's pty or socket buffers hold: a host that stops
+  /// reading loses the rest (counted in bytesDiscardedNoPeer), as its
+  /// UART would, and the emulator holds no more than this.
+  std::size_t hostReceiveBuffer = 64 * 1024;
   /// How often a pty device end checks whether a host has opened the slave
   /// while none is attached (a timer, not a busy loop).
   Duration attachProbe = std::chrono::milliseconds(10);
+  /// A TCP device end may listen on a non-loopback address (io::listenAddress).
+  bool allowRemote = false;
 };
 
 class DeviceLink : public link::DeviceEnd {
@@ -61,6 +78,9 @@ class DeviceLink : public link::DeviceEnd {
   [[nodiscard]] virtual std::string path() const = 0;
   /// True while a host is connected.
   [[nodiscard]] bool hostAttached() const { return attached_; }
+  /// Bytes read from the host that the line has not yet carried to the
+  /// device (at most about DeviceLinkOptions::hostTransmitBuffer).
+  [[nodiscard]] std::size_t hostBacklog() const { return toDevice_.backlog(); }
   /// Hosts that have attached so far.
   [[nodiscard]] std::uint64_t attachCount() const { return attachCount_; }
 
@@ -104,6 +124,10 @@ class DeviceLink : public link::DeviceEnd {
 
   /// Bytes the OS has just read from the host (timed from now()).
   void fromHost(std::span<const std::uint8_t> bytes);
+  /// Calls `readMore` at once if the host's transmit buffer has room for
+  /// another read, else once the line has carried half of it (the OS
+  /// links call this instead of reading again at once).
+  void whenHostMaySend(std::function<void()> readMore);
   /// A host connected (opened the slave, was accepted).
   void hostArrived();
   /// The host went away. With waitForReconnect the end stays open;
@@ -116,8 +140,10 @@ class DeviceLink : public link::DeviceEnd {
   /// Drops the host's bytes still on their way to the device (a purge of
   /// the server's transmit buffer); returns how many.
   std::size_t purgeTowardDevice() { return toDevice_.reset(); }
-  /// The device's bytes a host threw away unsent (a purge of the server's
-  /// receive buffer): counted as discarded.
+  /// The device's bytes that never reached the host, counted as discarded:
+  /// the OS link could not hand them to a host that does not read (beyond
+  /// hostReceiveBuffer), or the host threw them away unsent (a purge of the
+  /// server's receive buffer).
   void countDiscarded(std::size_t bytes) { counters_.bytesDiscardedNoPeer += bytes; }
   [[nodiscard]] const DeviceLinkOptions& options() const { return options_; }
   [[nodiscard]] RealtimeRunner& runner() { return runner_; }

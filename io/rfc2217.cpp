@@ -518,7 +518,7 @@ Status Rfc2217HostEnd::flushInput() {
 std::unique_ptr<Rfc2217DeviceLink> Rfc2217DeviceLink::listen(
     RealtimeRunner& runner, const std::string& host, std::uint16_t port,
     const link::LineSettings& settings, const DeviceLinkOptions& options, Status& status) {
-  auto acceptor = bindAcceptor(runner, host, port, status);
+  auto acceptor = bindAcceptor(runner, host, port, options, status);
   if (!acceptor) return nullptr;
   std::unique_ptr<Rfc2217DeviceLink> link(
       new Rfc2217DeviceLink(runner, settings, options, std::move(*acceptor)));
@@ -686,7 +686,7 @@ void Rfc2217DeviceLink::sendToHost(std::span<const std::uint8_t> bytes) {
   }
   std::vector<std::uint8_t> wire;
   protocol_->encodeData(bytes, wire);
-  sendRaw(wire);
+  if (!sendRaw(wire)) countDiscarded(bytes.size());  // a host that does not read
 }
 
 void Rfc2217DeviceLink::garbledTowardHost(std::uint64_t) {

@@ -3,6 +3,9 @@
 /// @brief Implements tcp.hpp: Raw TCP links, as ser2net and socat expose serial ports.
 #include "io/tcp.hpp"
 
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+
 #include <algorithm>
 #include <utility>
 
@@ -24,6 +27,70 @@ Status noLineSettings(const std::string& what) {
 }
 
 }  // namespace
+
+// --- listening --------------------------------------------------------------
+
+bool isLoopback(const ip::address& address) {
+  if (address.is_v4()) return address.to_v4().is_loopback();
+  const ip::address_v6 v6 = address.to_v6();
+  if (v6.is_v4_mapped()) return ip::make_address_v4(ip::v4_mapped, v6).is_loopback();
+  return v6.is_loopback();
+}
+
+std::optional<ip::address> listenAddress(const std::string& host, bool allowRemote,
+                                         std::string_view what, Status& status) {
+  boost::system::error_code error;
+  const ip::address address =
+      host == "localhost" ? ip::address(ip::address_v4::loopback()) : ip::make_address(host, error);
+  if (error) {
+    status = {Errc::InvalidArgument,
+              "'" + host +
+                  "' is not an address to listen on: use 127.0.0.1 or localhost (this machine "
+                  "only), or an IP address of this machine with --allow-remote"};
+    return std::nullopt;
+  }
+  if (!isLoopback(address) && !allowRemote) {
+    status = {Errc::InvalidArgument,
+              "'" + host + "' is not a loopback address: listening there makes " +
+                  std::string(what) +
+                  " reachable from other machines, with no authentication; pass --allow-remote "
+                  "if that is what you want (docs/limits.md, \"Exposure\")"};
+    return std::nullopt;
+  }
+  status = Status::ok();
+  return address;
+}
+
+Status listenOn(ip::tcp::acceptor& acceptor, const std::string& host, std::uint16_t port,
+                bool allowRemote, std::string_view what, int receiveBufferBytes) {
+  Status status;
+  const auto address = listenAddress(host, allowRemote, what, status);
+  if (!address) return status;
+  boost::system::error_code error;
+  const ip::tcp::endpoint endpoint(*address, port);
+  acceptor.open(endpoint.protocol(), error);
+  if (!error) acceptor.set_option(ip::tcp::acceptor::reuse_address(true), error);
+  if (!error && receiveBufferBytes > 0) {
+    acceptor.set_option(boost::asio::socket_base::receive_buffer_size(receiveBufferBytes), error);
+  }
+  if (!error) acceptor.bind(endpoint, error);
+  if (!error) acceptor.listen(boost::asio::socket_base::max_listen_connections, error);
+  if (error) {
+    boost::system::error_code ignored;
+    acceptor.close(ignored);
+    return {Errc::IoError, "cannot listen on " + endpointText(endpoint) + ": " + error.message()};
+  }
+  return Status::ok();
+}
+
+std::size_t kernelSendQueue(ip::tcp::socket& socket) {
+  int queued = 0;
+  if (!socket.is_open() || ::ioctl(socket.native_handle(), SIOCOUTQ, &queued) != 0 || queued < 0)
+    return 0;
+  return static_cast<std::size_t>(queued);
+}
+
+// --- connecting -------------------------------------------------------------
 
 namespace detail {
 
@@ -100,25 +167,13 @@ Status TcpHostEnd::flushInput() {
 
 std::optional<ip::tcp::acceptor> TcpDeviceLink::bindAcceptor(RealtimeRunner& runner,
                                                              const std::string& host,
-                                                             std::uint16_t port, Status& status) {
-  boost::system::error_code error;
-  const ip::address address = ip::make_address(host.empty() ? "0.0.0.0" : host, error);
-  if (error) {
-    status = {Errc::InvalidArgument,
-              "'" + host + "' is not an IP address to listen on (use 127.0.0.1 or 0.0.0.0)"};
-    return std::nullopt;
-  }
+                                                             std::uint16_t port,
+                                                             const DeviceLinkOptions& options,
+                                                             Status& status) {
   ip::tcp::acceptor acceptor(runner.context());
-  const ip::tcp::endpoint endpoint(address, port);
-  acceptor.open(endpoint.protocol(), error);
-  if (!error) acceptor.set_option(ip::tcp::acceptor::reuse_address(true), error);
-  if (!error) acceptor.bind(endpoint, error);
-  if (!error) acceptor.listen(boost::asio::socket_base::max_listen_connections, error);
-  if (error) {
-    status = {Errc::IoError, "cannot listen on " + endpointText(endpoint) + ": " + error.message()};
-    return std::nullopt;
-  }
-  status = Status::ok();
+  status = listenOn(acceptor, host.empty() ? "127.0.0.1" : host, port, options.allowRemote,
+                    "the emulated device (whoever connects drives it)");
+  if (!status) return std::nullopt;
   return acceptor;
 }
 
@@ -127,7 +182,7 @@ std::unique_ptr<TcpDeviceLink> TcpDeviceLink::listen(RealtimeRunner& runner,
                                                      const link::LineSettings& settings,
                                                      const DeviceLinkOptions& options,
                                                      Status& status) {
-  auto acceptor = bindAcceptor(runner, host, port, status);
+  auto acceptor = bindAcceptor(runner, host, port, options, status);
   if (!acceptor) return nullptr;
   std::unique_ptr<TcpDeviceLink> link(
       new TcpDeviceLink(runner, settings, options, std::move(*acceptor)));
@@ -143,6 +198,7 @@ TcpDeviceLink::TcpDeviceLink(RealtimeRunner& runner, const link::LineSettings& s
       writer_(socket_, [](const boost::system::error_code&) {
         // A failed write means the host left; the read side reports it.
       }) {
+  writer_.setLimit(options.hostReceiveBuffer);
   const ip::tcp::endpoint local = acceptor_.local_endpoint();
   host_ = local.address().to_string();
   port_ = local.port();
@@ -183,7 +239,9 @@ void TcpDeviceLink::startRead() {
         if (alive.expired() || error == boost::asio::error::operation_aborted) return;
         if (n > 0) connectionBytes(std::span<const std::uint8_t>(readBuffer_.data(), n));
         if (!error) {
-          if (socket_.is_open()) startRead();
+          whenHostMaySend([this, alive] {
+            if (!alive.expired() && socket_.is_open()) startRead();
+          });
           return;
         }
         const std::string reason =
@@ -205,8 +263,12 @@ void TcpDeviceLink::dropConnection() {
   socket_.close(ignored);
 }
 
-void TcpDeviceLink::sendRaw(std::span<const std::uint8_t> bytes) {
-  if (socket_.is_open()) writer_.send(bytes);
+void TcpDeviceLink::sendToHost(std::span<const std::uint8_t> bytes) {
+  if (socket_.is_open()) countDiscarded(writer_.send(bytes));
+}
+
+bool TcpDeviceLink::sendRaw(std::span<const std::uint8_t> bytes) {
+  return socket_.is_open() && writer_.sendWhole(bytes);
 }
 
 void TcpDeviceLink::closeTransport() {

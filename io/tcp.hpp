@@ -21,11 +21,45 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "io/device_link.hpp"
 #include "io/stream_host_end.hpp"
 
 namespace director::io {
+
+// --- listening --------------------------------------------------------------
+
+/// True for an address only this machine can reach: 127.0.0.0/8, ::1 and
+/// IPv4-mapped 127.x.
+[[nodiscard]] bool isLoopback(const boost::asio::ip::address& address);
+
+/// The address a server binds for `host`: an IP address, or "localhost"
+/// (127.0.0.1). Every listener of Director (the BMS server, the bee, the
+/// emulators' TCP links) takes its address from here, so they refuse and
+/// accept the same things (docs/limits.md, "Exposure"): a non-loopback
+/// address is refused unless `allowRemote` (the `--allow-remote` flag),
+/// since a remote client can then read or drive what `what` names.
+/// nullopt with InvalidArgument in `status` otherwise.
+[[nodiscard]] std::optional<boost::asio::ip::address> listenAddress(const std::string& host,
+                                                                    bool allowRemote,
+                                                                    std::string_view what,
+                                                                    Status& status);
+
+/// Opens, binds and listens `acceptor` on listenAddress(host) and `port`
+/// (0: any free port). `receiveBufferBytes` > 0 sets SO_RCVBUF before
+/// listen(), so every accepted connection's window is sized by it from the
+/// start. InvalidArgument for a refused address, IoError (with the OS's
+/// reason) if the port cannot be bound.
+Status listenOn(boost::asio::ip::tcp::acceptor& acceptor, const std::string& host,
+                std::uint16_t port, bool allowRemote, std::string_view what,
+                int receiveBufferBytes = 0);
+
+/// Bytes a TCP socket's kernel send queue holds (SIOCOUTQ: written by us,
+/// not yet acknowledged by the peer); 0 if the kernel does not say.
+[[nodiscard]] std::size_t kernelSendQueue(boost::asio::ip::tcp::socket& socket);
+
+// --- connecting -------------------------------------------------------------
 
 namespace detail {
 /// Resolves host and connects `socket` (blocking), with TCP_NODELAY so
@@ -90,11 +124,12 @@ class TcpDeviceLink : public DeviceLink {
  protected:
   TcpDeviceLink(RealtimeRunner& runner, const link::LineSettings& settings,
                 const DeviceLinkOptions& options, boost::asio::ip::tcp::acceptor acceptor);
-  /// Binds and listens; nullopt with the reason in `status` on failure.
-  static std::optional<boost::asio::ip::tcp::acceptor> bindAcceptor(RealtimeRunner& runner,
-                                                                    const std::string& host,
-                                                                    std::uint16_t port,
-                                                                    Status& status);
+  /// Binds and listens on host:port by listenOn() (an empty host is
+  /// 127.0.0.1; a non-loopback one needs options.allowRemote); nullopt with
+  /// the reason in `status` on failure.
+  static std::optional<boost::asio::ip::tcp::acceptor> bindAcceptor(
+      RealtimeRunner& runner, const std::string& host, std::uint16_t port,
+      const DeviceLinkOptions& options, Status& status);
   /// Starts accepting; a subclass calls it once constructed.
   void accept();
 
@@ -104,13 +139,18 @@ class TcpDeviceLink : public DeviceLink {
   virtual void connectionBytes(std::span<const std::uint8_t> bytes) { fromHost(bytes); }
   /// The host went away (after hostLeft()).
   virtual void connectionClosed() {}
-  /// Writes bytes to the connection as they are.
-  void sendRaw(std::span<const std::uint8_t> bytes);
+  /// Writes bytes to the connection as they are, all or none: none while
+  /// the host leaves more than DeviceLinkOptions::hostReceiveBuffer unread
+  /// (a Telnet stream cut inside a command would lose its framing). False
+  /// if they were not queued.
+  bool sendRaw(std::span<const std::uint8_t> bytes);
   /// Forgets what waits to be written to the connection; returns how many.
   std::size_t discardUnsent() { return writer_.discard(); }
   [[nodiscard]] const std::string& peer() const { return peer_; }
 
-  void sendToHost(std::span<const std::uint8_t> bytes) override { sendRaw(bytes); }
+  /// Raw TCP: what fits within hostReceiveBuffer is queued, the rest of a
+  /// host that does not read is counted as discarded.
+  void sendToHost(std::span<const std::uint8_t> bytes) override;
 
  private:
   void closeTransport() override;

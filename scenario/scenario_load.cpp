@@ -82,7 +82,7 @@ Status loadScenarioText(std::string_view text, const fs::path& fileName, LoadedS
     const fs::path p = fs::path(sc.speechAudio).is_absolute() ? fs::path(sc.speechAudio)
                                                               : dir / sc.speechAudio;
     Status status;
-    const auto bytes = io::readFile(p, status);
+    const auto bytes = io::readFile(p, status, speech::kMaxAudioFileBytes);
     if (!status) return {status.code(), shown + ": speech.audio: " + status.reason()};
     const auto name = p.string();
     const auto clip = speech::decodeAudioFile(bytes, name, speech::kSampleRateHz, status);

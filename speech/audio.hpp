@@ -23,6 +23,12 @@ struct AudioClip {
   }
 };
 
+/// The most an audio file (`director listen --audio`, `direct --speech`, a
+/// scenario's speech: {audio}) may hold: 256 MiB, 2.3 hours at 16 kHz mono
+/// 16-bit, 25 minutes of 44.1 kHz stereo; read whole, then converted, so a
+/// clip costs about three times its file (docs/limits.md).
+inline constexpr std::uint64_t kMaxAudioFileBytes = 256U << 20;
+
 /// A WAV file's contents, or raw 16 kHz s16le mono when `raw` (files
 /// named .raw or .pcm). Errors say what the file holds instead.
 [[nodiscard]] AudioClip parseAudio(bytes::ByteSpan data, bool raw, Status& status);

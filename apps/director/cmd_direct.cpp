@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/motion_file.hpp"
 #include "apps/director/speech_input.hpp"
 #include "core/director/controller.hpp"
 #include "core/scheduler.hpp"
@@ -119,8 +120,12 @@ int runDirect(const DirectOptions& o) {
   }
   std::vector<body::BodyFrame> frames;
   if (!o.motion.empty()) {
-    const std::string text = io::readTextFile(o.motion, status);
-    if (status) frames = control::parseRecording(text, status).frames;
+    const std::string text = readMotionFile(o.motion, status);
+    if (!status) {
+      std::cerr << "director direct: " << status.reason() << "\n";
+      return kExitUsage;
+    }
+    frames = control::parseRecording(text, status).frames;
     if (!status) {
       std::cerr << "director direct: " << o.motion << ": " << status.reason() << "\n";
       return kExitUsage;
@@ -163,8 +168,12 @@ int runDirect(const DirectOptions& o) {
   control::MasterController mc(scheduler, link, config);
   mc.attach(animator);
   if (!o.partnerMotion.empty()) {
-    const std::string text = io::readTextFile(o.partnerMotion, status);
-    if (status) mc.loadMotion(control::parseRecording(text, status));
+    const std::string text = readMotionFile(o.partnerMotion, status);
+    if (!status) {
+      std::cerr << "director direct: " << status.reason() << "\n";
+      return kExitUsage;
+    }
+    mc.loadMotion(control::parseRecording(text, status));
     if (!status) {
       std::cerr << "director direct: " << o.partnerMotion << ": " << status.reason() << "\n";
       return kExitUsage;

@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/motion/scripted_subject.hpp"
 #include "core/device/fault_schedule.hpp"
@@ -33,6 +34,7 @@ struct EmulateEyeOptions {
   double rateHz = 60.0;
   std::uint32_t baud = 0;  ///< 0: the protocol's default
   std::string link = "pty";
+  bool allowRemote = false;
   std::string rawMotion;  ///< a raw eye script file
   std::string motion;     ///< a body motion (built-in name or file)
   ///< neither: the built-in nine-point tour
@@ -103,10 +105,10 @@ int runEmulateEye(const EmulateEyeOptions& o) {
   if (!spec) return usage("--link: " + specError);
 
   io::RealtimeRunner runner;
-  auto deviceLink = io::openDeviceLink(runner, *spec, line, status);
+  auto deviceLink = openEmulatorLink(runner, *spec, line, o.allowRemote, status);
   if (!deviceLink) {
     spdlog::error("{}", status.reason());
-    return kExitCheckFailed;
+    return openFailureExit(status);
   }
 
   const Instant origin = runner.now();
@@ -182,6 +184,7 @@ void registerEmulateEyeCommand(CLI::App& emulate, Action& action) {
   eye->add_option("--link", o->link,
                   std::string("Where to serve: ") + std::string(io::kDeviceLinkSpecHelp))
       ->capture_default_str();
+  addAllowRemoteFlag(eye, o->allowRemote);
   eye->add_option("--raw-motion", o->rawMotion,
                   "Raw eye script (docs/eyetracker.md, 'Raw motion scripts'); default: a "
                   "built-in ten-second nine-point tour with one blink");

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/motion/scripted_subject.hpp"
 #include "emulators/flock_of_birds/flock_device.hpp"
@@ -31,6 +32,7 @@ struct FlockOptions {
   double rateHz = 100.0;
   std::string ports = "one";
   std::string link = "pty";
+  bool allowRemote = false;
   std::string addressing = "normal";
   std::string quaternion = "matrix";
   std::vector<std::string> faults;
@@ -143,10 +145,10 @@ int runEmulateFlock(const FlockOptions& o) {
     Status status;
     const io::LinkSpec s =
         specForPort(*spec, static_cast<int>(i), portUnits[i], portUnits.size() > 1);
-    auto link = io::openDeviceLink(runner, s, config.line, status);
+    auto link = openEmulatorLink(runner, s, config.line, o.allowRemote, status);
     if (!link) {
       spdlog::error("{}: {}", s.toString(), status.reason());
-      return kExitCheckFailed;
+      return openFailureExit(status);
     }
     std::cout << "link " << portUnits[i] << " " << link->path() << "\n";
     ends.push_back(&link->device());
@@ -213,6 +215,7 @@ void registerEmulateFlockCommand(CLI::App& emulate, Action& action) {
           "pty, pty:LINKPATH, tcp:HOST:PORT or rfc2217-server:HOST:PORT (with several ports: "
           "LINKPATH<address>, PORT+i)")
       ->capture_default_str();
+  addAllowRemoteFlag(flock, o->allowRemote);
   flock->add_option("--addressing", o->addressing, "FBB addressing mode (§1.3)")
       ->check(CLI::IsMember({"normal", "expanded", "super-expanded"}))
       ->capture_default_str();

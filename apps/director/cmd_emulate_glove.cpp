@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/motion_file.hpp"
 #include "core/motion/scripted_subject.hpp"
 #include "core/device/fault_schedule.hpp"
@@ -31,6 +32,7 @@ struct GloveOptions {
   int sensors = 18;
   std::uint32_t baud = 115200;
   std::string link = "pty";
+  bool allowRemote = false;
   std::string rawMotion;
   std::string motion;
   std::vector<std::string> faults;
@@ -87,10 +89,10 @@ int runEmulateGlove(const GloveOptions& o) {
   io::RealtimeRunner runner;
   const link::LineSettings line = link::serial8N1(o.baud);
   Status status;
-  auto deviceLink = io::openDeviceLink(runner, *spec, line, status);
+  auto deviceLink = openEmulatorLink(runner, *spec, line, o.allowRemote, status);
   if (!deviceLink) {
     spdlog::error("cannot open {}: {}", spec->toString(), status.reason());
-    return kExitCheckFailed;
+    return openFailureExit(status);
   }
   // Script time 0 is when the emulator starts serving.
   const Instant start = runner.now();
@@ -159,6 +161,7 @@ void registerEmulateGloveCommand(CLI::App& emulate, Action& action) {
       ->add_option("--link", o->link,
                    std::string("Where to serve: ") + std::string(io::kDeviceLinkSpecHelp))
       ->capture_default_str();
+  addAllowRemoteFlag(glove, o->allowRemote);
   glove->add_option("--motion", o->motion,
                     "Body motion: a built-in (`director motion list`), a motion-script file or a "
                     "body-data recording, "

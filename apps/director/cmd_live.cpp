@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// @brief `director live --rig RIG [--emulate] [--motion M] [--transcript T | --stdin |
-///        --speech WAV | --mic [DEV]] [--segmenter F] [--listen H:P] [--view H:P] [--bee tcp:H:P]`: the whole
-///        system of thesis Figure 4.1 in
+///        --speech WAV | --mic [DEV]] [--segmenter F] [--listen H:P] [--view H:P]
+///        [--allow-remote] [--bee tcp:H:P]`: the whole system of thesis Figure 4.1 in
 ///        real time. The rig, the body model and the Body Model Server; the master controller fed
 ///        by a BMS client session over TCP (or in process); the creatures at 60 Hz; the bee in
 ///        process or in a `director bee` process; speech from a transcript on the wall clock,
@@ -21,6 +21,7 @@
 
 #include "apps/director/commands.hpp"
 #include "apps/director/event_log.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/rig_setup.hpp"
 #include "apps/director/segmenter_input.hpp"
 #include "apps/director/speech_input.hpp"
@@ -43,6 +44,7 @@ namespace {
 struct LiveOptions {
   RigSetupOptions rig;
   std::string listen = "127.0.0.1:" + std::to_string(server::kDefaultPort);
+  bool allowRemote = false;  ///< --listen and --view may be non-loopback
   std::string transcript;
   bool stdinLines = false;
   std::string speechFile;  ///< audio played on the wall clock from time 0
@@ -90,6 +92,7 @@ class LiveSystem {
     rig::LiveRigOptions options;
     options.server.address = listenAddress;
     options.server.port = listenPort;
+    options.server.allowRemote = o_.allowRemote;
     options.seed = o_.seed;
     options.onLinkWarning = [](const std::string& device, const std::string& warning) {
       spdlog::warn("{}: {}", device, warning);
@@ -99,9 +102,11 @@ class LiveSystem {
                                           setup_.calibration, options);
     if (Status s = rig_->start(); !s) {
       spdlog::error("{}", s.reason());
-      return kExitCheckFailed;
+      return s.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
     }
     rigStarted_ = true;
+    warnIfRemote(listenAddress, rig_->endpoint(),
+                 "the Body Model Server: any machine that reaches it reads the body data");
     std::cout << "listening " << rig_->endpoint() << "\n";
     for (const rig::LiveLink& l : rig_->links())
       std::cout << "link " << l.device << " " << l.spec << " " << l.path << "\n";
@@ -296,6 +301,7 @@ class LiveSystem {
       return kExitUsage;
     }
     config.web.root = o_.webRoot;
+    config.web.allowRemote = o_.allowRemote;
     config.hello.mode = viewer::ViewerMode::Live;
     config.hello.title = "rig '" + setup_.rigFile.name + "'";
     viewer_ = std::make_unique<viewer::ViewerServer>(runner_, config);
@@ -312,6 +318,9 @@ class LiveSystem {
       typed_.line(t.text, t.receivedAt);
       return Status::ok();
     });
+    warnIfRemote(config.web.address, viewer_->url(),
+                 "the viewer page: any machine that reaches it sees the subject and the bee and "
+                 "can type utterances to the controller");
     std::cout << "viewer " << viewer_->url() << "\n";
     spdlog::info("viewer: open {} in a browser", viewer_->url());
     return kExitOk;
@@ -399,12 +408,9 @@ class LiveSystem {
 int runLive(LiveOptions o) {  // a copy: the segmenter file is read into it
   RigSetup setup;
   if (!prepareRig(o.rig, &setup)) return kExitUsage;
-  std::string address, error;
-  std::uint16_t port = 0;
-  if (!parseListenAddress(o.listen, &address, &port, &error)) {
-    spdlog::error("--listen: {}", error);
-    return kExitUsage;
-  }
+  // HOST:0 picks a free port (printed on the `listening` line).
+  const auto endpoint = parseListenOption(o.listen);
+  if (!endpoint) return kExitUsage;
   if (!o.transcript.empty()) {
     // Checked now, played from time 0.
     Status status;
@@ -433,7 +439,7 @@ int runLive(LiveOptions o) {  // a copy: the segmenter file is read into it
   io::RealtimeRunner runner;
   LiveSystem system(runner, o, setup);
   io::StopSignals signals(runner, [&](std::string_view name) { system.stop(name); });
-  if (const int rc = system.start(address, port); rc != kExitOk) {
+  if (const int rc = system.start(endpoint->first, endpoint->second); rc != kExitOk) {
     system.stop("start failed");
     system.runUntilStopped();
     return rc;
@@ -489,13 +495,15 @@ void registerLiveCommand(CLI::App& root, Action& action) {
       ->excludes(speechFile);
   addRecogniserOptions(sub, o->recogniser);
   sub->add_option("--listen", o->listen,
-                  "The Body Model Server's address (loopback by default; port 0: any free port)")
+                  "The Body Model Server's address: loopback or localhost unless --allow-remote "
+                  "(port 0: any free port)")
       ->capture_default_str();
   sub->add_option("--segmenter", o->segmenter,
                   "Segmenter settings (docs/segmenter-file.md; `director analyze` saves them)");
   sub->add_option("--view", o->view,
                   "Serve the viewer page on HOST:PORT (e.g. 127.0.0.1:8700; port 0: any free "
-                  "port); it prints `viewer URL`");
+                  "port; loopback or localhost unless --allow-remote); it prints `viewer URL`");
+  addAllowRemoteFlag(sub, o->allowRemote);
   sub->add_option("--web-root", o->webRoot, "The page's files (the build's web/ folder)")
       ->capture_default_str();
   sub->add_option("--bee", o->bee,

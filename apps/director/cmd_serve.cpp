@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT] [--motion NAME|FILE]
-///        [--calibration FILE]`: the Body Model Server on a rig (docs/rig.md). Prints `listening
-///        HOST:PORT` and `link <device> <spec> <path>` per link, then a status line per device
-///        every second; logs device events; stops cleanly on SIGINT/SIGTERM.
+/// @brief `director serve --rig RIG.yaml [--emulate] [--listen HOST:PORT] [--allow-remote]
+///        [--motion NAME|FILE] [--calibration FILE]`: the Body Model Server on a rig
+///        (docs/rig.md). Prints `listening HOST:PORT` and `link <device> <spec> <path>` per link,
+///        then a status line per device every second; logs device events; stops cleanly on
+///        SIGINT/SIGTERM.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include "apps/director/commands.hpp"
 #include "apps/director/event_log.hpp"
+#include "apps/director/listen.hpp"
 #include "apps/director/rig_setup.hpp"
 #include "io/signals.hpp"
 #include "rig/live/live_rig.hpp"
@@ -24,6 +26,7 @@ struct ServeOptions {
   std::string rig;
   bool emulate = false;
   std::string listen = "127.0.0.1:" + std::to_string(server::kDefaultPort);
+  bool allowRemote = false;
   std::string motion = "idle";
   std::string calibration;
   double statusSeconds = 1.0;
@@ -34,12 +37,9 @@ struct ServeOptions {
 int runServe(const ServeOptions& o) {
   RigSetup setup;
   if (!prepareRig({o.rig, o.emulate, o.motion, o.calibration}, &setup)) return kExitUsage;
-  std::string address, error;
-  std::uint16_t port = 0;
-  if (!parseListenAddress(o.listen, &address, &port, &error)) {
-    spdlog::error("--listen: {}", error);
-    return kExitUsage;
-  }
+  // HOST:0 picks a free port (printed on the `listening` line).
+  const auto endpoint = parseListenOption(o.listen);
+  if (!endpoint) return kExitUsage;
   const rig::RigFile& rigFile = setup.rigFile;
   motion::ScriptedSubject& subject = *setup.subject;
 
@@ -48,8 +48,9 @@ int runServe(const ServeOptions& o) {
   // after the server starts (not 5 s after the machine booted).
   subject.setStart(runner.now());
   rig::LiveRigOptions options;
-  options.server.address = address;
-  options.server.port = port;
+  options.server.address = endpoint->first;
+  options.server.port = endpoint->second;
+  options.server.allowRemote = o.allowRemote;
   options.server.maxClients = o.maxClients;
   options.seed = o.seed;
   options.onLinkWarning = [](const std::string& device, const std::string& warning) {
@@ -58,8 +59,11 @@ int runServe(const ServeOptions& o) {
   rig::LiveRig live(runner, rigFile, subject, setup.calibration, options);
   if (Status s = live.start(); !s) {
     spdlog::error("{}", s.reason());
-    return kExitCheckFailed;
+    return s.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
   }
+  warnIfRemote(endpoint->first, live.endpoint(),
+               "the Body Model Server: any machine that reaches it reads the body data (up to "
+               "--max-clients at once)");
   std::cout << "listening " << live.endpoint() << "\n";
   for (const rig::LiveLink& l : live.links()) {
     std::cout << "link " << l.device << " " << l.spec << " " << l.path << "\n";
@@ -116,10 +120,13 @@ void registerServeCommand(CLI::App& root, Action& action) {
   sub->add_option("--rig", o->rig, "Rig file (e.g. scenarios/rig-thesis.yaml)")->required();
   sub->add_flag("--emulate", o->emulate,
                 "Run every device on a built-in emulator (on a pty), whatever the rig file says");
-  sub->add_option("--listen", o->listen, "Address and port to serve on (loopback by default; port 0: any free port)")
+  sub->add_option("--listen", o->listen,
+                  "Address and port to serve on: loopback or localhost unless --allow-remote "
+                  "(port 0: any free port)")
       ->capture_default_str();
+  addAllowRemoteFlag(sub, o->allowRemote);
   sub->add_option("--motion", o->motion,
-                  "What the emulated subject does: a built-in motion (`director motion list`) "
+                  "What the emulated subject does: a built-in motion (`director motion list`), "
                   "a motion-script file or a body-data recording (`director record`)")
       ->capture_default_str();
   sub->add_option("--calibration", o->calibration,

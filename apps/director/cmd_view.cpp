@@ -1,15 +1,16 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief `director view RECORDING.bodydata [--view HOST:PORT]`: DataView (thesis 3.4.2). Plays a
-///        body-data recording on the graphical body in the browser, coloured by the selected
-///        attention model's energy, with play, pause, seek, speed, loop and the model chosen from
-///        the page. Prints `viewer http://HOST:PORT/` and serves until SIGINT/SIGTERM.
+/// @brief `director view RECORDING.bodydata [--view HOST:PORT] [--allow-remote]`: DataView
+///        (thesis 3.4.2). Plays a body-data recording on the graphical body in the browser,
+///        coloured by the selected attention model's energy, with play, pause, seek, speed, loop
+///        and the model chosen from the page. Prints `viewer http://HOST:PORT/` and serves until SIGINT/SIGTERM.
 #include <iostream>
 #include <memory>
 
 #include <spdlog/spdlog.h>
 
 #include "apps/director/commands.hpp"
+#include "apps/director/listen.hpp"
 #include "core/bms/values.hpp"
 #include "io/signals.hpp"
 #include "server/viewer/dataview.hpp"
@@ -21,6 +22,7 @@ namespace {
 struct ViewOptions {
   std::string file;
   std::string view = "127.0.0.1:" + std::to_string(viewer::kDefaultViewPort);
+  bool allowRemote = false;
   std::string webRoot = DIRECTOR_WEB_ROOT;
   std::string model = "kinetic-energy";
   double speed = 1.0;
@@ -58,11 +60,15 @@ int runView(const ViewOptions& o) {
   config.web.root = o.webRoot;
   config.hello.mode = viewer::ViewerMode::DataView;
   config.hello.title = recording.file;
+  config.web.allowRemote = o.allowRemote;
   viewer::ViewerServer server(runner, config);
   if (Status s = server.start(); !s) {
     spdlog::error("{}", s.reason());
     return s.code() == Errc::InvalidArgument ? kExitUsage : kExitCheckFailed;
   }
+  warnIfRemote(config.web.address, server.url(),
+               "the viewer page: any machine that reaches it sees the recording and drives its "
+               "playback");
   viewer::DataViewSinks sinks;
   sinks.frame = [&](const viewer::FrameInputs& f) { server.publishFrame(f); };
   sinks.state = [&](const viewer::DataViewState& s) { server.publishDataView(s); };
@@ -99,8 +105,10 @@ void registerViewCommand(CLI::App& root, Action& action) {
       "coloured by motion energy, with play, pause, seek, speed and loop. Prints `viewer URL`.");
   sub->add_option("recording", o->file, "The recording (docs/bodydata-format.md)")->required();
   sub->add_option("--view", o->view,
-                  "HOST:PORT the page is served on (loopback by default; port 0: any free port)")
+                  "HOST:PORT the page is served on: loopback or localhost unless --allow-remote "
+                  "(port 0: any free port)")
       ->capture_default_str();
+  addAllowRemoteFlag(sub, o->allowRemote);
   sub->add_option("--web-root", o->webRoot, "The page's files (the build's web/ folder)")
       ->capture_default_str();
   sub->add_option("--model", o->model,

@@ -5,10 +5,25 @@
 
 #include <spdlog/spdlog.h>
 
+#include "core/bms/recording.hpp"
 #include "core/motion/gestures.hpp"
 #include "io/file.hpp"
 
 namespace director::app {
+
+std::string readMotionFile(const std::filesystem::path& path, Status& status) {
+  std::string text = io::readTextFile(path, status, io::kMaxRecordingFileBytes);
+  if (status && text.size() > io::kMaxTextFileBytes && !text.starts_with(bms::kRecordingMagic)) {
+    // Not a recording: a motion script, held to the text limit.
+    status = {Errc::InvalidArgument,
+              path.string() + " is " + std::to_string(text.size()) + " bytes: larger than the " +
+                  std::to_string(io::kMaxTextFileBytes >> 20) +
+                  " MiB a motion script may have (a body-data recording may have " +
+                  std::to_string(io::kMaxRecordingFileBytes >> 20) + " MiB)"};
+    return {};
+  }
+  return text;
+}
 
 bool loadMotionScript(const std::string& nameOrPath, motion::MotionScript* out, std::string* what) {
   std::string source;
@@ -17,10 +32,10 @@ bool loadMotionScript(const std::string& nameOrPath, motion::MotionScript* out, 
     *what = "built-in " + nameOrPath;
   } else {
     Status status;
-    source = io::readTextFile(nameOrPath, status);
+    source = readMotionFile(nameOrPath, status);
     if (!status) {
-      spdlog::error("{}: {} (and no built-in motion has that name: {})", nameOrPath,
-                    status.reason(), motion::builtinScriptList());
+      spdlog::error("{} (and no built-in motion is called '{}': {})", status.reason(), nameOrPath,
+                    motion::builtinScriptList());
       return false;
     }
     *what = nameOrPath;

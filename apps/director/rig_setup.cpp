@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// @brief The rig file, motion, calibration and address shared by `serve`
-///        and `live` (rig_setup.hpp).
+/// @brief The rig file, motion and calibration shared by `serve` and `live`
+///        (rig_setup.hpp).
 #include "apps/director/rig_setup.hpp"
 
 #include <filesystem>
@@ -68,18 +68,6 @@ std::string modelUpdateText(const rig::RigFile& rig) {
   return rig.modelUpdate.mode == rig::UpdateMode::Fixed
              ? fmt::format("a fixed {} Hz cycle", rig.modelUpdate.hz)
              : fmt::format("on each sample (~{} frames/s)", rig.frameRateHz());
-}
-
-bool parseListenAddress(const std::string& text, std::string* address, std::uint16_t* port,
-                        std::string* error) {
-  // HOST:0 picks a free port; parseEndpoint wants a port above 0.
-  const bool anyPort = text.size() > 2 && text.ends_with(":0");
-  auto endpoint =
-      server::parseEndpoint(anyPort ? text.substr(0, text.size() - 1) + "1" : text, error);
-  if (!endpoint) return false;
-  *address = endpoint->first;
-  *port = anyPort ? 0 : endpoint->second;
-  return true;
 }
 
 std::string deviceStatusLine(const rig::DeviceStatus& s) {

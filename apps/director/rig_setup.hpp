@@ -2,8 +2,8 @@
 /// @file
 /// @brief What `director serve` and `director live` both do before a rig
 ///        runs: the rig file (all devices emulated with --emulate), the
-///        emulated subject's motion, the body model's calibration, the
-///        --listen address, and one status line per device.
+///        emulated subject's motion, the body model's calibration, and one
+///        status line per device (the --listen address: listen.hpp).
 #pragma once
 
 #include <cstdint>
@@ -37,11 +37,6 @@ struct RigSetup {
 /// file's, else (emulated devices) the emulated subject's own, else the
 /// rig's nominal subject.
 bool prepareRig(const RigSetupOptions& options, RigSetup* out);
-
-/// "HOST:PORT" (port 0: any free port) → address and port; false with the
-/// reason in `error`.
-bool parseListenAddress(const std::string& text, std::string* address, std::uint16_t* port,
-                        std::string* error);
 
 /// How the rig's model updates, for the start-up log line: "a fixed 100 Hz
 /// cycle" or "on each sample (~630 frames/s)".

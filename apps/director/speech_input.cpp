@@ -13,7 +13,7 @@
 namespace director::app {
 
 speech::AudioClip loadSpeechAudio(const std::string& path, Status& status) {
-  const auto bytes = io::readFile(path, status);
+  const auto bytes = io::readFile(path, status, speech::kMaxAudioFileBytes);
   if (!status) return {};
   auto clip = speech::decodeAudioFile(bytes, path, speech::kSampleRateHz, status);
   if (!status) status = {status.code(), path + ": " + std::string(status.reason())};

@@ -118,7 +118,8 @@ Session::Session(Executor& executor, link::HostEnd& host, SessionConfig config)
     program_.abort();
     linkLoss_.hungUp();
     emit(EventCode::LinkHungUp, h.reason);
-    setState(SessionState::Idle);
+    // The vocabulary's Failed (core/device/vocabulary.hpp): the link went away.
+    setState(SessionState::Failed);
   });
 }
 

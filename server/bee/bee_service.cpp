@@ -3,6 +3,8 @@
 /// @brief Implements bee_service.hpp: The bee as a service.
 #include "server/bee/bee_service.hpp"
 
+#include "core/text.hpp"
+
 namespace director::beeserver {
 
 BeeService::BeeService(Executor& executor, creatures::BeeConfig config)
@@ -34,7 +36,9 @@ std::optional<std::string> BeeService::answer(std::string_view line, ClientState
   const auto fail = [&](const Status& s) {
     ++client.errors;
     ++rejected_;
-    return "error " + s.reason();
+    // Reasons quote the client's words: made printable and cut short, so a
+    // line of binary is neither echoed raw nor amplified.
+    return "error " + text::printable(s.reason(), kMaxReason);
   };
   if (!parsed.status) return fail(parsed.status);
   const auto& cmd = *parsed.command;

@@ -99,15 +99,11 @@ ViewerStats ViewerServer::stats() const {
 }
 
 bool parseViewAddress(std::string_view text, WebServerConfig& config, std::string& error) {
-  // server::parseEndpoint wants a port a client can connect to; a server
-  // may also take port 0 (any free port).
-  const bool anyPort = text.size() > 2 && text.ends_with(":0");
-  const std::string probe =
-      anyPort ? std::string(text.substr(0, text.size() - 1)) + "1" : std::string(text);
-  const auto endpoint = server::parseEndpoint(probe, &error);
+  // A server may take port 0 (any free port).
+  const auto endpoint = server::parseEndpoint(std::string(text), &error, true);
   if (!endpoint) return false;
   config.address = endpoint->first;
-  config.port = anyPort ? 0 : endpoint->second;
+  config.port = endpoint->second;
   return true;
 }
 

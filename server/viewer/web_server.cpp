@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "io/asio.hpp"  // first: Boost 1.74 Asio needs <utility> under C++20 (io/asio.hpp)
+#include "io/tcp.hpp"
 
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -51,7 +52,7 @@ bool iequals(std::string_view a, std::string_view b) {
 bool isLoopbackAddress(const std::string& address) {
   boost::system::error_code error;
   const auto a = boost::asio::ip::make_address(address, error);
-  return !error && a.is_loopback();
+  return !error && io::isLoopback(a);
 }
 
 }  // namespace
@@ -511,24 +512,15 @@ Status WebServer::start() {
             "viewer: no index.html in '" + config_.root.string() +
                 "' (the page files: build/web after a build, or --web-root DIR)"};
   }
-  beast::error_code error;
-  const auto address = boost::asio::ip::make_address(
-      config_.address == "localhost" ? std::string("127.0.0.1") : config_.address, error);
-  if (error)
-    return {Errc::InvalidArgument, "viewer: '" + config_.address + "' is not an IP address"};
   if (shared_->acceptor.is_open() || shared_->stopped)
     return {Errc::Busy, "viewer: start() once per server"};
-  tcp::acceptor& acceptor = shared_->acceptor;
-  const tcp::endpoint endpoint(address, config_.port);
-  acceptor.open(endpoint.protocol(), error);
-  if (!error) acceptor.set_option(tcp::acceptor::reuse_address(true), error);
-  if (!error) acceptor.bind(endpoint, error);
-  if (!error) acceptor.listen(boost::asio::socket_base::max_listen_connections, error);
-  if (error) {
-    beast::error_code ignored;
-    acceptor.close(ignored);
-    return {Errc::IoError, "viewer: cannot listen on " + config_.address + ":" +
-                               std::to_string(config_.port) + ": " + error.message()};
+  // The one listening rule (io::listenAddress, docs/limits.md "Exposure").
+  if (Status s = io::listenOn(shared_->acceptor, config_.address, config_.port,
+                              config_.allowRemote,
+                              "the viewer page (the body data and the bee's frames; typed "
+                              "utterances drive the controller)");
+      !s) {
+    return {s.code(), "viewer: " + s.reason()};
   }
   acceptLoop(shared_);
   return Status::ok();

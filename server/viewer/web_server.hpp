@@ -10,7 +10,8 @@
 ///   known file types are served, each with its MIME type, no caching, and
 ///   a Content-Security-Policy that lets the page load and connect to
 ///   nothing but this server.
-/// - **Loopback by default**, and while bound to a loopback address the
+/// - **Loopback by default** (another address only with `allowRemote`, as
+///   every listener: io::listenAddress), and while bound to a loopback address the
 ///   Host header must name a loopback host (a page elsewhere cannot reach
 ///   the server by DNS rebinding); a WebSocket handshake with an Origin
 ///   must come from this server's own origin (a page elsewhere cannot
@@ -56,6 +57,7 @@ inline constexpr std::size_t kLatestSlots = 4;
 
 struct WebServerConfig {
   std::string address = "127.0.0.1";   ///< loopback unless told otherwise
+  bool allowRemote = false;            ///< a non-loopback address is refused unless set
   std::uint16_t port = 0;              ///< 0: any free port (see port())
   std::filesystem::path root;          ///< the files to serve
   std::string streamPath = "/stream";  ///< the WebSocket's path

@@ -31,7 +31,7 @@ inline std::vector<std::int16_t> speak(const std::string& text, const std::strin
                           " \"" + text + "\"";
   if (std::system(cmd.c_str()) != 0) return {};
   Status status;
-  const auto bytes = io::readFile(wav, status);
+  const auto bytes = io::readFile(wav, status, kMaxAudioFileBytes);
   std::remove(wav.c_str());
   if (!status) return {};
   auto clip = parseAudio(bytes, false, status);
@@ -49,7 +49,7 @@ inline std::vector<std::int16_t> soxNoise(double seconds, const std::string& kin
   (void)seed;
   if (std::system(cmd.c_str()) != 0) return {};
   Status status;
-  const auto bytes = io::readFile(raw, status);
+  const auto bytes = io::readFile(raw, status, kMaxAudioFileBytes);
   std::remove(raw.c_str());
   if (!status) return {};
   return parseAudio(bytes, true, status).samples;

@@ -18,7 +18,20 @@ add_test(NAME DirectorReadCli.GloveReadsTheEmulatedGlove
 add_test(NAME DirectorReadCli.EyeReadsTheEmulatedTracker
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_read_cli_test.sh $<TARGET_FILE:director> eye
           "^[0-9.]+ eye #[0-9]+ (pupil_px|LOSS-OF-TRACK)" --duration 1.5)
+# The same when the link goes away mid-read: exit 1 with the reason, at once.
+add_test(NAME DirectorReadCli.FlockReadEndsWithTheReasonWhenTheLinkHangsUp
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_hangup_cli_test.sh $<TARGET_FILE:director> flock
+          "^[0-9.]+ bird ")
+add_test(NAME DirectorReadCli.GloveReadEndsWithTheReasonWhenTheLinkHangsUp
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_hangup_cli_test.sh $<TARGET_FILE:director> glove
+          "^[0-9.]+ glove right #" --hand right)
+add_test(NAME DirectorReadCli.EyeReadEndsWithTheReasonWhenTheLinkHangsUp
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/driver_hangup_cli_test.sh $<TARGET_FILE:director> eye
+          "^[0-9.]+ eye #")
 set_tests_properties(DirectorReadCli.GloveReadsTheEmulatedGlove DirectorReadCli.EyeReadsTheEmulatedTracker
+  DirectorReadCli.FlockReadEndsWithTheReasonWhenTheLinkHangsUp
+  DirectorReadCli.GloveReadEndsWithTheReasonWhenTheLinkHangsUp
+  DirectorReadCli.EyeReadEndsWithTheReasonWhenTheLinkHangsUp
   PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 30)
 
 # `director direct --segmenter`: a segmenter file that keeps no gesture
@@ -42,6 +55,14 @@ add_test(NAME DirectorLive.BadSegmenterFileIsExit2
           ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.segmenter.yaml)
 set_tests_properties(DirectorLive.BadSegmenterFileIsExit2 PROPERTIES LABELS scenario)
 
+# Every command that reads a file, by the exit-status rule (README "Exit
+# status"): directories, missing, oversized and endless files, repeated YAML
+# keys, damaged recordings and captures. About 40 short director runs.
+director_add_test(cli_files
+  SOURCES cli_files_test.cpp
+  DEPENDS director::server director::io
+  PROGRAM)
+target_compile_definitions(test_cli_files PRIVATE DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Devices on another machine (docs/rig.md): the drivers and the bench reach
 # emulated devices through ser2net (installed by ci/setup) and RFC 2217;
 # the Flock through ser2net's own RFC 2217 client to `emulate flock --link

@@ -39,11 +39,11 @@ if(DIRECTOR_BROWSER_TESTS)
     SOURCES analyzer_browser_test.cpp
     DEPENDS director::viewer nlohmann_json::nlohmann_json
     LABELS browser
+    PROGRAM
     TIMEOUT 180)
-  add_dependencies(test_analyzer_browser director director_web)
+  add_dependencies(test_analyzer_browser director_web)
   target_compile_definitions(test_analyzer_browser PRIVATE
     DIRECTOR_WEB_ROOT="${DIRECTOR_WEB_ROOT}"
-    DIRECTOR_BINARY="$<TARGET_FILE:director>"
     DIRECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DIRECTOR_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 endif()
