@@ -54,17 +54,11 @@ class Connection : public std::enable_shared_from_this<Connection> {
         lines_(config.maxLine),
         timer_(socket_.get_executor()) {}
 
-  /// Starts reading; a newcomer must send a whole line within the timeout.
-  void start() {
-    timer_.expires_after(toSteadyDuration(config_.firstLineTimeout));
-    timer_.async_wait([self = shared_from_this()](const error_code& e) {
-      if (e || !self->newcomer()) return;
-      ++self->counters_.evicted;
-      self->refuse("no whole line within " + formatDuration(self->config_.firstLineTimeout) +
-                   " of connecting");
-    });
-    read();
-  }
+  /// Starts reading. A newcomer that says nothing holds no memory and is
+  /// bounded by the newcomers' budget alone (a client may connect long
+  /// before its first command, as `director live`'s bee link does); once
+  /// its first byte arrives it must finish the line within the timeout.
+  void start() { read(); }
   /// Says why, then closes once that has been written.
   void refuse(const std::string& why) {
     if (!open_ || closeAfterWrite_) return;
@@ -152,6 +146,16 @@ class Connection : public std::enable_shared_from_this<Connection> {
     if (error) {
       close();
       return;
+    }
+    if (!confirmed_ && !firstByteSeen_) {
+      firstByteSeen_ = true;
+      timer_.expires_after(toSteadyDuration(config_.firstLineTimeout));
+      timer_.async_wait([self = shared_from_this()](const error_code& e) {
+        if (e || !self->newcomer()) return;
+        ++self->counters_.evicted;
+        self->refuse("no whole line within " + formatDuration(self->config_.firstLineTimeout) +
+                     " of its first byte");
+      });
     }
     lines_.feed(std::string_view(chunk_.data(), n));
     serve();
@@ -270,6 +274,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   bool paused_ = false;
   bool serveQueued_ = false;
   bool confirmed_ = false;
+  bool firstByteSeen_ = false;  ///< the first-line timer runs from the first byte
   bool closeAfterWrite_ = false;
 };
 

@@ -23,9 +23,11 @@
 /// Two budgets of connections: at most maxClients clients that have sent a
 /// line, and at most maxNewcomers connections that have not yet sent a
 /// whole line; beyond the second the oldest newcomer is closed, and a
-/// newcomer that sends no whole line within firstLineTimeout is closed, so
-/// sockets that connect and say nothing (or half a line) cannot keep others
-/// out or hold memory.
+/// newcomer that does not finish its first line within firstLineTimeout of
+/// its first byte is closed, so sockets that connect and say nothing (or
+/// half a line) cannot keep others out or hold memory. A newcomer that has
+/// sent nothing is not timed out (it holds a slot of the newcomers' budget
+/// and no memory): a client may connect well before its first command.
 #pragma once
 
 #include <cstdint>

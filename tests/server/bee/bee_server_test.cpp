@@ -239,7 +239,22 @@ TEST(BeeServer, ANewcomerThatSendsNoWholeLineIsClosedAfterTheTimeout) {
   ASSERT_TRUE(s.runner.runUntil([&] { return half.closed; }, 5s));
   ASSERT_EQ(half.lines.size(), 1u);
   EXPECT_EQ(half.lines.front(),
-            "error no whole line within " + formatDuration(200ms) + " of connecting");
+            "error no whole line within " + formatDuration(200ms) + " of its first byte");
+}
+
+// A client may connect long before its first command (`director live`'s bee
+// link connects at start and speaks at the first word): saying nothing
+// holds no memory, so it is not timed out.
+TEST(BeeServer, ANewcomerThatSaysNothingYetIsNotTimedOut) {
+  BeeServerConfig config;
+  config.firstLineTimeout = 200ms;
+  Served s(config);
+  Client quiet(s.runner, s.server->port());
+  // Three timeouts pass (the timer would have fired); the connection stays.
+  EXPECT_FALSE(s.runner.runUntil([&] { return quiet.closed; }, 600ms));
+  quiet.send("stop\n");
+  EXPECT_EQ(quiet.line(), "ok");
+  EXPECT_FALSE(quiet.closed);
 }
 
 TEST(BeeServer, BeyondItsClientsTheServerSaysItIsFull) {
