@@ -81,6 +81,27 @@ add_test(NAME DirectorCalibrateCli.BodyOfAnEmulatedPerson
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli_test.sh $<TARGET_FILE:director>
           ${PROJECT_SOURCE_DIR}/scenarios/rig-thesis.yaml)
 set_tests_properties(DirectorCalibrateCli.BodyOfAnEmulatedPerson PROPERTIES LABELS scenario TIMEOUT 60)
+# `director emulate --replay`: a glove session captured by `glove read
+# --capture` and played back to the same driver gives the same records.
+add_test(NAME DirectorReplayCli.AGloveCaptureReplaysToTheSameRecords
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/capture_replay_cli_test.sh $<TARGET_FILE:director>)
+set_tests_properties(DirectorReplayCli.AGloveCaptureReplaysToTheSameRecords
+  PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 60)
+# `director client --level features` (thesis footnote 8) against `director
+# serve --emulate`, live and on the session it recorded (about 10 s).
+add_test(NAME DirectorClientCli.FeaturesLiveAndFromTheRecording
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/features_cli_test.sh $<TARGET_FILE:director>
+          ${PROJECT_SOURCE_DIR}/scenarios/rig-thesis.yaml ${CMAKE_CURRENT_SOURCE_DIR}/data/look-and-nod.yaml)
+set_tests_properties(DirectorClientCli.FeaturesLiveAndFromTheRecording
+  PROPERTIES LABELS realtime RESOURCE_LOCK realtime TIMEOUT 60)
+# `director calibrate glove|eye --emulate --virtual`: an emulated person whose
+# glove sensor and eye differ from the nominal subject's, found by the procedure.
+foreach(procedure glove eye)
+  add_test(NAME DirectorCalibrateCli.${procedure}OfAnEmulatedPerson
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_devices_cli_test.sh $<TARGET_FILE:director>
+            ${PROJECT_SOURCE_DIR}/scenarios/rig-thesis.yaml ${procedure})
+  set_tests_properties(DirectorCalibrateCli.${procedure}OfAnEmulatedPerson PROPERTIES LABELS scenario TIMEOUT 60)
+endforeach()
 
 # `director listen --audio FILE` (JSON lines and text) and `--mic` through an
 # ALSA PCM defined in a test-local configuration (the file plugin reading
