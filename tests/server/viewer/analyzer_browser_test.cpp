@@ -17,6 +17,7 @@
 #include "io/file.hpp"
 #include "server/viewer/analyzer.hpp"
 #include "tests/server/viewer/test_recording.hpp"
+#include "tests/support/browser_page.hpp"
 #include "tests/support/chromium.hpp"
 #include "tests/support/director_process.hpp"
 
@@ -29,24 +30,12 @@ using director::testing::Chromium;
 using director::testing::DirectorProcess;
 using Json = nlohmann::json;
 
-fs::path outputDir() {
-  const fs::path dir = DIRECTOR_TEST_OUTPUT;
-  fs::create_directories(dir);
-  return dir;
-}
+using director::testing::joinedConsole;
+using director::testing::testOutputDir;
 
-std::string joined(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines) out += "\n  " + l;
-  return out;
-}
-
+/// Evaluates in the page, failing the test with the reason (tests/support/browser_page.hpp).
 Json eval(Chromium& browser, const std::string& js, std::chrono::milliseconds timeout = 15s) {
-  std::string why;
-  auto v = browser.evaluate(js, timeout, &why);
-  EXPECT_TRUE(v.has_value()) << js << "\n  -> " << why
-                             << "\n  console:" << joined(browser.console());
-  return v.value_or(Json());
+  return director::testing::evaluateOrFail(browser, js, timeout);
 }
 
 /// The analysis shown once `predicate` (JS, of `a`) holds for it.
@@ -68,7 +57,7 @@ void setField(Chromium& browser, const std::string& id, const std::string& value
 }
 
 TEST(AnalyzerBrowser, ThresholdRegionAndSavedSettingsThroughThePage) {
-  const fs::path dir = outputDir();
+  const fs::path dir = testOutputDir();
   const std::string tag = std::to_string(getpid());
   const fs::path recording = dir / ("analyzer-" + tag + ".bodydata");
   const fs::path saved = dir / ("analyzer-" + tag + ".segmenter.yaml");
@@ -197,7 +186,7 @@ TEST(AnalyzerBrowser, ThresholdRegionAndSavedSettingsThroughThePage) {
   eval(browser, "document.getElementById('region-all').click(), true");
   analysisWhen(browser, "a.region[1] > 13.9 && a.settings.cutoff_hz > 0.33");
   ASSERT_TRUE(browser.screenshot(dir / "analyzer-momentum.png", &why)) << why;
-  EXPECT_TRUE(browser.consoleErrors().empty()) << joined(browser.consoleErrors());
+  EXPECT_TRUE(browser.consoleErrors().empty()) << joinedConsole(browser.consoleErrors());
   EXPECT_EQ(analyzer.stop(SIGINT), 0);
 
   // The static report of the saved settings opens from disk.
@@ -215,7 +204,7 @@ TEST(AnalyzerBrowser, ThresholdRegionAndSavedSettingsThroughThePage) {
   EXPECT_EQ(eval(reader, "window.directorReport.analysis.settings.model"), "momentum");
   EXPECT_EQ(eval(reader, "document.querySelectorAll('#streams-plot canvas').length"), 1);
   ASSERT_TRUE(reader.screenshot(dir / "analyzer-report.png", &why)) << why;
-  EXPECT_TRUE(reader.consoleErrors().empty()) << joined(reader.consoleErrors());
+  EXPECT_TRUE(reader.consoleErrors().empty()) << joinedConsole(reader.consoleErrors());
   fs::remove(recording);
   fs::remove(used);
 }

@@ -18,6 +18,7 @@
 #include "core/segment/segmenter.hpp"
 #include "server/viewer/dataview.hpp"
 #include "server/viewer/viewer_server.hpp"
+#include "tests/support/browser_page.hpp"
 #include "tests/support/chromium.hpp"
 #include "tests/support/director_process.hpp"
 
@@ -30,25 +31,12 @@ using director::testing::Chromium;
 using director::testing::DirectorProcess;
 using Json = nlohmann::json;
 
-fs::path outputDir() {
-  const fs::path dir = DIRECTOR_TEST_OUTPUT;
-  fs::create_directories(dir);
-  return dir;
-}
+using director::testing::joinedConsole;
+using director::testing::testOutputDir;
 
-std::string joined(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines) out += "\n  " + l;
-  return out;
-}
-
-/// Evaluates in the page, failing the test with the reason.
+/// Evaluates in the page, failing the test with the reason (tests/support/browser_page.hpp).
 Json eval(Chromium& browser, const std::string& js, std::chrono::milliseconds timeout = 10s) {
-  std::string why;
-  auto v = browser.evaluate(js, timeout, &why);
-  EXPECT_TRUE(v.has_value()) << js << "\n  -> " << why
-                             << "\n  console:" << joined(browser.console());
-  return v.value_or(Json());
+  return director::testing::evaluateOrFail(browser, js, timeout);
 }
 
 /// min and max of a drawn quantity over `ms` of the page's animation frames.
@@ -80,7 +68,7 @@ TEST(ViewerBrowser, DirectorLiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTe
   ASSERT_EQ(url.rfind("http://127.0.0.1:", 0), 0U) << url;
 
   io::RealtimeRunner runner;
-  Chromium browser(runner, outputDir() / "viewer-live-chromium.log");
+  Chromium browser(runner, testOutputDir() / "viewer-live-chromium.log");
   ASSERT_TRUE(browser.ok()) << browser.error();
   std::string why;
   ASSERT_TRUE(browser.open(url, 30s, &why)) << why;
@@ -149,8 +137,8 @@ TEST(ViewerBrowser, DirectorLiveFramesAt60HzTheFlappingSubjectAndFlyTypedInTheTe
   EXPECT_GT(wings["hi"].get<double>() - wings["lo"].get<double>(), 30.0) << wings;
   EXPECT_EQ(eval(browser, "directorViewer.drawn.creatures.includes('bee')"), true);
 
-  ASSERT_TRUE(browser.screenshot(outputDir() / "viewer-live.png", &why)) << why;
-  EXPECT_TRUE(browser.consoleErrors().empty()) << joined(browser.consoleErrors());
+  ASSERT_TRUE(browser.screenshot(testOutputDir() / "viewer-live.png", &why)) << why;
+  EXPECT_TRUE(browser.consoleErrors().empty()) << joinedConsole(browser.consoleErrors());
   EXPECT_EQ(live.stop(SIGINT), 0);
 }
 
@@ -174,7 +162,7 @@ std::size_t frameAt(const LoadedRecording& rec, double seconds) {
 }
 
 TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEnergy) {
-  const fs::path dir = outputDir();
+  const fs::path dir = testOutputDir();
   const fs::path motion = dir / ("dataview-motion-" + std::to_string(getpid()) + ".yaml");
   const fs::path recording = dir / ("dataview-" + std::to_string(getpid()) + ".bodydata");
   std::ofstream(motion) << "name: idle-flap-idle\n"
@@ -310,7 +298,7 @@ TEST(ViewerBrowser, DataViewSeeksPlaysAtTheChosenSpeedAndColoursByTheSelectedEne
   };
   EXPECT_NEAR(speedOver("2"), 2.0, 0.3);
   EXPECT_NEAR(speedOver("0.5"), 0.5, 0.1);
-  EXPECT_TRUE(browser.consoleErrors().empty()) << joined(browser.consoleErrors());
+  EXPECT_TRUE(browser.consoleErrors().empty()) << joinedConsole(browser.consoleErrors());
   EXPECT_EQ(dataview.stop(SIGINT), 0);
   fs::remove(motion);
   fs::remove(recording);
